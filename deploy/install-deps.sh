@@ -1,0 +1,15 @@
+#!/bin/sh
+# Installs every Debian 12 package that Tessera's build, tests and tools need.
+# Idempotent; run as root on a fresh (even minimal) Debian 12.
+set -eu
+export DEBIAN_FRONTEND=noninteractive
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends \
+  build-essential cmake ninja-build ccache git pkg-config ca-certificates clang-format \
+  libtbb-dev libembree-dev libopenexr-dev libimath-dev openexr \
+  libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc \
+  libsqlite3-dev libcli11-dev libspdlog-dev libfmt-dev libtinyobjloader-dev libpng-dev \
+  libopenimageio-dev openimageio-tools libgtest-dev libgmock-dev libbenchmark-dev \
+  gnuplot-nox openssl python3 procps

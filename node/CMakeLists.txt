@@ -1,0 +1,12 @@
+# node: the process. CLI, gRPC services and clients, worker loop, local farm.
+file(GLOB _node_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER _node_srcs EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(tessera_node STATIC ${_node_srcs})
+target_include_directories(tessera_node PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tessera_node PUBLIC tessera_renderer tessera_scheduler CLI11::CLI11
+                      spdlog::spdlog)
+if(TARGET tessera_grpc)
+  target_link_libraries(tessera_node PUBLIC tessera_grpc)
+endif()
+add_executable(tessera main.cpp)
+target_link_libraries(tessera PRIVATE tessera_node)

@@ -1,0 +1,10 @@
+#pragma once
+// Every verb of the `tessera` binary registers itself on the CLI here. A command's callback
+// stores its exit status in `exitCode`; errors are thrown as exceptions and reported by main.
+#include <CLI/CLI.hpp>
+
+namespace tessera::node {
+
+void registerRenderCommand(CLI::App& app, int& exitCode);  // render_command.cpp
+
+}  // namespace tessera::node

@@ -1,6 +1,12 @@
-# One GoogleTest executable per folder: tests/<area>/*.cpp -> test_<area>.
+# One GoogleTest executable per folder: tests/<area>/*.cpp -> test_<area>, linked against the
+# area's own library so that each part can be built and tested on its own.
 include(GoogleTest)
-set(TESSERA_SOURCE_DIR ${PROJECT_SOURCE_DIR})
+set(_link_image_io tessera_image_io)
+set(_link_textures tessera_textures)
+set(_link_radiosity tessera_radiosity)
+set(_link_scheduler tessera_scheduler)
+set(_link_renderer tessera_renderer)
+# Everything else (farm, cli, extremes, ...) links the whole node and may run the binary.
 file(GLOB _areas LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(_area ${_areas})
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_area} AND NOT _area STREQUAL "bench"
@@ -8,12 +14,15 @@ foreach(_area ${_areas})
     file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_area}/*.cpp)
     if(_srcs)
       add_executable(test_${_area} ${_srcs})
-      target_link_libraries(test_${_area} PRIVATE tessera_node GTest::gtest GTest::gtest_main
-                            GTest::gmock)
-      target_compile_definitions(test_${_area} PRIVATE
-        TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-        TESSERA_BINARY="$<TARGET_FILE:tessera>")
-      add_dependencies(test_${_area} tessera)
+      target_compile_definitions(test_${_area} PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      if(DEFINED _link_${_area})
+        target_link_libraries(test_${_area} PRIVATE ${_link_${_area}})
+      else()
+        target_link_libraries(test_${_area} PRIVATE tessera_node)
+        target_compile_definitions(test_${_area} PRIVATE TESSERA_BINARY="$<TARGET_FILE:tessera>")
+        add_dependencies(test_${_area} tessera)
+      endif()
+      target_link_libraries(test_${_area} PRIVATE GTest::gtest GTest::gtest_main GTest::gmock)
       gtest_discover_tests(test_${_area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${_area})
     endif()
   endif()

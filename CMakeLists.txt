@@ -31,6 +31,12 @@ find_package(fmt CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
+# Debian 12's OpenImageIO config lists /usr/include/opencv4 even when OpenCV is not installed;
+# CMake refuses imported targets with missing include paths, so drop the ones that do not exist.
+get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER _oiio_includes EXCLUDE REGEX "opencv4")
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES
+                                                          "${_oiio_includes}")
 find_package(GTest REQUIRED)
 find_package(benchmark CONFIG REQUIRED)
 

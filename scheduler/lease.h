@@ -1,0 +1,19 @@
+#pragma once
+// Proof that one worker may work on one task until a deadline. Results must carry it; a result
+// whose lease expired, was cancelled or never existed is refused, so each tile is assembled once.
+#include <cstdint>
+#include <string>
+
+#include "scheduler/task.h"
+
+namespace tessera::scheduler {
+
+struct Lease {
+  std::string id;
+  TaskId taskId = 0;
+  std::string jobId;
+  std::string workerId;
+  int64_t deadlineMs = 0;
+};
+
+}  // namespace tessera::scheduler

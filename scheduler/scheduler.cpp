@@ -1,0 +1,486 @@
+#include "scheduler/scheduler.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "scheduler/output_pattern.h"
+#include "scheduler/task_graph.h"
+
+namespace tessera::scheduler {
+namespace {
+
+bool isFinal(v1::JobState state) {
+  return state == v1::JOB_DONE || state == v1::JOB_FAILED || state == v1::JOB_CANCELLED;
+}
+
+// Ended-lease reasons are kept only to word refusals well; bound them.
+constexpr size_t kMaxEndedLeases = 100000;
+
+}  // namespace
+
+Scheduler::Scheduler(const Clock& clock, JobStore* store, SchedulerOptions options)
+    : clock_(clock), store_(store), options_(options), leaseRandom_(std::random_device{}()) {}
+
+Scheduler::JobEntry& Scheduler::entry(const std::string& jobId) {
+  auto it = jobs_.find(jobId);
+  if (it == jobs_.end()) throw JobNotFound("no job " + jobId);
+  return it->second;
+}
+
+const Scheduler::JobEntry& Scheduler::entry(const std::string& jobId) const {
+  auto it = jobs_.find(jobId);
+  if (it == jobs_.end()) throw JobNotFound("no job " + jobId);
+  return it->second;
+}
+
+void Scheduler::notifyChange() {
+  ++changeCount_;
+  changed_.notify_all();
+}
+
+void Scheduler::indexTask(const Task& task) {
+  tasks_[task.id] = task;
+  int pending = 0;
+  for (TaskId dependency : task.dependencies) {
+    dependents_[dependency].push_back(task.id);
+    auto it = tasks_.find(dependency);
+    if (it == tasks_.end() || it->second.state != TaskState::Done) ++pending;
+  }
+  pendingDependencies_[task.id] = pending;
+}
+
+void Scheduler::restore() {
+  if (!store_) return;
+  std::lock_guard lock(mutex_);
+  StoredState stored = store_->load();
+  const int64_t now = clock_.nowMs();
+  StoreBatch batch(store_);
+  for (auto& record : stored.jobs) {
+    nextJobSeq_ = std::max(nextJobSeq_, record.seq + 1);
+    jobOrder_.push_back(record.id);
+    JobEntry& job = jobs_[record.id];
+    job.record = std::move(record);
+  }
+  // Tasks come ordered by id, so dependencies are indexed before their dependents.
+  for (const Task& task : stored.tasks) {
+    nextTaskId_ = std::max(nextTaskId_, task.id + 1);
+    indexTask(task);
+  }
+  std::set<TaskId> heldByLease;
+  for (Lease& lease : stored.leases) {
+    auto task = tasks_.find(lease.taskId);
+    auto job = jobs_.find(lease.jobId);
+    if (task == tasks_.end() || job == jobs_.end() || task->second.state != TaskState::Leased ||
+        isFinal(job->second.record.state)) {
+      store_->deleteLease(lease.id);
+      continue;
+    }
+    // Give live workers a full lease period to reach the restarted master.
+    lease.deadlineMs = std::max(lease.deadlineMs, now + options_.leaseDurationMs);
+    heldByLease.insert(lease.taskId);
+    job->second.running++;
+    expiryQueue_.push({lease.deadlineMs, lease.id});
+    leases_[lease.id] = lease;
+  }
+  for (const Task& storedTask : stored.tasks) {
+    auto jobIt = jobs_.find(storedTask.jobId);
+    if (jobIt == jobs_.end()) continue;
+    JobEntry& job = jobIt->second;
+    Task& task = tasks_[storedTask.id];
+    if (task.kind == TaskKind::Tile) {
+      job.tilesTotal++;
+      if (task.state == TaskState::Done) job.tilesDone++;
+    } else if (task.kind == TaskKind::Assembly) {
+      if (task.state == TaskState::Done) {
+        job.framesDone++;
+        job.outputs.push_back(
+            framePath(job.record.spec.output_pattern(), task.frame, job.record.frameCount() > 1));
+      } else {
+        job.assembliesLeft++;
+      }
+    }
+    if (isFinal(job.record.state)) continue;
+    if (task.state == TaskState::Leased && !heldByLease.count(task.id)) {
+      task.state = TaskState::Ready;
+      store_->updateTask(task);
+    }
+    if (task.state != TaskState::Ready) continue;
+    if (task.kind == TaskKind::Assembly)
+      assemblyReady_.push_back(task.id);
+    else if (task.notBeforeMs > now)
+      job.delayed.emplace(task.notBeforeMs, task.id);
+    else
+      job.ready.push_back(task.id);
+  }
+  notifyChange();
+}
+
+std::string Scheduler::submit(JobRecord record) {
+  std::lock_guard lock(mutex_);
+  record.seq = nextJobSeq_++;
+  record.id = fmt::format("j-{}", record.seq);
+  record.state = v1::JOB_QUEUED;
+  record.submittedMs = clock_.nowMs();
+  std::vector<Task> tasks = buildTaskGraph(record, nextTaskId_);
+  if (store_) store_->insertJob(record, tasks);
+  const std::string id = record.id;
+  JobEntry& job = jobs_[id];
+  job.record = std::move(record);
+  jobOrder_.push_back(id);
+  for (const Task& task : tasks) {
+    indexTask(task);
+    if (task.kind == TaskKind::Tile) {
+      job.tilesTotal++;
+      if (task.state == TaskState::Ready) job.ready.push_back(task.id);
+    } else if (task.kind == TaskKind::Assembly) {
+      job.assembliesLeft++;
+    }
+  }
+  notifyChange();
+  return id;
+}
+
+void Scheduler::promoteDelayed(JobEntry& job, int64_t now) {
+  // Retries go first, so a frame with a failed tile is not held back behind later frames.
+  while (!job.delayed.empty() && job.delayed.begin()->first <= now) {
+    job.ready.push_front(job.delayed.begin()->second);
+    job.delayed.erase(job.delayed.begin());
+  }
+}
+
+std::string Scheduler::newLeaseId(TaskId taskId) {
+  return fmt::format("l-{}-{:016x}", taskId, leaseRandom_());
+}
+
+std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
+  std::lock_guard lock(mutex_);
+  const int64_t now = clock_.nowMs();
+  expireLocked(now);
+  JobEntry* best = nullptr;
+  for (const auto& jobId : jobOrder_) {
+    JobEntry& job = jobs_[jobId];
+    if (isFinal(job.record.state) || job.blocklist.count(workerId)) continue;
+    promoteDelayed(job, now);
+    if (job.ready.empty()) continue;
+    // Fair share: fewest running tasks per unit of priority; earlier jobs win ties.
+    if (!best || static_cast<uint64_t>(job.running) * best->record.priority <
+                     static_cast<uint64_t>(best->running) * job.record.priority)
+      best = &job;
+  }
+  if (!best) return std::nullopt;
+  Task& task = tasks_.at(best->ready.front());
+  best->ready.pop_front();
+  StoreBatch batch(store_);
+  task.state = TaskState::Leased;
+  Lease lease{newLeaseId(task.id), task.id, task.jobId, workerId, now + options_.leaseDurationMs};
+  leases_[lease.id] = lease;
+  expiryQueue_.push({lease.deadlineMs, lease.id});
+  best->running++;
+  if (best->firstLeaseMs < 0) {
+    best->firstLeaseMs = now;
+    best->tilesDoneAtFirstLease = best->tilesDone;
+  }
+  if (store_) {
+    store_->updateTask(task);
+    store_->insertLease(lease);
+  }
+  if (best->record.state == v1::JOB_QUEUED) {
+    best->record.state = v1::JOB_RUNNING;
+    if (store_) store_->updateJobState(best->record.id, v1::JOB_RUNNING, "");
+  }
+  notifyChange();
+  return LeaseGrant{lease, task};
+}
+
+const Lease& Scheduler::validLease(const std::string& leaseId, int64_t now) const {
+  auto it = leases_.find(leaseId);
+  if (it == leases_.end()) {
+    auto ended = endedLeases_.find(leaseId);
+    if (ended != endedLeases_.end())
+      throw LeaseRefused(
+          ended->second == "job ended" ? LeaseProblem::JobEnded : LeaseProblem::Expired,
+          fmt::format("lease {} is no longer valid: {}", leaseId, ended->second));
+    throw LeaseRefused(LeaseProblem::Unknown, fmt::format("lease {} is unknown", leaseId));
+  }
+  if (it->second.deadlineMs <= now)
+    throw LeaseRefused(LeaseProblem::Expired, fmt::format("lease {} expired", leaseId));
+  return it->second;
+}
+
+void Scheduler::releaseLease(const std::string& leaseId, const std::string& reason) {
+  auto it = leases_.find(leaseId);
+  if (it == leases_.end()) return;
+  auto job = jobs_.find(it->second.jobId);
+  if (job != jobs_.end()) job->second.running--;
+  if (endedLeases_.size() >= kMaxEndedLeases) endedLeases_.clear();
+  endedLeases_[leaseId] = reason;
+  leases_.erase(it);
+  if (store_) store_->deleteLease(leaseId);
+}
+
+void Scheduler::expireLocked(int64_t now) {
+  StoreBatch batch(expiryQueue_.empty() || expiryQueue_.top().first > now ? nullptr : store_);
+  while (!expiryQueue_.empty() && expiryQueue_.top().first <= now) {
+    const auto [deadline, leaseId] = expiryQueue_.top();
+    expiryQueue_.pop();
+    auto it = leases_.find(leaseId);
+    // Heartbeats push a new entry instead of editing the queue; skip the outdated ones.
+    if (it == leases_.end() || it->second.deadlineMs != deadline) continue;
+    const Lease lease = it->second;
+    releaseLease(leaseId, "expired");
+    failLocked(tasks_.at(lease.taskId), lease.workerId,
+               fmt::format("lease {} of worker {} expired", leaseId, lease.workerId), false);
+  }
+}
+
+void Scheduler::expireLeases() {
+  std::lock_guard lock(mutex_);
+  expireLocked(clock_.nowMs());
+}
+
+HeartbeatResult Scheduler::heartbeat(const std::string& workerId,
+                                     const std::vector<std::string>& leaseIds) {
+  std::lock_guard lock(mutex_);
+  const int64_t now = clock_.nowMs();
+  expireLocked(now);
+  HeartbeatResult result;
+  result.deadlineMs = now + options_.leaseDurationMs;
+  for (const auto& leaseId : leaseIds) {
+    auto it = leases_.find(leaseId);
+    if (it == leases_.end() || it->second.workerId != workerId) {
+      result.stopLeaseIds.push_back(leaseId);
+      continue;
+    }
+    it->second.deadlineMs = result.deadlineMs;
+    expiryQueue_.push({result.deadlineMs, leaseId});
+  }
+  return result;
+}
+
+Task Scheduler::checkLease(const std::string& leaseId) {
+  std::lock_guard lock(mutex_);
+  const int64_t now = clock_.nowMs();
+  expireLocked(now);
+  return tasks_.at(validLease(leaseId, now).taskId);
+}
+
+void Scheduler::markDone(Task& task, JobEntry& job) {
+  task.state = TaskState::Done;
+  if (store_) store_->updateTask(task);
+  if (task.kind == TaskKind::Tile) {
+    job.tilesDone++;
+    tilesAccepted_++;
+  }
+  auto dependents = dependents_.find(task.id);
+  if (dependents == dependents_.end()) return;
+  for (TaskId dependentId : dependents->second) {
+    if (--pendingDependencies_[dependentId] > 0) continue;
+    Task& dependent = tasks_.at(dependentId);
+    if (dependent.state != TaskState::Waiting) continue;
+    makeReady(dependent, job);
+  }
+}
+
+void Scheduler::makeReady(Task& task, JobEntry& job) {
+  task.state = TaskState::Ready;
+  if (store_) store_->updateTask(task);
+  if (task.kind == TaskKind::Assembly)
+    assemblyReady_.push_back(task.id);
+  else
+    job.ready.push_back(task.id);
+}
+
+void Scheduler::complete(const std::string& leaseId) {
+  std::lock_guard lock(mutex_);
+  const int64_t now = clock_.nowMs();
+  expireLocked(now);
+  const Lease lease = validLease(leaseId, now);
+  StoreBatch batch(store_);
+  releaseLease(leaseId, "already completed");
+  JobEntry& job = entry(lease.jobId);
+  markDone(tasks_.at(lease.taskId), job);
+  notifyChange();
+}
+
+bool Scheduler::failLocked(Task& task, const std::string& workerId, const std::string& error,
+                           bool withBackoff) {
+  JobEntry& job = entry(task.jobId);
+  task.attempts++;
+  task.lastError = error;
+  if (!workerId.empty() && ++job.failuresByWorker[workerId] >= options_.blocklistAfterFailures)
+    job.blocklist.insert(workerId);
+  if (isFinal(job.record.state)) return false;
+  if (task.attempts >= job.record.maxAttempts) {
+    task.state = TaskState::Failed;
+    if (store_) store_->updateTask(task);
+    endJob(job, v1::JOB_FAILED,
+           fmt::format("{} task {} (frame {}) failed {} times; last error: {}", toString(task.kind),
+                       task.id, task.frame, task.attempts, error));
+    return false;
+  }
+  task.state = TaskState::Ready;
+  // A lost lease says nothing against the task, so it goes back at once; a failure backs off.
+  const int64_t backoff = withBackoff
+                              ? std::min(options_.backoffMaxMs,
+                                         options_.backoffBaseMs << std::min(task.attempts - 1, 20))
+                              : 0;
+  task.notBeforeMs = clock_.nowMs() + backoff;
+  if (store_) store_->updateTask(task);
+  if (task.kind == TaskKind::Assembly)
+    assemblyReady_.push_back(task.id);
+  else
+    job.delayed.emplace(task.notBeforeMs, task.id);
+  notifyChange();
+  return true;
+}
+
+bool Scheduler::fail(const std::string& leaseId, const std::string& error) {
+  std::lock_guard lock(mutex_);
+  const int64_t now = clock_.nowMs();
+  expireLocked(now);
+  const Lease lease = validLease(leaseId, now);
+  StoreBatch batch(store_);
+  releaseLease(leaseId, "failed");
+  return failLocked(tasks_.at(lease.taskId), lease.workerId, error, true);
+}
+
+void Scheduler::endJob(JobEntry& job, v1::JobState state, const std::string& error) {
+  job.record.state = state;
+  job.record.error = error;
+  job.ready.clear();
+  job.delayed.clear();
+  std::vector<std::string> held;
+  for (const auto& [id, lease] : leases_)
+    if (lease.jobId == job.record.id) held.push_back(id);
+  for (const auto& id : held) releaseLease(id, "job ended");
+  std::erase_if(assemblyReady_, [&](TaskId id) { return tasks_.at(id).jobId == job.record.id; });
+  if (store_) store_->updateJobState(job.record.id, state, error);
+  notifyChange();
+}
+
+void Scheduler::cancel(const std::string& jobId) {
+  std::lock_guard lock(mutex_);
+  JobEntry& job = entry(jobId);
+  if (isFinal(job.record.state)) return;
+  StoreBatch batch(store_);
+  endJob(job, v1::JOB_CANCELLED, "cancelled by a client");
+}
+
+std::optional<Task> Scheduler::takeAssembly() {
+  std::lock_guard lock(mutex_);
+  if (assemblyReady_.empty()) return std::nullopt;
+  Task& task = tasks_.at(assemblyReady_.front());
+  assemblyReady_.pop_front();
+  task.state = TaskState::Leased;
+  if (store_) store_->updateTask(task);
+  return task;
+}
+
+void Scheduler::finishAssembly(TaskId assemblyTaskId, const std::string& output) {
+  std::lock_guard lock(mutex_);
+  Task& task = tasks_.at(assemblyTaskId);
+  JobEntry& job = entry(task.jobId);
+  if (task.state != TaskState::Leased || isFinal(job.record.state)) return;
+  StoreBatch batch(store_);
+  markDone(task, job);
+  job.framesDone++;
+  job.outputs.push_back(output);
+  if (--job.assembliesLeft == 0) endJob(job, v1::JOB_DONE, "");
+  notifyChange();
+}
+
+void Scheduler::failAssembly(TaskId assemblyTaskId, const std::string& error) {
+  std::lock_guard lock(mutex_);
+  Task& task = tasks_.at(assemblyTaskId);
+  if (task.state != TaskState::Leased) return;
+  StoreBatch batch(store_);
+  failLocked(task, "", error, true);
+}
+
+JobRecord Scheduler::job(const std::string& jobId) const {
+  std::lock_guard lock(mutex_);
+  return entry(jobId).record;
+}
+
+v1::JobStatus Scheduler::statusLocked(const JobEntry& job) const {
+  v1::JobStatus status;
+  status.set_job_id(job.record.id);
+  status.set_name(job.record.spec.name());
+  status.set_state(job.record.state);
+  status.set_priority(job.record.priority);
+  status.set_frame_start(job.record.frameStart);
+  status.set_frame_end(job.record.frameEnd);
+  status.set_tiles_total(job.tilesTotal);
+  status.set_tiles_done(job.tilesDone);
+  status.set_frames_done(job.framesDone);
+  status.set_tasks_running(static_cast<uint32_t>(std::max(job.running, 0)));
+  status.set_error(job.record.error);
+  status.set_submitted_unix_ms(job.record.submittedMs);
+  for (const auto& output : job.outputs) status.add_outputs(output);
+  // ETA from the tile rate since this master first leased a tile of the job.
+  double eta = -1.0;
+  const uint64_t doneHere = job.tilesDone - job.tilesDoneAtFirstLease;
+  if (isFinal(job.record.state)) {
+    eta = 0.0;
+  } else if (job.firstLeaseMs >= 0 && doneHere > 0) {
+    const double elapsedSeconds = (clock_.nowMs() - job.firstLeaseMs) / 1000.0;
+    eta = elapsedSeconds / doneHere * static_cast<double>(job.tilesTotal - job.tilesDone);
+  }
+  status.set_eta_seconds(eta);
+  return status;
+}
+
+v1::JobStatus Scheduler::status(const std::string& jobId) const {
+  std::lock_guard lock(mutex_);
+  return statusLocked(entry(jobId));
+}
+
+std::vector<v1::JobStatus> Scheduler::list(bool includeFinished) const {
+  std::lock_guard lock(mutex_);
+  std::vector<v1::JobStatus> all;
+  for (const auto& id : jobOrder_) {
+    const JobEntry& job = jobs_.at(id);
+    if (includeFinished || !isFinal(job.record.state)) all.push_back(statusLocked(job));
+  }
+  return all;
+}
+
+std::vector<Task> Scheduler::tilesOfFrame(const std::string& jobId, int frame) const {
+  std::lock_guard lock(mutex_);
+  entry(jobId);
+  std::vector<Task> tiles;
+  for (const auto& [id, task] : tasks_)
+    if (task.jobId == jobId && task.frame == frame && task.kind == TaskKind::Tile)
+      tiles.push_back(task);
+  std::sort(tiles.begin(), tiles.end(), [](const Task& a, const Task& b) { return a.id < b.id; });
+  return tiles;
+}
+
+Task Scheduler::task(TaskId id) const {
+  std::lock_guard lock(mutex_);
+  return tasks_.at(id);
+}
+
+void Scheduler::waitForWork(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  const uint64_t seen = changeCount_;
+  changed_.wait_for(lock, timeout, [&] { return changeCount_ != seen; });
+}
+
+uint64_t Scheduler::changeCount() const {
+  std::lock_guard lock(mutex_);
+  return changeCount_;
+}
+
+void Scheduler::waitForChange(uint64_t seen, std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  changed_.wait_for(lock, timeout, [&] { return changeCount_ != seen; });
+}
+
+uint64_t Scheduler::tilesAccepted() const {
+  std::lock_guard lock(mutex_);
+  return tilesAccepted_;
+}
+
+}  // namespace tessera::scheduler

@@ -1,0 +1,167 @@
+#pragma once
+// The master's brain, without any networking: jobs become task graphs, workers pull tasks under
+// leases, results are accepted once, failures retried with backoff, several jobs share workers by
+// priority. Thread-safe; every operation persists its changes before returning.
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <queue>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "scheduler/clock.h"
+#include "scheduler/job_record.h"
+#include "scheduler/job_store.h"
+#include "scheduler/lease.h"
+#include "scheduler/task.h"
+
+namespace tessera::scheduler {
+
+struct SchedulerOptions {
+  int64_t leaseDurationMs = 15000;  // a heartbeat extends a lease by this much
+  int64_t backoffBaseMs = 500;      // first retry waits this long, then doubling...
+  int64_t backoffMaxMs = 30000;     // ...up to this
+  int blocklistAfterFailures = 3;   // failures of one worker on one job before it is kept off it
+};
+
+// Why a result or heartbeat for a lease is refused.
+enum class LeaseProblem { Unknown, Expired, JobEnded };
+
+struct LeaseRefused : std::runtime_error {
+  LeaseRefused(LeaseProblem problem, const std::string& message)
+      : std::runtime_error(message), problem(problem) {}
+  LeaseProblem problem;
+};
+
+struct JobNotFound : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct LeaseGrant {
+  Lease lease;
+  Task task;
+};
+
+struct HeartbeatResult {
+  std::vector<std::string> stopLeaseIds;  // no longer valid: the worker must stop these
+  int64_t deadlineMs = 0;                 // new deadline of the others
+};
+
+class Scheduler {
+ public:
+  // `store` may be null (nothing persisted: benchmarks and some tests).
+  Scheduler(const Clock& clock, JobStore* store, SchedulerOptions options = {});
+
+  // Rebuilds every job from the store after a restart: finished tasks stay finished, tasks of
+  // lost leases are ready again, and leases still held by live workers keep running.
+  void restore();
+
+  // Stores the job and its task graph; assigns and returns its id.
+  std::string submit(JobRecord job);
+
+  // Leases the next ready tile task for `workerId`, choosing the job with the least running
+  // tasks per unit of priority. Expired leases are reclaimed first.
+  std::optional<LeaseGrant> lease(const std::string& workerId);
+
+  HeartbeatResult heartbeat(const std::string& workerId, const std::vector<std::string>& leaseIds);
+
+  // The task a lease covers, if the lease is valid now. Throws LeaseRefused.
+  Task checkLease(const std::string& leaseId);
+
+  // Accepts the result of a leased task (after the caller stored it). Throws LeaseRefused when
+  // the lease stopped being valid meanwhile; the result must then be discarded.
+  void complete(const std::string& leaseId);
+
+  // A leased task failed (worker error or a refused result). Returns true when it will be
+  // retried, false when its attempts are exhausted and the job failed. Throws LeaseRefused.
+  bool fail(const std::string& leaseId, const std::string& error);
+
+  // Returns expired leases' tasks to the queue (each expiry counts as a failed attempt).
+  void expireLeases();
+
+  // Cancels a job: queued tasks are dropped, leased ones are told to stop. Throws JobNotFound.
+  void cancel(const std::string& jobId);
+
+  // Master-side assembly: the next frame whose tiles are all done.
+  std::optional<Task> takeAssembly();
+  void finishAssembly(TaskId assemblyTaskId, const std::string& output);
+  void failAssembly(TaskId assemblyTaskId, const std::string& error);
+
+  JobRecord job(const std::string& jobId) const;         // throws JobNotFound
+  v1::JobStatus status(const std::string& jobId) const;  // throws JobNotFound
+  std::vector<v1::JobStatus> list(bool includeFinished) const;
+  // Finished tile tasks of a frame in graph (row-major) order: the fixed assembly order.
+  std::vector<Task> tilesOfFrame(const std::string& jobId, int frame) const;
+  Task task(TaskId id) const;
+
+  // Real-time waits for the network layer: until a task may be ready, or anything changed.
+  void waitForWork(std::chrono::milliseconds timeout);
+  uint64_t changeCount() const;
+  void waitForChange(uint64_t seen, std::chrono::milliseconds timeout);
+
+  // Counters for tests and benchmarks.
+  uint64_t tilesAccepted() const;
+
+ private:
+  struct JobEntry {
+    JobRecord record;
+    std::deque<TaskId> ready;                // leasable now, in graph order
+    std::multimap<int64_t, TaskId> delayed;  // retries waiting for their backoff
+    int running = 0;
+    uint64_t tilesTotal = 0, tilesDone = 0;
+    uint32_t framesDone = 0;
+    int assembliesLeft = 0;
+    std::vector<std::string> outputs;
+    std::map<std::string, int> failuresByWorker;
+    std::set<std::string> blocklist;
+    int64_t firstLeaseMs = -1;
+    uint64_t tilesDoneAtFirstLease = 0;
+  };
+
+  JobEntry& entry(const std::string& jobId);
+  const JobEntry& entry(const std::string& jobId) const;
+  void indexTask(const Task& task);
+  void makeReady(Task& task, JobEntry& job);
+  void promoteDelayed(JobEntry& job, int64_t now);
+  void expireLocked(int64_t now);
+  const Lease& validLease(const std::string& leaseId, int64_t now) const;
+  void releaseLease(const std::string& leaseId, const std::string& reason);
+  bool failLocked(Task& task, const std::string& workerId, const std::string& error,
+                  bool withBackoff);
+  void markDone(Task& task, JobEntry& job);
+  void endJob(JobEntry& job, v1::JobState state, const std::string& error);
+  v1::JobStatus statusLocked(const JobEntry& job) const;
+  std::string newLeaseId(TaskId taskId);
+  void notifyChange();
+
+  const Clock& clock_;
+  JobStore* store_;
+  SchedulerOptions options_;
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  uint64_t changeCount_ = 0;
+  std::map<std::string, JobEntry> jobs_;
+  std::vector<std::string> jobOrder_;  // submission order
+  std::unordered_map<TaskId, Task> tasks_;
+  std::unordered_map<TaskId, std::vector<TaskId>> dependents_;
+  std::unordered_map<TaskId, int> pendingDependencies_;
+  std::unordered_map<std::string, Lease> leases_;
+  std::unordered_map<std::string, std::string> endedLeases_;  // lease id -> why, for messages
+  using Expiry = std::pair<int64_t, std::string>;
+  std::priority_queue<Expiry, std::vector<Expiry>, std::greater<Expiry>> expiryQueue_;
+  std::deque<TaskId> assemblyReady_;
+  int64_t nextJobSeq_ = 1;
+  TaskId nextTaskId_ = 1;
+  uint64_t tilesAccepted_ = 0;
+  std::mt19937_64 leaseRandom_;
+};
+
+}  // namespace tessera::scheduler

@@ -1,0 +1,267 @@
+#include "scheduler/sqlite_job_store.h"
+
+#include <sqlite3.h>
+
+#include <sstream>
+
+namespace tessera::scheduler {
+namespace {
+
+std::string joinIds(const std::vector<TaskId>& ids) {
+  std::string text;
+  for (TaskId id : ids) {
+    if (!text.empty()) text += ',';
+    text += std::to_string(id);
+  }
+  return text;
+}
+
+std::vector<TaskId> splitIds(const std::string& text) {
+  std::vector<TaskId> ids;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ','))
+    if (!item.empty()) ids.push_back(std::stoull(item));
+  return ids;
+}
+
+std::string joinLines(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const auto& line : lines) text += line + '\n';
+  return text;
+}
+
+std::vector<std::string> splitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream stream(text);
+  std::string line;
+  while (std::getline(stream, line)) lines.push_back(line);
+  return lines;
+}
+
+std::string columnText(sqlite3_stmt* statement, int column) {
+  const auto* text = sqlite3_column_blob(statement, column);
+  const int size = sqlite3_column_bytes(statement, column);
+  return text ? std::string(static_cast<const char*>(text), size) : std::string();
+}
+
+void bindText(sqlite3_stmt* statement, int index, const std::string& text) {
+  sqlite3_bind_text(statement, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
+}
+
+}  // namespace
+
+SqliteJobStore::SqliteJobStore(const std::filesystem::path& path) {
+  if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
+    std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw StoreError("cannot open job store " + path.string() + ": " + message);
+  }
+  sqlite3_busy_timeout(db_, 5000);
+  exec("PRAGMA journal_mode=WAL");
+  // NORMAL in WAL mode survives a process kill (only an OS crash can lose the last commits).
+  exec("PRAGMA synchronous=NORMAL");
+  exec(
+      "CREATE TABLE IF NOT EXISTS jobs (id TEXT PRIMARY KEY, seq INTEGER, spec BLOB,"
+      " frame_start INTEGER, frame_end INTEGER, width INTEGER, height INTEGER,"
+      " tile_size INTEGER, spp INTEGER, priority INTEGER, max_attempts INTEGER, channels TEXT,"
+      " state INTEGER, error TEXT, submitted_ms INTEGER)");
+  exec(
+      "CREATE TABLE IF NOT EXISTS tasks (id INTEGER PRIMARY KEY, job_id TEXT, kind INTEGER,"
+      " frame INTEGER, x0 INTEGER, y0 INTEGER, x1 INTEGER, y1 INTEGER, sample_start INTEGER,"
+      " sample_end INTEGER, deps TEXT, state INTEGER, attempts INTEGER, not_before INTEGER,"
+      " last_error TEXT)");
+  exec(
+      "CREATE TABLE IF NOT EXISTS leases (id TEXT PRIMARY KEY, task_id INTEGER, job_id TEXT,"
+      " worker_id TEXT, deadline_ms INTEGER)");
+  insertJob_ = prepare("INSERT INTO jobs VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  updateJob_ = prepare("UPDATE jobs SET state=?, error=? WHERE id=?");
+  insertTask_ = prepare("INSERT INTO tasks VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  updateTask_ =
+      prepare("UPDATE tasks SET state=?, attempts=?, not_before=?, last_error=? WHERE id=?");
+  insertLease_ = prepare("INSERT OR REPLACE INTO leases VALUES (?,?,?,?,?)");
+  deleteLease_ = prepare("DELETE FROM leases WHERE id=?");
+}
+
+SqliteJobStore::~SqliteJobStore() {
+  for (auto* statement :
+       {insertJob_, updateJob_, insertTask_, updateTask_, insertLease_, deleteLease_})
+    sqlite3_finalize(statement);
+  sqlite3_close(db_);
+}
+
+void SqliteJobStore::exec(const char* sql) {
+  char* error = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+    std::string message = error ? error : "unknown error";
+    sqlite3_free(error);
+    throw StoreError(std::string("job store: ") + message + " in: " + sql);
+  }
+}
+
+sqlite3_stmt* SqliteJobStore::prepare(const char* sql) {
+  sqlite3_stmt* statement = nullptr;
+  if (sqlite3_prepare_v2(db_, sql, -1, &statement, nullptr) != SQLITE_OK)
+    throw StoreError(std::string("job store: ") + sqlite3_errmsg(db_) + " in: " + sql);
+  return statement;
+}
+
+void SqliteJobStore::step(sqlite3_stmt* statement, const char* what) {
+  const int result = sqlite3_step(statement);
+  sqlite3_reset(statement);
+  sqlite3_clear_bindings(statement);
+  if (result != SQLITE_DONE)
+    throw StoreError(std::string("job store: cannot ") + what + ": " + sqlite3_errmsg(db_));
+}
+
+// Nested batches collapse into the outermost transaction.
+void SqliteJobStore::beginBatch() {
+  if (batchDepth_++ == 0) exec("BEGIN");
+}
+
+void SqliteJobStore::commitBatch() {
+  if (--batchDepth_ == 0) exec("COMMIT");
+}
+
+void SqliteJobStore::insertJob(const JobRecord& job, const std::vector<Task>& tasks) {
+  beginBatch();
+  const std::string spec = job.spec.SerializeAsString();
+  bindText(insertJob_, 1, job.id);
+  sqlite3_bind_int64(insertJob_, 2, job.seq);
+  sqlite3_bind_blob(insertJob_, 3, spec.data(), static_cast<int>(spec.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_int(insertJob_, 4, job.frameStart);
+  sqlite3_bind_int(insertJob_, 5, job.frameEnd);
+  sqlite3_bind_int(insertJob_, 6, job.width);
+  sqlite3_bind_int(insertJob_, 7, job.height);
+  sqlite3_bind_int(insertJob_, 8, job.tileSize);
+  sqlite3_bind_int64(insertJob_, 9, job.samplesPerPixel);
+  sqlite3_bind_int64(insertJob_, 10, job.priority);
+  sqlite3_bind_int(insertJob_, 11, job.maxAttempts);
+  bindText(insertJob_, 12, joinLines(job.channels));
+  sqlite3_bind_int(insertJob_, 13, job.state);
+  bindText(insertJob_, 14, job.error);
+  sqlite3_bind_int64(insertJob_, 15, job.submittedMs);
+  step(insertJob_, "insert job");
+  for (const Task& task : tasks) {
+    sqlite3_bind_int64(insertTask_, 1, static_cast<sqlite3_int64>(task.id));
+    bindText(insertTask_, 2, task.jobId);
+    sqlite3_bind_int(insertTask_, 3, static_cast<int>(task.kind));
+    sqlite3_bind_int(insertTask_, 4, task.frame);
+    sqlite3_bind_int(insertTask_, 5, task.x0);
+    sqlite3_bind_int(insertTask_, 6, task.y0);
+    sqlite3_bind_int(insertTask_, 7, task.x1);
+    sqlite3_bind_int(insertTask_, 8, task.y1);
+    sqlite3_bind_int64(insertTask_, 9, task.sampleStart);
+    sqlite3_bind_int64(insertTask_, 10, task.sampleEnd);
+    bindText(insertTask_, 11, joinIds(task.dependencies));
+    sqlite3_bind_int(insertTask_, 12, static_cast<int>(task.state));
+    sqlite3_bind_int(insertTask_, 13, task.attempts);
+    sqlite3_bind_int64(insertTask_, 14, task.notBeforeMs);
+    bindText(insertTask_, 15, task.lastError);
+    step(insertTask_, "insert task");
+  }
+  commitBatch();
+}
+
+void SqliteJobStore::updateJobState(const std::string& jobId, v1::JobState state,
+                                    const std::string& error) {
+  sqlite3_bind_int(updateJob_, 1, state);
+  bindText(updateJob_, 2, error);
+  bindText(updateJob_, 3, jobId);
+  step(updateJob_, "update job");
+}
+
+void SqliteJobStore::updateTask(const Task& task) {
+  sqlite3_bind_int(updateTask_, 1, static_cast<int>(task.state));
+  sqlite3_bind_int(updateTask_, 2, task.attempts);
+  sqlite3_bind_int64(updateTask_, 3, task.notBeforeMs);
+  bindText(updateTask_, 4, task.lastError);
+  sqlite3_bind_int64(updateTask_, 5, static_cast<sqlite3_int64>(task.id));
+  step(updateTask_, "update task");
+}
+
+void SqliteJobStore::insertLease(const Lease& lease) {
+  bindText(insertLease_, 1, lease.id);
+  sqlite3_bind_int64(insertLease_, 2, static_cast<sqlite3_int64>(lease.taskId));
+  bindText(insertLease_, 3, lease.jobId);
+  bindText(insertLease_, 4, lease.workerId);
+  sqlite3_bind_int64(insertLease_, 5, lease.deadlineMs);
+  step(insertLease_, "insert lease");
+}
+
+void SqliteJobStore::deleteLease(const std::string& leaseId) {
+  bindText(deleteLease_, 1, leaseId);
+  step(deleteLease_, "delete lease");
+}
+
+StoredState SqliteJobStore::load() {
+  StoredState state;
+  sqlite3_stmt* jobs = prepare(
+      "SELECT id, seq, spec, frame_start, frame_end, width, height, tile_size, spp, priority,"
+      " max_attempts, channels, state, error, submitted_ms FROM jobs ORDER BY seq");
+  while (sqlite3_step(jobs) == SQLITE_ROW) {
+    JobRecord job;
+    job.id = columnText(jobs, 0);
+    job.seq = sqlite3_column_int64(jobs, 1);
+    const std::string spec = columnText(jobs, 2);
+    if (!job.spec.ParseFromString(spec)) {
+      sqlite3_finalize(jobs);
+      throw StoreError("job store: the stored spec of job " + job.id + " does not parse");
+    }
+    job.frameStart = sqlite3_column_int(jobs, 3);
+    job.frameEnd = sqlite3_column_int(jobs, 4);
+    job.width = sqlite3_column_int(jobs, 5);
+    job.height = sqlite3_column_int(jobs, 6);
+    job.tileSize = sqlite3_column_int(jobs, 7);
+    job.samplesPerPixel = static_cast<uint32_t>(sqlite3_column_int64(jobs, 8));
+    job.priority = static_cast<uint32_t>(sqlite3_column_int64(jobs, 9));
+    job.maxAttempts = sqlite3_column_int(jobs, 10);
+    job.channels = splitLines(columnText(jobs, 11));
+    job.state = static_cast<v1::JobState>(sqlite3_column_int(jobs, 12));
+    job.error = columnText(jobs, 13);
+    job.submittedMs = sqlite3_column_int64(jobs, 14);
+    state.jobs.push_back(std::move(job));
+  }
+  sqlite3_finalize(jobs);
+
+  sqlite3_stmt* tasks = prepare(
+      "SELECT id, job_id, kind, frame, x0, y0, x1, y1, sample_start, sample_end, deps, state,"
+      " attempts, not_before, last_error FROM tasks ORDER BY id");
+  while (sqlite3_step(tasks) == SQLITE_ROW) {
+    Task task;
+    task.id = static_cast<TaskId>(sqlite3_column_int64(tasks, 0));
+    task.jobId = columnText(tasks, 1);
+    task.kind = static_cast<TaskKind>(sqlite3_column_int(tasks, 2));
+    task.frame = sqlite3_column_int(tasks, 3);
+    task.x0 = sqlite3_column_int(tasks, 4);
+    task.y0 = sqlite3_column_int(tasks, 5);
+    task.x1 = sqlite3_column_int(tasks, 6);
+    task.y1 = sqlite3_column_int(tasks, 7);
+    task.sampleStart = static_cast<uint32_t>(sqlite3_column_int64(tasks, 8));
+    task.sampleEnd = static_cast<uint32_t>(sqlite3_column_int64(tasks, 9));
+    task.dependencies = splitIds(columnText(tasks, 10));
+    task.state = static_cast<TaskState>(sqlite3_column_int(tasks, 11));
+    task.attempts = sqlite3_column_int(tasks, 12);
+    task.notBeforeMs = sqlite3_column_int64(tasks, 13);
+    task.lastError = columnText(tasks, 14);
+    state.tasks.push_back(std::move(task));
+  }
+  sqlite3_finalize(tasks);
+
+  sqlite3_stmt* leases =
+      prepare("SELECT id, task_id, job_id, worker_id, deadline_ms FROM leases ORDER BY id");
+  while (sqlite3_step(leases) == SQLITE_ROW) {
+    Lease lease;
+    lease.id = columnText(leases, 0);
+    lease.taskId = static_cast<TaskId>(sqlite3_column_int64(leases, 1));
+    lease.jobId = columnText(leases, 2);
+    lease.workerId = columnText(leases, 3);
+    lease.deadlineMs = sqlite3_column_int64(leases, 4);
+    state.leases.push_back(std::move(lease));
+  }
+  sqlite3_finalize(leases);
+  return state;
+}
+
+}  // namespace tessera::scheduler

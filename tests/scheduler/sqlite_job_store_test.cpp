@@ -1,0 +1,151 @@
+#include "scheduler/sqlite_job_store.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <set>
+
+#include "scheduler/manual_clock.h"
+#include "scheduler/scheduler.h"
+#include "test_job.h"
+
+namespace tessera::scheduler {
+namespace {
+
+class RestartTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory = std::filesystem::temp_directory_path() /
+                ("tessera-store-" + std::to_string(getpid()) + "-" +
+                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(directory);
+    std::filesystem::create_directories(directory);
+  }
+  void TearDown() override { std::filesystem::remove_all(directory); }
+  std::filesystem::path database() const { return directory / "jobs.db"; }
+
+  std::filesystem::path directory;
+  ManualClock clock;
+};
+
+TEST_F(RestartTest, RestartedMasterResumesWithoutRedoingFinishedTiles) {
+  std::string id;
+  std::set<TaskId> finished;
+  std::string heldLease;
+  TaskId heldTask = 0;
+  {
+    SqliteJobStore store(database());
+    Scheduler before(clock, &store);
+    id = before.submit(testing::smallJob(2));
+    for (int i = 0; i < 15; ++i) {
+      auto grant = before.lease("w1");
+      before.complete(grant->lease.id);
+      finished.insert(grant->task.id);
+    }
+    auto assembly = before.takeAssembly();  // frame 1 is complete...
+    ASSERT_TRUE(assembly.has_value());      // ...but the master dies while assembling it
+    auto held = before.lease("w2");         // a live worker holds this lease across the restart
+    heldLease = held->lease.id;
+    heldTask = held->task.id;
+    before.lease("w3");  // and this worker dies with the master
+  }
+  SqliteJobStore store(database());
+  Scheduler after(clock, &store);
+  after.restore();
+  v1::JobStatus status = after.status(id);
+  EXPECT_EQ(status.state(), v1::JOB_RUNNING);
+  EXPECT_EQ(status.tiles_done(), 15u);
+  EXPECT_EQ(status.tiles_total(), 24u);
+  // The interrupted assembly is ready again.
+  auto assembly = after.takeAssembly();
+  ASSERT_TRUE(assembly.has_value());
+  EXPECT_EQ(assembly->frame, 1);
+  after.finishAssembly(assembly->id, "out/shot.0001.exr");
+  // The live worker's result is still accepted after the restart.
+  EXPECT_NO_THROW(after.complete(heldLease));
+  // The dead worker's lease was kept too; its task returns once that lease expires.
+  clock.advanceMs(15000);
+  std::set<TaskId> leasedAgain;
+  while (auto grant = after.lease("w4")) {
+    leasedAgain.insert(grant->task.id);
+    after.complete(grant->lease.id);
+  }
+  EXPECT_EQ(leasedAgain.size(), 24u - 15u - 1u);
+  for (TaskId task : leasedAgain) {
+    EXPECT_FALSE(finished.count(task)) << "finished tile " << task << " leased again";
+    EXPECT_NE(task, heldTask);
+  }
+  while (auto next = after.takeAssembly()) after.finishAssembly(next->id, "out/shot.0002.exr");
+  status = after.status(id);
+  EXPECT_EQ(status.state(), v1::JOB_DONE);
+  EXPECT_EQ(status.outputs_size(), 2);
+}
+
+TEST_F(RestartTest, FinalStatesErrorsAndSpecsSurviveARestart) {
+  std::string cancelled, failed;
+  {
+    SqliteJobStore store(database());
+    Scheduler before(clock, &store);
+    JobRecord job = testing::smallJob(1, 7, 1);
+    job.spec.set_name("named job");
+    cancelled = before.submit(job);
+    failed = before.submit(testing::smallJob(1, 1, 1));
+    before.cancel(cancelled);
+    before.fail(before.lease("w")->lease.id, "scene exploded");
+  }
+  SqliteJobStore store(database());
+  Scheduler after(clock, &store);
+  after.restore();
+  EXPECT_EQ(after.status(cancelled).state(), v1::JOB_CANCELLED);
+  EXPECT_EQ(after.status(cancelled).name(), "named job");
+  EXPECT_EQ(after.status(cancelled).priority(), 7u);
+  EXPECT_EQ(after.status(failed).state(), v1::JOB_FAILED);
+  EXPECT_NE(after.status(failed).error().find("scene exploded"), std::string::npos);
+  EXPECT_FALSE(after.lease("w").has_value());
+  // New jobs get fresh ids and task ids after a restart.
+  const std::string next = after.submit(testing::smallJob());
+  EXPECT_EQ(next, "j-3");
+  auto grant = after.lease("w");
+  ASSERT_TRUE(grant.has_value());
+  EXPECT_EQ(grant->task.jobId, next);
+}
+
+TEST_F(RestartTest, BackoffOfARetrySurvivesARestart) {
+  TaskId retried = 0;
+  {
+    SqliteJobStore store(database());
+    Scheduler before(clock, &store);
+    before.submit(testing::smallJob(1, 1, 5));
+    auto grant = before.lease("w");
+    retried = grant->task.id;
+    before.fail(grant->lease.id, "transient");
+  }
+  SqliteJobStore store(database());
+  Scheduler after(clock, &store);
+  after.restore();
+  int leased = 0;
+  while (auto grant = after.lease("w")) {
+    EXPECT_NE(grant->task.id, retried);
+    ++leased;
+  }
+  EXPECT_EQ(leased, 11);
+  clock.advanceMs(500);
+  auto grant = after.lease("w");
+  ASSERT_TRUE(grant.has_value());
+  EXPECT_EQ(grant->task.id, retried);
+  EXPECT_EQ(grant->task.attempts, 1);
+}
+
+TEST(SqliteJobStore, UnopenablePathIsAClearError) {
+  try {
+    SqliteJobStore store("/nonexistent-dir/for/sure/jobs.db");
+    FAIL() << "opened a database in a missing directory";
+  } catch (const StoreError& error) {
+    EXPECT_NE(std::string(error.what()).find("/nonexistent-dir/for/sure/jobs.db"),
+              std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace tessera::scheduler

@@ -1,0 +1,30 @@
+#pragma once
+// An ImageBuffer as OpenEXR places it: the buffer covers the data window, which starts at
+// `origin` inside the display window (a tile keeps its place in the frame this way).
+#include <Imath/ImathBox.h>
+#include <Imath/ImathVec.h>
+
+#include "renderer/image_io/exr_write_options.h"
+#include "renderer/util/image_buffer.h"
+
+namespace tessera {
+
+struct ExrImage {
+  ImageBuffer image;
+  Imath::V2i origin{0, 0};  // pixel position of image's (0, 0) in the display window
+  Imath::Box2i displayWindow;
+  ExrPixelType storedType = ExrPixelType::Half;  // float when any channel is stored as float
+
+  Imath::Box2i dataWindow() const {
+    return Imath::Box2i(origin, origin + Imath::V2i(image.width - 1, image.height - 1));
+  }
+};
+
+// What a reader accepts before allocating anything: a corrupt header must not make it allocate
+// gigabytes. Counts are samples (pixels x channels).
+struct ExrReadLimits {
+  long long maxSamples = 1LL << 30;
+  int maxChannels = 256;
+};
+
+}  // namespace tessera

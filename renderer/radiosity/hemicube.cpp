@@ -1,0 +1,103 @@
+#include "renderer/radiosity/hemicube.h"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace tessera::radiosity {
+
+namespace {
+
+// A unit tangent frame around the patch normal, from the patch's first edge, so the hemicube's
+// orientation is a property of the geometry (and the same at any scale).
+void tangentFrame(const PatchMesh& mesh, const Patch& patch, Imath::V3f& t, Imath::V3f& b) {
+  const Imath::V3f& p0 = mesh.vertexPositions[patch.vertices[0]];
+  const Imath::V3f& p1 = mesh.vertexPositions[patch.vertices[1]];
+  Imath::V3f edge = p1 - p0;
+  edge -= patch.normal * edge.dot(patch.normal);
+  if (edge.length() <= 0.0f) {
+    edge = std::abs(patch.normal.x) < 0.9f ? Imath::V3f(1, 0, 0) : Imath::V3f(0, 1, 0);
+    edge -= patch.normal * edge.dot(patch.normal);
+  }
+  t = edge.normalized();
+  b = patch.normal.cross(t);
+}
+
+}  // namespace
+
+std::vector<HemicubeFormFactors::Pixel> HemicubeFormFactors::buildPixels(int resolution) {
+  std::vector<Pixel> pixels;
+  const int half = resolution / 2;
+  pixels.reserve(static_cast<size_t>(resolution) * resolution * 3);
+  const double cell = 2.0 / resolution;
+  const double cellArea = cell * cell;
+  const double pi = std::numbers::pi;
+  // Top face z = 1: dF = dA / (pi (x^2 + y^2 + 1)^2).
+  for (int iy = 0; iy < resolution; ++iy) {
+    for (int ix = 0; ix < resolution; ++ix) {
+      const double x = -1.0 + (ix + 0.5) * cell, y = -1.0 + (iy + 0.5) * cell;
+      const double d = x * x + y * y + 1.0;
+      pixels.push_back({Imath::V3f(static_cast<float>(x), static_cast<float>(y), 1.0f),
+                        cellArea / (pi * d * d)});
+    }
+  }
+  // Side faces at unit distance: dF = z dA / (pi (u^2 + z^2 + 1)^2), u across, z up.
+  const float signs[2] = {1.0f, -1.0f};
+  for (int axis = 0; axis < 2; ++axis) {
+    for (float sign : signs) {
+      for (int iz = 0; iz < half; ++iz) {
+        for (int iu = 0; iu < resolution; ++iu) {
+          const double u = -1.0 + (iu + 0.5) * cell, z = (iz + 0.5) * cell;
+          const double d = u * u + z * z + 1.0;
+          const Imath::V3f direction =
+              axis == 0 ? Imath::V3f(sign, static_cast<float>(u), static_cast<float>(z))
+                        : Imath::V3f(static_cast<float>(u), sign, static_cast<float>(z));
+          pixels.push_back({direction, z * cellArea / (pi * d * d)});
+        }
+      }
+    }
+  }
+  double total = 0.0;
+  for (const Pixel& p : pixels) total += p.deltaFormFactor;
+  for (Pixel& p : pixels) p.deltaFormFactor /= total;
+  return pixels;
+}
+
+HemicubeFormFactors::HemicubeFormFactors(const PatchScene& scene, int resolution)
+    : scene_(scene), pixels_(buildPixels(resolution)) {}
+
+void HemicubeFormFactors::computeRow(int shooter, FormFactorRow& row) const {
+  const PatchMesh& mesh = scene_.mesh();
+  const Patch& patch = mesh.patches[shooter];
+  Imath::V3f t, b;
+  tangentFrame(mesh, patch, t, b);
+  const Imath::V3f n = patch.normal;
+  // Rays start on the patch plane; a near distance relative to the patch size skips the shooter
+  // itself at grazing angles at any scene scale.
+  const float tNear = static_cast<float>(1e-4 * std::sqrt(patch.area));
+
+  std::vector<int> seen(pixels_.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels_.size(), 1024),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      for (size_t k = range.begin(); k != range.end(); ++k) {
+                        const Imath::V3f& d = pixels_[k].direction;
+                        const Imath::V3f world = t * d.x + b * d.y + n * d.z;
+                        seen[k] = scene_.firstHit(patch.centre, world, tNear);
+                      }
+                    });
+  // Summed in pixel order, so the row does not depend on how the pixels were scheduled.
+  std::vector<double> sums(mesh.patches.size(), 0.0);
+  double escaped = 0.0;
+  for (size_t k = 0; k < pixels_.size(); ++k) {
+    if (seen[k] >= 0 && seen[k] != shooter)
+      sums[seen[k]] += pixels_[k].deltaFormFactor;
+    else
+      escaped += pixels_[k].deltaFormFactor;
+  }
+  row.toPatch.resize(sums.size());
+  for (size_t j = 0; j < sums.size(); ++j) row.toPatch[j] = static_cast<float>(sums[j]);
+  row.escaped = escaped;
+}
+
+}  // namespace tessera::radiosity

@@ -1,0 +1,68 @@
+#pragma once
+// The surfaces of a scene cut into patches: every input triangle is split into an n x n grid of
+// similar sub-triangles (n from the target patch size), so a patch is a small triangle with one
+// reflectivity, emission, area and normal. Vertices are shared between the patches of one side
+// of one surface, so per-vertex radiosity can be the area-weighted average of the adjacent
+// patches (Gouraud display). Different surfaces never share vertices: creases stay sharp.
+#include <Imath/ImathColor.h>
+#include <Imath/ImathVec.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "renderer/radiosity/radiosity_surface.h"
+
+namespace tessera::radiosity {
+
+struct Patch {
+  int surface = 0;                     // index into the input surfaces
+  int sourceTriangle = 0;              // triangle of that surface the patch was cut from
+  int geometry = 0;                    // triangle in PatchMesh::geometry (the Embree primitive id)
+  bool back = false;                   // the back-side twin of a two-sided surface
+  std::array<uint32_t, 3> vertices{};  // into PatchMesh::vertexPositions
+  Imath::V3f centre;
+  Imath::V3f normal;  // unit; the back twin's normal is flipped
+  double area = 0.0;
+  Imath::C3f reflectivity;
+  Imath::C3f emission;
+};
+
+// Where the patches of one input triangle are: its grid has `divisions` sub-triangles per edge
+// (0 for a degenerate triangle, which has no patches), front patches from firstFront and, when
+// two-sided, back patches from firstBack (-1 otherwise), in gridPatchOffset order.
+struct TriangleLayout {
+  int divisions = 0;
+  int firstFront = -1;
+  int firstBack = -1;
+};
+
+struct PatchMesh {
+  std::vector<Patch> patches;
+  std::vector<Imath::V3f> vertexPositions;
+  // One entry per distinct triangle in space (front and back twins share it): the patches that
+  // receive light arriving at its front and at its back (-1: one-sided, the back absorbs).
+  std::vector<std::array<uint32_t, 3>> geometry;
+  std::vector<std::array<int, 2>> geometryPatches;
+  std::vector<std::vector<TriangleLayout>> layout;  // [surface][triangle]
+  int degenerateTriangles = 0;
+  double sceneDiagonal = 0.0;  // of the bounding box, the scale for epsilons
+  double patchSize = 0.0;      // the target actually used
+};
+
+// Number of patches of an n-division grid, and the offset of sub-triangle (i, j, down) in it.
+// Row j holds n - j upward and n - j - 1 downward triangles, interleaved up, down, up...
+inline int gridPatchCount(int n) {
+  return n * n;
+}
+inline int gridPatchOffset(int n, int i, int j, bool down) {
+  return j * (2 * n - j) + 2 * i + (down ? 1 : 0);
+}
+
+// Throws RadiosityError naming the surface and triangle for bad indices, non-finite positions,
+// reflectivity outside [0, 1), negative or non-finite emission, or too many patches.
+// `patchSize` 0 means 1/16 of the bounding-box diagonal.
+PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double patchSize,
+                         int64_t maxPatches);
+
+}  // namespace tessera::radiosity

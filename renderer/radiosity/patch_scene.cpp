@@ -1,0 +1,112 @@
+#include "renderer/radiosity/patch_scene.h"
+
+#include <limits>
+#include <string>
+
+#include "renderer/radiosity/radiosity_error.h"
+
+namespace tessera::radiosity {
+
+namespace {
+void reportEmbreeError(void* userPtr, RTCError, const char* message) {
+  // Embree must not unwind through its callback; keep the first message and throw after.
+  auto* first = static_cast<std::string*>(userPtr);
+  if (first->empty()) *first = message ? message : "unknown Embree error";
+}
+}  // namespace
+
+PatchScene::PatchScene(const PatchMesh& mesh) : mesh_(mesh) {
+  device_ = rtcNewDevice(nullptr);
+  if (!device_) throw RadiosityError("radiosity: cannot create the Embree device");
+  rtcSetDeviceErrorFunction(device_, reportEmbreeError, &embreeError_);
+  scene_ = rtcNewScene(device_);
+  // Robust mode keeps shared edges watertight, so hemicube rays do not leak out of closed rooms.
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  if (!mesh.geometry.empty()) {
+    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), mesh.vertexPositions.size()));
+    auto* indices = static_cast<uint32_t*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(uint32_t), mesh.geometry.size()));
+    if (vertices && indices) {
+      for (size_t v = 0; v < mesh.vertexPositions.size(); ++v) {
+        vertices[3 * v + 0] = mesh.vertexPositions[v].x;
+        vertices[3 * v + 1] = mesh.vertexPositions[v].y;
+        vertices[3 * v + 2] = mesh.vertexPositions[v].z;
+      }
+      for (size_t t = 0; t < mesh.geometry.size(); ++t)
+        for (int k = 0; k < 3; ++k) indices[3 * t + k] = mesh.geometry[t][k];
+    }
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene_, geometry);
+    rtcReleaseGeometry(geometry);
+  }
+  rtcCommitScene(scene_);
+  if (!embreeError_.empty()) {
+    std::string message = embreeError_;
+    rtcReleaseScene(scene_);
+    rtcReleaseDevice(device_);
+    throw RadiosityError("radiosity: Embree failed to build the patch scene: " + message);
+  }
+}
+
+PatchScene::~PatchScene() {
+  if (scene_) rtcReleaseScene(scene_);
+  if (device_) rtcReleaseDevice(device_);
+}
+
+int PatchScene::firstHit(const Imath::V3f& origin, const Imath::V3f& dir, float tNear) const {
+  rays_.fetch_add(1, std::memory_order_relaxed);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rayHit;
+  rayHit.ray.org_x = origin.x;
+  rayHit.ray.org_y = origin.y;
+  rayHit.ray.org_z = origin.z;
+  rayHit.ray.dir_x = dir.x;
+  rayHit.ray.dir_y = dir.y;
+  rayHit.ray.dir_z = dir.z;
+  rayHit.ray.tnear = tNear;
+  rayHit.ray.tfar = std::numeric_limits<float>::infinity();
+  rayHit.ray.time = 0.0f;
+  rayHit.ray.mask = 0xFFFFFFFFu;
+  rayHit.ray.id = 0;
+  rayHit.ray.flags = 0;
+  rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rayHit.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene_, &context, &rayHit);
+  if (rayHit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return kMiss;
+  const auto& sides = mesh_.geometryPatches[rayHit.hit.primID];
+  // Which side was hit is decided by our own patch normal, not Embree's winding convention.
+  const Imath::V3f& frontNormal = mesh_.patches[sides[0]].normal;
+  if (dir.dot(frontNormal) < 0.0f) return sides[0];
+  return sides[1] >= 0 ? sides[1] : kBackOfOneSided;
+}
+
+bool PatchScene::occluded(const Imath::V3f& origin, const Imath::V3f& dir, float tNear,
+                          float tFar) const {
+  rays_.fetch_add(1, std::memory_order_relaxed);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay ray;
+  ray.org_x = origin.x;
+  ray.org_y = origin.y;
+  ray.org_z = origin.z;
+  ray.dir_x = dir.x;
+  ray.dir_y = dir.y;
+  ray.dir_z = dir.z;
+  ray.tnear = tNear;
+  ray.tfar = tFar;
+  ray.time = 0.0f;
+  ray.mask = 0xFFFFFFFFu;
+  ray.id = 0;
+  ray.flags = 0;
+  rtcOccluded1(scene_, &context, &ray);
+  return ray.tfar < 0.0f;
+}
+
+}  // namespace tessera::radiosity

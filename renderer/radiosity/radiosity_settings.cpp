@@ -1,0 +1,49 @@
+#include "renderer/radiosity/radiosity_settings.h"
+
+#include <cmath>
+
+#include "renderer/radiosity/radiosity_error.h"
+
+namespace tessera::radiosity {
+
+namespace {
+void require(bool ok, const std::string& field, const std::string& expected, double got) {
+  if (!ok)
+    throw RadiosityError("radiosity settings: " + field + " = " + std::to_string(got) +
+                         ", expected " + expected);
+}
+}  // namespace
+
+void validate(const RadiositySettings& s) {
+  require(std::isfinite(s.patchSize) && s.patchSize >= 0.0, "patch_size", "a finite value >= 0",
+          s.patchSize);
+  require(s.method == FormFactorMethod::kHemicube || s.method == FormFactorMethod::kRayCast,
+          "form_factor_method", "hemicube or ray-cast", static_cast<double>(s.method));
+  require(
+      s.hemicubeResolution >= 2 && s.hemicubeResolution % 2 == 0 && s.hemicubeResolution <= 8192,
+      "hemicube_resolution", "an even number in [2, 8192]", s.hemicubeResolution);
+  require(s.raySamples >= 1 && s.raySamples <= 65536, "ray_samples", "a number in [1, 65536]",
+          s.raySamples);
+  require(s.solver == RadiositySolver::kProgressive || s.solver == RadiositySolver::kGaussSeidel,
+          "solver", "progressive or gauss-seidel", static_cast<double>(s.solver));
+  require(
+      std::isfinite(s.shootingThreshold) && s.shootingThreshold > 0.0 && s.shootingThreshold < 1.0,
+      "shooting_threshold", "a fraction in (0, 1)", s.shootingThreshold);
+  require(s.maxShots >= 1, "max_shots", ">= 1", static_cast<double>(s.maxShots));
+  require(s.shootersPerRound >= 1, "shooters_per_round", ">= 1", s.shootersPerRound);
+  require(std::isfinite(s.tolerance) && s.tolerance > 0.0, "tolerance", "a finite value > 0",
+          s.tolerance);
+  require(s.maxIterations >= 1, "max_iterations", ">= 1", s.maxIterations);
+  require(s.maxMatrixPatches >= 1, "max_matrix_patches", ">= 1", s.maxMatrixPatches);
+  require(s.maxPatches >= 1, "max_patches", ">= 1", static_cast<double>(s.maxPatches));
+}
+
+std::string toString(FormFactorMethod method) {
+  return method == FormFactorMethod::kHemicube ? "hemicube" : "ray-cast";
+}
+
+std::string toString(RadiositySolver solver) {
+  return solver == RadiositySolver::kProgressive ? "progressive" : "gauss-seidel";
+}
+
+}  // namespace tessera::radiosity

@@ -1,0 +1,59 @@
+#include "renderer/radiosity/radiosity_solution.h"
+
+#include <algorithm>
+
+namespace tessera::radiosity {
+
+Imath::C3f RadiositySolution::patchIndirect(size_t patch) const {
+  const Imath::C3f d = patchRadiosity[patch] - patchEmission[patch] - patchDirect[patch];
+  return Imath::C3f(std::max(d.x, 0.0f), std::max(d.y, 0.0f), std::max(d.z, 0.0f));
+}
+
+RadiositySolution makeSolution(const PatchMesh& mesh, const RadiosityState& state,
+                               const SolveReport& report, uint64_t key) {
+  RadiositySolution solution;
+  solution.key = key;
+  solution.report = report;
+  solution.layout = mesh.layout;
+  const size_t n = mesh.patches.size();
+  solution.patchVertices.reserve(n);
+  RgbD unshotArea(0.0), rhoArea(0.0);
+  double totalArea = 0.0;
+  std::vector<RgbD> vertexB(mesh.vertexPositions.size(), RgbD(0.0));
+  std::vector<RgbD> vertexIndirect(mesh.vertexPositions.size(), RgbD(0.0));
+  std::vector<double> vertexArea(mesh.vertexPositions.size(), 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    const Patch& p = mesh.patches[i];
+    solution.patchVertices.push_back(p.vertices);
+    solution.patchRadiosity.push_back(toC3f(state.radiosity[i]));
+    solution.patchEmission.push_back(p.emission);
+    solution.patchDirect.push_back(toC3f(state.direct[i]));
+    solution.patchReflectivity.push_back(p.reflectivity);
+    unshotArea += state.unshot[i] * p.area;
+    rhoArea += toRgbD(p.reflectivity) * p.area;
+    totalArea += p.area;
+    RgbD indirect = state.radiosity[i] - toRgbD(p.emission) - state.direct[i];
+    indirect =
+        RgbD(std::max(indirect.x, 0.0), std::max(indirect.y, 0.0), std::max(indirect.z, 0.0));
+    for (uint32_t v : p.vertices) {
+      vertexB[v] += state.radiosity[i] * p.area;
+      vertexIndirect[v] += indirect * p.area;
+      vertexArea[v] += p.area;
+    }
+  }
+  if (totalArea > 0.0) {
+    const RgbD meanRho = rhoArea / totalArea;
+    const RgbD meanUnshot = unshotArea / totalArea;
+    solution.ambient =
+        toC3f(RgbD(meanUnshot.x / (1.0 - meanRho.x), meanUnshot.y / (1.0 - meanRho.y),
+                   meanUnshot.z / (1.0 - meanRho.z)));
+  }
+  for (size_t v = 0; v < vertexB.size(); ++v) {
+    const double w = vertexArea[v] > 0.0 ? 1.0 / vertexArea[v] : 0.0;
+    solution.vertexRadiosity.push_back(toC3f(vertexB[v] * w));
+    solution.vertexIndirect.push_back(toC3f(vertexIndirect[v] * w));
+  }
+  return solution;
+}
+
+}  // namespace tessera::radiosity

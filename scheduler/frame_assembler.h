@@ -1,0 +1,31 @@
+#pragma once
+// Builds a finished frame from its spooled tiles and moves it into place atomically (with a PNG
+// preview beside it). Tiles are combined in the graph's fixed order, so the bytes of the frame
+// do not depend on which worker sent which tile first.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scheduler/job_record.h"
+#include "scheduler/task.h"
+#include "scheduler/tile_spool.h"
+
+namespace tessera::scheduler {
+
+class FrameAssembler {
+ public:
+  FrameAssembler(std::filesystem::path outputRoot, const TileSpool& spool)
+      : outputRoot_(std::move(outputRoot)), spool_(spool) {}
+
+  // Writes frame `assembly.frame` of `job` from `tiles` (all done, in graph order) and returns
+  // its path relative to the output root. Throws ImageIoError / std::runtime_error naming the
+  // file on failure; nothing partial is left at the output path.
+  std::string assemble(const JobRecord& job, const Task& assembly,
+                       const std::vector<Task>& tiles) const;
+
+ private:
+  std::filesystem::path outputRoot_;
+  const TileSpool& spool_;
+};
+
+}  // namespace tessera::scheduler

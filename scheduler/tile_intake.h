@@ -1,0 +1,34 @@
+#pragma once
+// The master's gate for tile results: a tile is accepted only with a valid lease and when it is
+// exactly what the task asked for (bounds, channels, pixel type, a decodable EXR). A refused tile
+// changes nothing on disk and sends its task back to the queue as a failed attempt.
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "scheduler/scheduler.h"
+#include "scheduler/tile_spool.h"
+
+namespace tessera::scheduler {
+
+// A result that arrived under a valid lease but is not the tile its task asked for.
+struct TileRejected : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class TileIntake {
+ public:
+  TileIntake(Scheduler& scheduler, const TileSpool& spool) : scheduler_(scheduler), spool_(spool) {}
+
+  // Throws LeaseRefused (nothing changes) or TileRejected (the task is requeued).
+  void accept(const std::string& leaseId, std::string_view exrBytes);
+
+ private:
+  Scheduler& scheduler_;
+  const TileSpool& spool_;
+};
+
+// The checks alone: throws TileRejected describing the first mismatch.
+void validateTile(const Task& task, const JobRecord& job, std::string_view exrBytes);
+
+}  // namespace tessera::scheduler

@@ -1,0 +1,100 @@
+#include "scheduler/frame_assembler.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <iterator>
+#include <random>
+
+#include "renderer/image_io/exr_file.h"
+#include "scheduler/manual_clock.h"
+#include "scheduler/scheduler.h"
+#include "scheduler/tile_intake.h"
+#include "test_job.h"
+#include "tile_fixture.h"
+
+namespace tessera::scheduler {
+namespace {
+
+std::string fileBytes(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(file), {});
+}
+
+// Runs a 2-frame job with tiles completed in an order shuffled by `seed`; returns frame bytes.
+std::vector<std::string> renderJob(unsigned seed, const std::filesystem::path& root) {
+  ManualClock clock;
+  Scheduler scheduler(clock, nullptr);
+  TileSpool spool(root / "spool");
+  TileIntake intake(scheduler, spool);
+  FrameAssembler assembler(root / "out", spool);
+  const std::string id = scheduler.submit(testing::smallJob(2));
+  std::vector<LeaseGrant> grants;
+  while (auto grant = scheduler.lease("w")) grants.push_back(*grant);
+  std::shuffle(grants.begin(), grants.end(), std::mt19937(seed));
+  for (const auto& grant : grants) intake.accept(grant.lease.id, testing::tileBytes(grant.task));
+  std::vector<std::string> frames;
+  while (auto assembly = scheduler.takeAssembly()) {
+    const JobRecord job = scheduler.job(id);
+    const std::string output =
+        assembler.assemble(job, *assembly, scheduler.tilesOfFrame(id, assembly->frame));
+    scheduler.finishAssembly(assembly->id, output);
+    frames.push_back(fileBytes(root / "out" / output));
+  }
+  EXPECT_EQ(scheduler.status(id).state(), v1::JOB_DONE);
+  return frames;
+}
+
+TEST(FrameAssembler, FrameHoldsEveryTileAtItsPlace) {
+  const auto root = testing::scratchDirectory("assemble");
+  const auto frames = renderJob(1, root);
+  ASSERT_EQ(frames.size(), 2u);
+  for (int frame = 1; frame <= 2; ++frame) {
+    const ExrImage image = readExrFile(root / "out" / fmt::format("out/shot.{:04}.exr", frame));
+    ASSERT_EQ(image.image.width, 100);
+    ASSERT_EQ(image.image.height, 70);
+    ASSERT_EQ(image.image.channels, (std::vector<std::string>{"R", "G", "B", "A"}));
+    for (int y = 0; y < 70; ++y)
+      for (int x = 0; x < 100; ++x)
+        for (size_t c = 0; c < 4; ++c)
+          ASSERT_EQ(image.image.at(x, y, c), testing::expectedValue(frame, x, y, c))
+              << "frame " << frame << " pixel " << x << "," << y;
+  }
+  std::filesystem::remove_all(root);
+}
+
+TEST(FrameAssembler, BytesDoNotDependOnArrivalOrder) {
+  const auto first = testing::scratchDirectory("order-a");
+  const auto second = testing::scratchDirectory("order-b");
+  EXPECT_EQ(renderJob(1, first), renderJob(99, second));
+  std::filesystem::remove_all(first);
+  std::filesystem::remove_all(second);
+}
+
+TEST(FrameAssembler, MissingSpooledTileIsAClearErrorAndNothingIsPlaced) {
+  const auto root = testing::scratchDirectory("missing");
+  ManualClock clock;
+  Scheduler scheduler(clock, nullptr);
+  TileSpool spool(root / "spool");
+  TileIntake intake(scheduler, spool);
+  const std::string id = scheduler.submit(testing::smallJob(1));
+  while (auto grant = scheduler.lease("w"))
+    intake.accept(grant->lease.id, testing::tileBytes(grant->task));
+  const auto tiles = scheduler.tilesOfFrame(id, 1);
+  std::filesystem::remove(spool.path(id, tiles[5].id));
+  auto assembly = scheduler.takeAssembly();
+  FrameAssembler assembler(root / "out", spool);
+  try {
+    assembler.assemble(scheduler.job(id), *assembly, tiles);
+    FAIL() << "assembled a frame with a missing tile";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("missing"), std::string::npos) << error.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(root / "out/out/shot.0001.exr"));
+  std::filesystem::remove_all(root);
+}
+
+}  // namespace
+}  // namespace tessera::scheduler

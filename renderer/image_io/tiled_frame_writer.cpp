@@ -16,13 +16,18 @@
 namespace tessera {
 namespace {
 
+// The partial file lives only until finish(), which recompresses everything anyway: compressing
+// it too tripled the cost of assembling a frame (docs/PERFORMANCE.md), for a file read once.
+const ExrCompression kPartialCompression = ExrCompression::None;
+
 Imath::Box2i frameWindow(const TiledFrameSpec& spec) {
   return Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(spec.width - 1, spec.height - 1));
 }
 
-Imf::Header tiledHeader(const TiledFrameSpec& spec, ExrPixelType type, Imf::LineOrder order) {
-  Imf::Header header = makeExrHeader(frameWindow(spec), frameWindow(spec), spec.channels, type,
-                                     spec.options.compression);
+Imf::Header tiledHeader(const TiledFrameSpec& spec, ExrPixelType type, ExrCompression compression,
+                        Imf::LineOrder order) {
+  Imf::Header header =
+      makeExrHeader(frameWindow(spec), frameWindow(spec), spec.channels, type, compression);
   header.lineOrder() = order;
   header.setTileDescription(Imf::TileDescription(spec.tileSize, spec.tileSize, Imf::ONE_LEVEL));
   return header;
@@ -50,7 +55,7 @@ TiledFrameWriter::TiledFrameWriter(std::filesystem::path finalPath, TiledFrameSp
     file_ = std::make_unique<Imf::TiledOutputFile>(
         partial_.temporary().c_str(),
         tiledHeader(spec_, partialIsHalf_ ? ExrPixelType::Half : ExrPixelType::Float,
-                    Imf::RANDOM_Y));
+                    kPartialCompression, Imf::RANDOM_Y));
   } catch (const std::exception& e) {
     throw ImageIoError(fmt::format("{}: cannot create partial file: {}", target, e.what()));
   }
@@ -163,8 +168,9 @@ ExrWriteReport TiledFrameWriter::finish() {
     AtomicOutputPath output(partial_.final(), ".tmp.exr");
     {
       Imf::TiledInputFile in(partial_.temporary().c_str());
-      Imf::TiledOutputFile out(output.temporary().c_str(),
-                               tiledHeader(spec_, report.pixelType, Imf::INCREASING_Y));
+      Imf::TiledOutputFile out(
+          output.temporary().c_str(),
+          tiledHeader(spec_, report.pixelType, spec_.options.compression, Imf::INCREASING_Y));
       // One row of tiles at a time keeps memory at width x tileSize pixels.
       std::vector<float> row;
       std::vector<Imath::half> halves;

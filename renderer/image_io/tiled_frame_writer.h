@@ -3,7 +3,8 @@
 // OpenEXR file, so no frame-sized buffer is ever held in memory.
 //
 // Files: tiles go into a partial file next to the final path ("<name>.<pid>-<n>.partial.exr",
-// RANDOM_Y line order, so each tile is written the moment it arrives). finish() rewrites it,
+// RANDOM_Y line order, so each tile is written the moment it arrives; uncompressed, so it
+// takes width x height x channels x 4 bytes of disk until finish()). finish() rewrites it,
 // one row of tiles at a time, into a temporary file in INCREASING_Y order and renames that onto
 // the final path atomically; abort() (or destruction before finish) removes the partial. A
 // partial file never stands at the final path.

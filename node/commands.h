@@ -5,6 +5,7 @@
 
 namespace tessera::node {
 
-void registerRenderCommand(CLI::App& app, int& exitCode);  // render_command.cpp
+void registerRenderCommand(CLI::App& app, int& exitCode);   // render_command.cpp
+void registerCompareCommand(CLI::App& app, int& exitCode);  // compare_command.cpp
 
 }  // namespace tessera::node

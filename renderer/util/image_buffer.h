@@ -17,7 +17,9 @@ struct ImageBuffer {
 
   ImageBuffer() = default;
   ImageBuffer(int w, int h, std::vector<std::string> names)
-      : width(w), height(h), channels(std::move(names)),
+      : width(w),
+        height(h),
+        channels(std::move(names)),
         pixels(static_cast<size_t>(w) * h * channels.size(), 0.0f) {}
 
   size_t channelCount() const { return channels.size(); }

@@ -1,0 +1,150 @@
+// `tessera render SCENE -o OUT.exr`: renders frames of a scene to EXR (plus a PNG preview).
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "node/commands.h"
+#include "node/render_options.h"
+#include "renderer/frame_renderer.h"
+#include "renderer/image_io/exr_file.h"
+#include "renderer/prepared_frame.h"
+#include "renderer/scene_error.h"
+#include "renderer/scene_loader.h"
+
+namespace tessera::node {
+namespace {
+
+struct RenderArgs {
+  std::string scenePath;
+  std::string output;
+  std::string preview;
+  int threads = 0;
+  bool quiet = false;
+  bool inProcess = true;
+  std::optional<int> frame;
+  RenderOverrides overrides;
+};
+
+// A progress bar with ETA on a terminal, a plain line every 10% otherwise.
+class ProgressReporter {
+ public:
+  explicit ProgressReporter(bool quiet) : quiet_(quiet), tty_(isatty(fileno(stderr))) {}
+  void update(int done, int total) {
+    if (quiet_ || total <= 0) return;
+    auto now = std::chrono::steady_clock::now();
+    double elapsed = std::chrono::duration<double>(now - start_).count();
+    double eta = done > 0 ? elapsed * (total - done) / done : 0;
+    int percent = 100 * done / total;
+    if (tty_) {
+      int bar = 30 * done / total;
+      std::fprintf(stderr, "\r[%-30s] %3d%% %d/%d tiles, %.1fs elapsed, ETA %.1fs",
+                   std::string(bar, '#').c_str(), percent, done, total, elapsed, eta);
+      if (done == total) std::fprintf(stderr, "\n");
+    } else if (percent / 10 != lastDecile_ || done == total) {
+      lastDecile_ = percent / 10;
+      std::fprintf(stderr, "progress: %d%% (%d/%d tiles), %.1fs elapsed, ETA %.1fs\n", percent,
+                   done, total, elapsed, eta);
+    }
+  }
+
+ private:
+  bool quiet_, tty_;
+  int lastDecile_ = -1;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+std::string framePath(const std::string& pattern, int frame) {
+  auto first = pattern.find('#');
+  if (first == std::string::npos) return pattern;
+  auto last = pattern.find_first_not_of('#', first);
+  size_t width = (last == std::string::npos ? pattern.size() : last) - first;
+  std::string digits = std::to_string(frame);
+  if (digits.size() < width) digits = std::string(width - digits.size(), '0') + digits;
+  return pattern.substr(0, first) + digits +
+         (last == std::string::npos ? "" : pattern.substr(last));
+}
+
+int runRender(const RenderArgs& args) {
+  v1::Scene scene = loadSceneFile(args.scenePath);
+  applyOverrides(args.overrides, scene);
+  std::filesystem::path assetRoot = std::filesystem::absolute(args.scenePath).parent_path();
+  std::unique_ptr<tbb::global_control> threads;
+  if (args.threads > 0)
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    args.threads);
+  std::vector<int> frames;
+  const auto& tl = scene.timeline();
+  bool sequence = args.output.find('#') != std::string::npos;
+  if (args.frame) {
+    frames.push_back(*args.frame);
+  } else if (sequence) {
+    for (int f = tl.frame_start(); f <= std::max(tl.frame_start(), tl.frame_end()); ++f)
+      frames.push_back(f);
+  } else {
+    frames.push_back(tl.frame_start());
+  }
+  ExrWriteOptions options;
+  options.pixelType = scene.render().output().pixel_type() == v1::PIXEL_FLOAT ? ExrPixelType::Float
+                                                                              : ExrPixelType::Half;
+  options.clampToHalf = scene.render().output().clamp_to_half();
+  for (int f : frames) {
+    auto start = std::chrono::steady_clock::now();
+    PreparedFrame frame(scene, assetRoot, f);
+    for (const auto& w : frame.warnings()) spdlog::warn("{}", w);
+    if (!args.quiet)
+      for (const auto& n : frame.plan().notes) spdlog::info("plan: {}", n);
+    RenderStats stats;
+    ProgressReporter progress(args.quiet);
+    ImageBuffer image = renderFrame(frame, static_cast<int>(frame.settings().tileSize), &stats,
+                                    [&](int d, int t) { progress.update(d, t); });
+    std::string out = framePath(args.output, f);
+    auto report = writeExrFile(out, image, options);
+    if (report.switchedToFloat)
+      spdlog::warn("{}: values beyond half range; the file is stored as float", out);
+    if (report.valuesClamped)
+      spdlog::warn("{}: {} values clamped to half range", out, report.valuesClamped);
+    if (stats.nonFiniteSamples)
+      spdlog::warn("{} non-finite sample(s) were dropped", stats.nonFiniteSamples.load());
+    double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!args.quiet)
+      spdlog::info(
+          "frame {}: wrote {} ({}x{}, {} samples, {} camera + {} shadow + {} bounce rays, "
+          "{:.2f}s)",
+          f, out, image.width, image.height, stats.samples.load(), stats.cameraRays.load(),
+          stats.shadowRays.load(), stats.bounceRays.load(), secs);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void registerRenderCommand(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene (.txtpb, .json or .obj) to EXR");
+  cmd->add_option("scene", args->scenePath, "Scene file")->required();
+  cmd->add_option("-o,--output", args->output, "Output EXR (use #### for frame numbers)")
+      ->required();
+  cmd->add_option("--preview", args->preview, "Also write a PNG preview");
+  cmd->add_option("--threads", args->threads, "Threads (default: all cores)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--frame", args->frame, "Render only this frame");
+  cmd->add_flag("--quiet", args->quiet, "Print only warnings and errors");
+  addRenderOverrideFlags(*cmd, args->overrides);
+  cmd->callback([args, &exitCode]() {
+    try {
+      exitCode = runRender(*args);
+    } catch (const SceneError& e) {
+      exitCode = 2;
+      throw;
+    } catch (const std::invalid_argument& e) {
+      exitCode = 2;
+      throw;
+    }
+  });
+}
+
+}  // namespace tessera::node

@@ -1,0 +1,150 @@
+#include "renderer/lights.h"
+
+#include "renderer/util/sampling.h"
+
+namespace tessera {
+
+std::optional<LightSample> PointLight::sample(const Vec3& p, const Vec3&, float, Vec2) const {
+  Vec3 d = position_ - p;
+  float dist2 = d.length2();
+  if (!(dist2 > 0)) return std::nullopt;
+  float dist = std::sqrt(dist2);
+  return LightSample{position_, d / dist, dist, intensity_ / dist2};
+}
+
+SpotLight::SpotLight(Vec3 position, Vec3 direction, Color intensity, float coneDegrees,
+                     float falloffDegrees)
+    : position_(position), axis_(normalizedSafe(direction)), intensity_(intensity) {
+  float inner = std::min(coneDegrees, 180.0f) * kPi / 180.0f;
+  float outer = std::min(coneDegrees + falloffDegrees, 180.0f) * kPi / 180.0f;
+  cosInner_ = std::cos(inner);
+  cosOuter_ = std::cos(outer);
+}
+
+std::optional<LightSample> SpotLight::sample(const Vec3& p, const Vec3&, float, Vec2) const {
+  Vec3 d = position_ - p;
+  float dist2 = d.length2();
+  if (!(dist2 > 0)) return std::nullopt;
+  float dist = std::sqrt(dist2);
+  Vec3 wi = d / dist;
+  float cosA = (-wi).dot(axis_);
+  float falloff;
+  if (cosA >= cosInner_) {
+    falloff = 1;
+  } else if (cosA <= cosOuter_) {
+    return std::nullopt;
+  } else {
+    float t = (cosA - cosOuter_) / (cosInner_ - cosOuter_);
+    falloff = t * t * (3 - 2 * t);  // smoothstep edge
+  }
+  return LightSample{position_, wi, dist, intensity_ * (falloff / dist2)};
+}
+
+float SpotLight::power() const {
+  // Solid angle of the cone up to the middle of the edge.
+  float cosMid = 0.5f * (cosInner_ + cosOuter_);
+  return luminance(intensity_) * 2 * kPi * (1 - cosMid);
+}
+
+Vec3 PlanarShape::pointAt(Vec2 u) const {
+  switch (kind) {
+    case Kind::kRectangle:
+      return a + b * u.x + c * u.y;
+    case Kind::kDisk: {
+      // Polar map, area-preserving; zones are annular sectors of equal area.
+      float r = radius * std::sqrt(u.x);
+      float phi = 2 * kPi * u.y;
+      return a + diskU * (r * std::cos(phi)) + diskV * (r * std::sin(phi));
+    }
+    case Kind::kTriangle: {
+      Vec2 bc = sampleTriangleBarycentrics(u);
+      return a * (1 - bc.x - bc.y) + b * bc.x + c * bc.y;
+    }
+  }
+  return a;
+}
+
+AreaLight::AreaLight(PlanarShape shape, Color radiance, bool twoSided, int zones)
+    : shape_(shape), radiance_(radiance), twoSided_(twoSided) {
+  grid_ = std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<float>(zones)))));
+  zoneCentres_.reserve(grid_ * grid_);
+  for (int j = 0; j < grid_; ++j)
+    for (int i = 0; i < grid_; ++i)
+      zoneCentres_.push_back(shape_.pointAt(Vec2((i + 0.5f) / grid_, (j + 0.5f) / grid_)));
+}
+
+float AreaLight::power() const {
+  return luminance(radiance_) * kPi * shape_.area * (twoSided_ ? 2.0f : 1.0f);
+}
+
+std::optional<LightSample> AreaLight::sample(const Vec3& p, const Vec3& n, float uZone,
+                                             Vec2 u) const {
+  const int zones = grid_ * grid_;
+  // Zone weights: projected solid angle of each zone seen from p, estimated at its centre.
+  // A floor of a tenth of the mean keeps every zone reachable, so the estimate stays unbiased.
+  float weights[4096] = {};
+  float total = 0;
+  for (int z = 0; z < zones; ++z) {
+    Vec3 d = zoneCentres_[z] - p;
+    float dist2 = std::max(d.length2(), 1e-30f);
+    Vec3 w = d / std::sqrt(dist2);
+    float cosL = -w.dot(shape_.normal);
+    if (twoSided_) cosL = std::fabs(cosL);
+    float cosS = n.length2() > 0 ? std::max(0.0f, w.dot(n)) : 1.0f;
+    weights[z] = std::max(0.0f, cosL) * cosS / dist2;
+    total += weights[z];
+  }
+  float floorW = total > 0 ? 0.1f * total / zones : 1.0f;
+  total = 0;
+  for (int z = 0; z < zones; ++z) {
+    weights[z] += floorW;
+    total += weights[z];
+  }
+  // Invert the discrete CDF with the stratified zone sample.
+  float target = uZone * total;
+  int zone = 0;
+  float acc = 0;
+  for (; zone < zones - 1; ++zone) {
+    if (acc + weights[zone] > target) break;
+    acc += weights[zone];
+  }
+  float zoneProb = weights[zone] / total;
+  int zi = zone % grid_, zj = zone / grid_;
+  Vec2 uv((zi + u.x) / grid_, (zj + u.y) / grid_);
+  Vec3 q = shape_.pointAt(uv);
+  Vec3 d = q - p;
+  float dist2 = d.length2();
+  if (!(dist2 > 0)) return std::nullopt;
+  float dist = std::sqrt(dist2);
+  Vec3 wi = d / dist;
+  float cosL = -wi.dot(shape_.normal);
+  if (twoSided_) cosL = std::fabs(cosL);
+  if (cosL <= 0) return std::nullopt;
+  // pdf in area = zoneProb * zones / area.
+  float pdfArea = zoneProb * zones / shape_.area;
+  Color c = radiance_ * (cosL / (dist2 * pdfArea));
+  return LightSample{q, wi, dist, c};
+}
+
+std::optional<LightSample> SphereLight::sample(const Vec3& p, const Vec3&, float, Vec2 u) const {
+  Vec3 d = centre_ - p;
+  float dist2 = d.length2();
+  float r2 = radius_ * radius_;
+  if (dist2 <= r2) return std::nullopt;  // inside the light: its surface faces away
+  float dist = std::sqrt(dist2);
+  float sin2Max = r2 / dist2;
+  float cosMax = std::sqrt(std::max(0.0f, 1 - sin2Max));
+  Frame frame = Frame::fromNormal(d / dist);
+  Vec3 wi = frame.toWorld(sampleUniformCone(u, cosMax));
+  // Distance to the near intersection with the sphere.
+  float b = wi.dot(d);
+  float disc = std::max(0.0f, b * b - (dist2 - r2));
+  float t = b - std::sqrt(disc);
+  // 1 - cos computed as sin^2 / (1 + cos): exact for tiny, distant spheres.
+  float oneMinusCos = sin2Max / (1 + cosMax);
+  if (!(oneMinusCos > 0)) return std::nullopt;
+  float pdf = 1.0f / (2 * kPi * oneMinusCos);
+  return LightSample{p + wi * t, wi, t, radiance_ / pdf};
+}
+
+}  // namespace tessera

@@ -1,0 +1,105 @@
+#pragma once
+// Light sources. Point and spot lights take one shadow ray. Area lights (rectangles, disks,
+// triangles of emissive meshes) are divided into zones of equal area; a shadow ray picks a zone
+// with probability proportional to the zone's intensity times its projected solid angle seen
+// from the shading point (heavier zones get more rays, as Cook prescribes) and a jittered
+// point inside it. Sphere lights are sampled uniformly in the cone they subtend.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "renderer/util/math.h"
+
+namespace tessera {
+
+struct LightSample {
+  Vec3 point;          // on the light (or the light's position)
+  Vec3 wi;             // unit, from the shading point towards the light
+  float distance;      // to `point`
+  Color contribution;  // Le * G / pdf: multiply by f * |cos| at the shading point
+};
+
+class Light {
+ public:
+  virtual ~Light() = default;
+  // `p` the shading point, `n` its normal (for zone weights; zero for none), `uZone` and `u`
+  // stratified samples.
+  virtual std::optional<LightSample> sample(const Vec3& p, const Vec3& n, float uZone,
+                                            Vec2 u) const = 0;
+  // Total emitted power (W), for choosing among many lights.
+  virtual float power() const = 0;
+  virtual bool isDelta() const { return false; }
+  virtual int zoneCount() const { return 1; }
+};
+
+class PointLight final : public Light {
+ public:
+  PointLight(Vec3 position, Color intensity) : position_(position), intensity_(intensity) {}
+  std::optional<LightSample> sample(const Vec3& p, const Vec3&, float, Vec2) const override;
+  float power() const override { return 4 * kPi * luminance(intensity_); }
+  bool isDelta() const override { return true; }
+
+ private:
+  Vec3 position_;
+  Color intensity_;
+};
+
+class SpotLight final : public Light {
+ public:
+  SpotLight(Vec3 position, Vec3 direction, Color intensity, float coneDegrees,
+            float falloffDegrees);
+  std::optional<LightSample> sample(const Vec3& p, const Vec3&, float, Vec2) const override;
+  float power() const override;
+  bool isDelta() const override { return true; }
+
+ private:
+  Vec3 position_, axis_;
+  Color intensity_;
+  float cosInner_, cosOuter_;
+};
+
+// A planar shape with an area-preserving map from the unit square: rectangle, disk, triangle.
+struct PlanarShape {
+  enum class Kind { kRectangle, kDisk, kTriangle } kind;
+  Vec3 a{0, 0, 0}, b{0, 0, 0},
+      c{0, 0, 0};  // rectangle: corner, edge1, edge2; disk: centre, (unused); triangle: vertices
+  Vec3 normal{0, 0, 1};  // unit, the emitting side
+  float radius = 0;
+  Vec3 diskU{1, 0, 0}, diskV{0, 1, 0};  // disk tangent axes
+  float area = 0;
+  Vec3 pointAt(Vec2 u) const;
+};
+
+class AreaLight final : public Light {
+ public:
+  // `zones` is rounded to a square grid over the shape's unit square.
+  AreaLight(PlanarShape shape, Color radiance, bool twoSided, int zones);
+  std::optional<LightSample> sample(const Vec3& p, const Vec3& n, float uZone,
+                                    Vec2 u) const override;
+  float power() const override;
+  int zoneCount() const override { return grid_ * grid_; }
+  const PlanarShape& shape() const { return shape_; }
+
+ private:
+  PlanarShape shape_;
+  Color radiance_;
+  bool twoSided_;
+  int grid_;
+  std::vector<Vec3> zoneCentres_;
+};
+
+class SphereLight final : public Light {
+ public:
+  SphereLight(Vec3 centre, float radius, Color radiance)
+      : centre_(centre), radius_(radius), radiance_(radiance) {}
+  std::optional<LightSample> sample(const Vec3& p, const Vec3& n, float uZone,
+                                    Vec2 u) const override;
+  float power() const override { return luminance(radiance_) * kPi * 4 * kPi * radius_ * radius_; }
+
+ private:
+  Vec3 centre_;
+  float radius_;
+  Color radiance_;
+};
+
+}  // namespace tessera

@@ -1,0 +1,131 @@
+#include "renderer/obj_import.h"
+
+#include <fmt/format.h>
+#include <tiny_obj_loader.h>
+
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "renderer/scene_error.h"
+
+namespace tessera {
+namespace {
+void setRgb(v1::Rgb* out, const float v[3]) {
+  out->set_r(v[0]);
+  out->set_g(v[1]);
+  out->set_b(v[2]);
+}
+}  // namespace
+
+v1::Material materialFromMtl(const std::string& name, const float kd[3], const float ks[3],
+                             const float tf[3], const float ke[3], float ns, float ni,
+                             float dissolve, int illum) {
+  v1::Material m;
+  m.set_name(name);
+  setRgb(m.mutable_diffuse(), kd);
+  setRgb(m.mutable_specular(), ks);
+  setRgb(m.mutable_emission(), ke);
+  m.set_shininess(ns > 0 ? ns : 0);
+  if (ni >= 1.0f) m.set_ior(ni);
+  bool glassIllum = illum == 4 || illum == 6 || illum == 7 || illum == 9;
+  float t[3] = {0, 0, 0};
+  bool hasTf = tf[0] > 0 || tf[1] > 0 || tf[2] > 0;
+  // tinyobjloader defaults Tf to 1 1 1 when absent; it only means transmission for glass illums.
+  if (glassIllum) {
+    for (int i = 0; i < 3; ++i) t[i] = hasTf ? tf[i] : 1.0f;
+    if (dissolve < 1.0f && !hasTf)
+      for (int i = 0; i < 3; ++i) t[i] = 1.0f - dissolve;
+  } else if (dissolve < 1.0f) {
+    for (int i = 0; i < 3; ++i) t[i] = 1.0f - dissolve;
+  }
+  for (float& v : t) v = std::clamp(v, 0.0f, 1.0f);
+  setRgb(m.mutable_transmission(), t);
+  if (illum == 3 || illum == 5) m.set_mirror(true);
+  // Clamp reflectivities into the validated range; MTL files in the wild exceed it.
+  auto clamp01 = [](v1::Rgb* c, float hi) {
+    c->set_r(std::clamp<double>(c->r(), 0, hi));
+    c->set_g(std::clamp<double>(c->g(), 0, hi));
+    c->set_b(std::clamp<double>(c->b(), 0, hi));
+  };
+  clamp01(m.mutable_diffuse(), 0.999);
+  clamp01(m.mutable_specular(), 1.0);
+  return m;
+}
+
+ObjModel importObj(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw SceneError(fmt::format("{}: no such OBJ file", path.string()));
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.mtl_search_path = path.parent_path().string();
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromFile(path.string(), config)) {
+    std::string err = reader.Error();
+    while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+    throw SceneError(fmt::format("{}: cannot read OBJ: {}", path.string(), err));
+  }
+  const auto& attrib = reader.GetAttrib();
+  ObjModel model;
+  for (const auto& mat : reader.GetMaterials()) {
+    model.materials.push_back(materialFromMtl(mat.name, mat.diffuse, mat.specular,
+                                              mat.transmittance, mat.emission, mat.shininess,
+                                              mat.ior, mat.dissolve, mat.illum));
+  }
+  bool anyNormals = !attrib.normals.empty();
+  bool anyUvs = !attrib.texcoords.empty();
+  std::map<std::tuple<int, int, int>, uint32_t> vertexOf;
+  size_t nv = attrib.vertices.size() / 3;
+  for (const auto& shape : reader.GetShapes()) {
+    const auto& mesh = shape.mesh;
+    size_t offset = 0;
+    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
+      size_t fv = mesh.num_face_vertices[f];
+      if (fv != 3) {
+        offset += fv;
+        continue;  // lines or points after triangulation: not surfaces
+      }
+      for (size_t k = 0; k < 3; ++k) {
+        const auto& idx = mesh.indices[offset + k];
+        if (idx.vertex_index < 0 || static_cast<size_t>(idx.vertex_index) >= nv)
+          throw SceneError(fmt::format("{}: shape '{}' face {} refers to vertex {} of {}",
+                                       path.string(), shape.name, f, idx.vertex_index + 1, nv));
+        auto key = std::make_tuple(idx.vertex_index, idx.normal_index, idx.texcoord_index);
+        auto it = vertexOf.find(key);
+        if (it == vertexOf.end()) {
+          uint32_t id = static_cast<uint32_t>(model.positions.size());
+          const float* p = &attrib.vertices[3 * idx.vertex_index];
+          Imath::V3f pos(p[0], p[1], p[2]);
+          if (!std::isfinite(pos.x) || !std::isfinite(pos.y) || !std::isfinite(pos.z))
+            throw SceneError(fmt::format("{}: shape '{}' vertex {} has a non-finite coordinate",
+                                         path.string(), shape.name, idx.vertex_index + 1));
+          model.positions.push_back(pos);
+          if (anyNormals) {
+            Imath::V3f n(0, 0, 0);
+            if (idx.normal_index >= 0) {
+              const float* q = &attrib.normals[3 * idx.normal_index];
+              n = Imath::V3f(q[0], q[1], q[2]);
+            }
+            model.normals.push_back(n);
+          }
+          if (anyUvs) {
+            Imath::V2f uv(0, 0);
+            if (idx.texcoord_index >= 0) {
+              const float* q = &attrib.texcoords[2 * idx.texcoord_index];
+              uv = Imath::V2f(q[0], q[1]);
+            }
+            model.uvs.push_back(uv);
+          }
+          it = vertexOf.emplace(key, id).first;
+        }
+        model.indices.push_back(it->second);
+      }
+      model.triangleMaterial.push_back(mesh.material_ids.empty() ? -1 : mesh.material_ids[f]);
+      offset += fv;
+    }
+  }
+  return model;
+}
+
+}  // namespace tessera

@@ -1,0 +1,32 @@
+#pragma once
+// Wavefront OBJ/MTL import (tinyobjloader): triangulated, de-indexed to one vertex per distinct
+// (position, normal, uv) triple, with MTL materials converted to scene materials.
+#include <Imath/ImathVec.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tessera/v1/scene.pb.h"
+
+namespace tessera {
+
+struct ObjModel {
+  std::vector<Imath::V3f> positions;
+  std::vector<Imath::V3f> normals;    // empty, or one per position
+  std::vector<Imath::V2f> uvs;        // empty, or one per position
+  std::vector<uint32_t> indices;      // three per triangle
+  std::vector<int> triangleMaterial;  // index into materials, or -1 for the default material
+  std::vector<v1::Material> materials;
+};
+
+// Throws SceneError naming the file (and line, where tinyobjloader gives it).
+ObjModel importObj(const std::filesystem::path& path);
+
+// The MTL -> scene material mapping: Kd, Ks, Ns, Ni, d/Tr, Tf, Ke, illum (3: mirror;
+// 4, 6, 7, 9: dielectric).
+v1::Material materialFromMtl(const std::string& name, const float kd[3], const float ks[3],
+                             const float tf[3], const float ke[3], float ns, float ni,
+                             float dissolve, int illum);
+
+}  // namespace tessera

@@ -1,0 +1,151 @@
+#include "renderer/tile_renderer.h"
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+#include "renderer/integrator.h"
+#include "renderer/prepared_frame.h"
+
+namespace tessera {
+
+std::shared_ptr<const PreparedFrame> prepareFrame(const v1::Scene& scene,
+                                                  const std::filesystem::path& assetRoot,
+                                                  int frame) {
+  return std::make_shared<const PreparedFrame>(scene, assetRoot, frame);
+}
+
+std::vector<std::string> outputChannels(const v1::Scene& scene) {
+  std::vector<std::string> names = {"R", "G", "B", "A"};
+  for (const auto& c : scene.render().output().channels()) {
+    if (c == "depth") names.push_back("Z");
+    if (c == "normal") names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
+    if (c == "albedo") names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
+    if (c == "samples") names.push_back("samples.Y");
+    if (c == "variance") names.insert(names.end(), {"variance.R", "variance.G", "variance.B"});
+  }
+  return names;
+}
+
+namespace {
+
+struct PixelResult {
+  double sum[3] = {0, 0, 0};
+  double sumSq[3] = {0, 0, 0};
+  uint32_t count = 0;
+  uint32_t hits = 0;
+  float minDepth = 0;
+  Vec3 normalSum{0, 0, 0};
+  Color albedoSum{0, 0, 0};
+};
+
+// Renders one pixel: jittered sets of samples until the sample count (and, with adaptive
+// subdivision, the pixel's noise) is satisfied.
+PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* stats) {
+  const EffectiveSettings& s = frame.settings();
+  // A set is grid x grid; fewer samples than a full grid shrink the grid so every cell is used.
+  uint32_t grid = std::min<uint32_t>(
+      s.pixelGrid, static_cast<uint32_t>(std::sqrt(static_cast<double>(s.samplesPerPixel))));
+  grid = std::max<uint32_t>(grid, 1);
+  PixelSampler sampler(s.seed, frame.frame(), x, y, grid);
+  const Camera& camera = frame.camera();
+  const bool lens = camera.hasLens();
+  const bool time = frame.plan().movingObjects > 0 || camera.moves();
+  const uint32_t setSize = sampler.samplesPerSet();
+  const uint32_t baseSamples = s.samplesPerPixel;
+  const uint32_t maxSamples = s.adaptiveThreshold > 0 ? s.adaptiveMaxSamples : baseSamples;
+  PixelResult r;
+  r.minDepth = std::numeric_limits<float>::max();
+  uint32_t index = 0;
+  uint32_t target = baseSamples;
+  while (index < target) {
+    sampler.startSample(index);
+    Vec2 pos = sampler.pixelPosition();
+    Vec2 lensSample = lens ? sampler.next2D() : Vec2(0.5f, 0.5f);
+    float timeSample = time ? sampler.next1D() : 0.0f;
+    Ray ray = camera.generateRay(x + pos.x, y + pos.y, lensSample, timeSample);
+    PrimaryInfo primary;
+    Color L = estimateRadiance(frame, ray, sampler, stats, &primary);
+    ++index;
+    if (stats) {
+      stats->cameraRays.fetch_add(1, std::memory_order_relaxed);
+      stats->samples.fetch_add(1, std::memory_order_relaxed);
+    }
+    if (!isFinite(L)) {
+      // Counted, reported and dropped: a NaN never reaches the image.
+      if (stats) stats->nonFiniteSamples.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      for (int c = 0; c < 3; ++c) {
+        r.sum[c] += L[c];
+        r.sumSq[c] += static_cast<double>(L[c]) * L[c];
+      }
+      ++r.count;
+      if (primary.hit) {
+        ++r.hits;
+        r.minDepth = std::min(r.minDepth, primary.depth);
+        r.normalSum += primary.normal;
+        r.albedoSum += primary.albedo;
+      }
+    }
+    if (index == target && target < maxSamples && r.count > 1) {
+      // Adaptive subdivision: the standard error of the luminance relative to its mean.
+      double n = r.count;
+      double mean = 0, var = 0;
+      const double w[3] = {0.2126, 0.7152, 0.0722};
+      for (int c = 0; c < 3; ++c) {
+        double m = r.sum[c] / n;
+        mean += w[c] * m;
+        var += w[c] * std::max(0.0, r.sumSq[c] / n - m * m);
+      }
+      double relErr = std::sqrt(var / n) / std::max(mean, 1e-3);
+      if (relErr > s.adaptiveThreshold) target = std::min(maxSamples, target + setSize);
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+ImageBuffer renderRect(const PreparedFrame& frame, PixelRect rect, RenderStats* stats,
+                       const std::atomic<bool>* cancel) {
+  const auto names = outputChannels(frame.scene());
+  ImageBuffer image(rect.width(), rect.height(), names);
+  const int iZ = image.channelIndex("Z"), iN = image.channelIndex("N.X"),
+            iAlb = image.channelIndex("albedo.R"), iS = image.channelIndex("samples.Y"),
+            iVar = image.channelIndex("variance.R");
+  // Pixels are independent pure functions of their coordinates, so the split into blocks and
+  // threads cannot change a single bit of the result.
+  tbb::parallel_for(tbb::blocked_range2d<int>(rect.y0, rect.y1, 8, rect.x0, rect.x1, 8),
+                    [&](const tbb::blocked_range2d<int>& block) {
+                      if (cancel && cancel->load(std::memory_order_relaxed)) return;
+                      for (int y = block.rows().begin(); y < block.rows().end(); ++y) {
+                        for (int x = block.cols().begin(); x < block.cols().end(); ++x) {
+                          PixelResult r = renderPixel(frame, x, y, stats);
+                          int lx = x - rect.x0, ly = y - rect.y0;
+                          double n = std::max<uint32_t>(r.count, 1);
+                          for (int c = 0; c < 3; ++c)
+                            image.at(lx, ly, c) = static_cast<float>(r.sum[c] / n);
+                          image.at(lx, ly, 3) = static_cast<float>(r.hits / n);
+                          if (iZ >= 0) image.at(lx, ly, iZ) = r.hits ? r.minDepth : 0.0f;
+                          if (iN >= 0) {
+                            Vec3 nn = normalizedSafe(r.normalSum, Vec3(0, 0, 0));
+                            for (int c = 0; c < 3; ++c) image.at(lx, ly, iN + c) = nn[c];
+                          }
+                          if (iAlb >= 0)
+                            for (int c = 0; c < 3; ++c)
+                              image.at(lx, ly, iAlb + c) = r.hits ? r.albedoSum[c] / r.hits : 0.0f;
+                          if (iS >= 0) image.at(lx, ly, iS) = static_cast<float>(r.count);
+                          if (iVar >= 0)
+                            for (int c = 0; c < 3; ++c) {
+                              double m = r.sum[c] / n;
+                              double var = std::max(0.0, r.sumSq[c] / n - m * m);
+                              image.at(lx, ly, iVar + c) = static_cast<float>(var / n);
+                            }
+                        }
+                      }
+                    });
+  return image;
+}
+
+}  // namespace tessera

@@ -10,8 +10,9 @@ namespace tessera::radiosity {
 namespace {
 
 // A unit tangent frame around the patch normal, from the patch's first edge, so the hemicube's
-// orientation is a property of the geometry (and the same at any scale).
-void tangentFrame(const PatchMesh& mesh, const Patch& patch, Imath::V3f& t, Imath::V3f& b) {
+// orientation is a property of the geometry and the patch index (and the same at any scale).
+void tangentFrame(const PatchMesh& mesh, int patchIndex, Imath::V3f& t, Imath::V3f& b) {
+  const Patch& patch = mesh.patches[patchIndex];
   const Imath::V3f& p0 = mesh.vertexPositions[patch.vertices[0]];
   const Imath::V3f& p1 = mesh.vertexPositions[patch.vertices[1]];
   Imath::V3f edge = p1 - p0;
@@ -20,7 +21,15 @@ void tangentFrame(const PatchMesh& mesh, const Patch& patch, Imath::V3f& t, Imat
     edge = std::abs(patch.normal.x) < 0.9f ? Imath::V3f(1, 0, 0) : Imath::V3f(0, 1, 0);
     edge -= patch.normal * edge.dot(patch.normal);
   }
-  t = edge.normalized();
+  const Imath::V3f t0 = edge.normalized();
+  const Imath::V3f b0 = patch.normal.cross(t0);
+  // Turn each patch's hemicube about the normal by its own angle (golden-ratio sequence over the
+  // patch index). Aligned hemicubes on a regular patch grid alias the same way everywhere and the
+  // errors add up (1.5% on opposed squares at 64 pixels); turned ones average out.
+  const double turns = std::fmod(0.6180339887498949 * patchIndex, 1.0);
+  const double angle = 2.0 * std::numbers::pi * turns;
+  const float c = static_cast<float>(std::cos(angle)), s = static_cast<float>(std::sin(angle));
+  t = t0 * c + b0 * s;
   b = patch.normal.cross(t);
 }
 
@@ -71,7 +80,7 @@ void HemicubeFormFactors::computeRow(int shooter, FormFactorRow& row) const {
   const PatchMesh& mesh = scene_.mesh();
   const Patch& patch = mesh.patches[shooter];
   Imath::V3f t, b;
-  tangentFrame(mesh, patch, t, b);
+  tangentFrame(mesh, shooter, t, b);
   const Imath::V3f n = patch.normal;
   // Rays start on the patch plane; a near distance relative to the patch size skips the shooter
   // itself at grazing angles at any scene scale.

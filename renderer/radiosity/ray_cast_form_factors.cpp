@@ -12,74 +12,119 @@ RayCastFormFactors::RayCastFormFactors(const PatchScene& scene, int samples) : s
   side_ = std::max(1, static_cast<int>(std::floor(std::sqrt(static_cast<double>(samples)))));
 }
 
-std::vector<Imath::V3f> RayCastFormFactors::samplePoints(int patch) const {
+std::vector<RayCastFormFactors::Triangle> RayCastFormFactors::gridTriangles(int patch,
+                                                                            int n) const {
   const PatchMesh& mesh = scene_.mesh();
   const Patch& p = mesh.patches[patch];
   const Imath::V3d a(mesh.vertexPositions[p.vertices[0]]);
   const Imath::V3d b(mesh.vertexPositions[p.vertices[1]]);
   const Imath::V3d c(mesh.vertexPositions[p.vertices[2]]);
-  const int n = side_;
-  std::vector<Imath::V3f> points;
-  points.reserve(static_cast<size_t>(n) * n);
-  // Centroids of the up triangles (i, j) and down triangles of the n x n grid, in grid units.
+  auto at = [&](int i, int j) {
+    return a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n);
+  };
+  std::vector<Triangle> pieces;
+  pieces.reserve(static_cast<size_t>(n) * n);
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i + j < n; ++i) {
-      auto at = [&](double u, double v) {
-        const Imath::V3d q = a + (b - a) * (u / n) + (c - a) * (v / n);
-        return Imath::V3f(static_cast<float>(q.x), static_cast<float>(q.y),
-                          static_cast<float>(q.z));
-      };
-      points.push_back(at(i + 1.0 / 3.0, j + 1.0 / 3.0));
-      if (i + j < n - 1) points.push_back(at(i + 2.0 / 3.0, j + 2.0 / 3.0));
+      pieces.push_back({at(i, j), at(i + 1, j), at(i, j + 1)});
+      if (i + j < n - 1) pieces.push_back({at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
     }
   }
-  return points;
+  return pieces;
 }
 
-double RayCastFormFactors::pointToSamples(const Imath::V3f& x, const Imath::V3f& nx,
-                                          const Patch& source,
-                                          const std::vector<Imath::V3f>& points) const {
-  const double diskArea = source.area / static_cast<double>(points.size());
-  const double pi = std::numbers::pi;
-  double sum = 0.0;
-  for (const Imath::V3f& y : points) {
-    const Imath::V3d d = Imath::V3d(y) - Imath::V3d(x);
-    const double r2 = d.length2();
-    if (!(r2 > 0.0)) continue;
-    const double r = std::sqrt(r2);
-    const double cosReceiver = Imath::V3d(nx).dot(d) / r;
-    const double cosSource = -Imath::V3d(source.normal).dot(d) / r;
-    if (cosReceiver <= 0.0 || cosSource <= 0.0) continue;
-    // Relative margins on the unnormalised segment: scale-free, and they skip both end patches.
-    const Imath::V3f dir(static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z));
-    if (scene_.occluded(x, dir, 1e-4f, 1.0f - 1e-4f)) continue;
-    sum += cosReceiver * cosSource * diskArea / (pi * r2 + diskArea);
+double RayCastFormFactors::pointToPiece(const Imath::V3d& x, const Imath::V3d& normal,
+                                        const Imath::V3d& sourceNormal, const Triangle& piece,
+                                        double area, int splitsLeft) const {
+  const Imath::V3d y = (piece[0] + piece[1] + piece[2]) / 3.0;
+  const Imath::V3d d = y - x;
+  const double r2 = d.length2();
+  if (splitsLeft > 0 && r2 < kSplitRatio * area) {
+    const Imath::V3d m01 = (piece[0] + piece[1]) * 0.5, m12 = (piece[1] + piece[2]) * 0.5,
+                     m20 = (piece[2] + piece[0]) * 0.5;
+    const double quarter = 0.25 * area;
+    return pointToPiece(x, normal, sourceNormal, {piece[0], m01, m20}, quarter, splitsLeft - 1) +
+           pointToPiece(x, normal, sourceNormal, {m01, piece[1], m12}, quarter, splitsLeft - 1) +
+           pointToPiece(x, normal, sourceNormal, {m20, m12, piece[2]}, quarter, splitsLeft - 1) +
+           pointToPiece(x, normal, sourceNormal, {m01, m12, m20}, quarter, splitsLeft - 1);
   }
+  if (!(r2 > 0.0)) return 0.0;
+  const double r = std::sqrt(r2);
+  const double cosReceiver = normal.dot(d) / r;
+  const double cosSource = -sourceNormal.dot(d) / r;
+  if (cosReceiver <= 0.0 || cosSource <= 0.0) return 0.0;
+  // Relative margins on the unnormalised segment: scale-free, and they skip both end patches.
+  const Imath::V3f origin(static_cast<float>(x.x), static_cast<float>(x.y),
+                          static_cast<float>(x.z));
+  const Imath::V3f dir(static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z));
+  if (scene_.occluded(origin, dir, 1e-4f, 1.0f - 1e-4f)) return 0.0;
+  return cosReceiver * cosSource * area / (std::numbers::pi * r2 + area);
+}
+
+double RayCastFormFactors::pointToPieces(const Imath::V3f& x, const Imath::V3f& normal,
+                                         const Patch& source,
+                                         const std::vector<Triangle>& pieces) const {
+  const double area = source.area / static_cast<double>(pieces.size());
+  double sum = 0.0;
+  for (const Triangle& piece : pieces)
+    sum += pointToPiece(Imath::V3d(x), Imath::V3d(normal), Imath::V3d(source.normal), piece, area,
+                        kMaxSplits);
   return sum;
 }
 
 double RayCastFormFactors::pointToPatch(const Imath::V3f& receiver,
                                         const Imath::V3f& receiverNormal, int source) const {
-  return pointToSamples(receiver, receiverNormal, scene_.mesh().patches[source],
-                        samplePoints(source));
+  return pointToPieces(receiver, receiverNormal, scene_.mesh().patches[source],
+                       gridTriangles(source, side_));
+}
+
+double RayCastFormFactors::receiverPieceToSource(const Triangle& piece, double area,
+                                                 const Imath::V3f& normal, const Patch& source,
+                                                 double sourceRadius,
+                                                 const std::vector<Triangle>& pieces,
+                                                 int splitsLeft) const {
+  const Imath::V3d c = (piece[0] + piece[1] + piece[2]) / 3.0;
+  // Distance to the nearest part of the source, roughly: to its centre less its radius.
+  const double gap = std::max(0.0, (c - Imath::V3d(source.centre)).length() - sourceRadius);
+  if (splitsLeft > 0 && gap * gap < kSplitRatio * area) {
+    const Imath::V3d m01 = (piece[0] + piece[1]) * 0.5, m12 = (piece[1] + piece[2]) * 0.5,
+                     m20 = (piece[2] + piece[0]) * 0.5;
+    const double quarter = 0.25 * area;
+    const int left = splitsLeft - 1;
+    return 0.25 * (receiverPieceToSource({piece[0], m01, m20}, quarter, normal, source,
+                                         sourceRadius, pieces, left) +
+                   receiverPieceToSource({m01, piece[1], m12}, quarter, normal, source,
+                                         sourceRadius, pieces, left) +
+                   receiverPieceToSource({m20, m12, piece[2]}, quarter, normal, source,
+                                         sourceRadius, pieces, left) +
+                   receiverPieceToSource({m01, m12, m20}, quarter, normal, source, sourceRadius,
+                                         pieces, left));
+  }
+  const Imath::V3f x(static_cast<float>(c.x), static_cast<float>(c.y), static_cast<float>(c.z));
+  return pointToPieces(x, normal, source, pieces);
 }
 
 void RayCastFormFactors::computeRow(int shooter, FormFactorRow& row) const {
   const PatchMesh& mesh = scene_.mesh();
   const Patch& source = mesh.patches[shooter];
-  const std::vector<Imath::V3f> points = samplePoints(shooter);
-  row.toPatch.assign(mesh.patches.size(), 0.0f);
+  const std::vector<Triangle> pieces = gridTriangles(shooter, side_);
+  double sourceRadius = 0.0;
+  for (uint32_t v : source.vertices)
+    sourceRadius = std::max(
+        sourceRadius, (Imath::V3d(mesh.vertexPositions[v]) - Imath::V3d(source.centre)).length());
   std::vector<double> values(mesh.patches.size(), 0.0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.patches.size(), 64),
                     [&](const tbb::blocked_range<size_t>& range) {
                       for (size_t j = range.begin(); j != range.end(); ++j) {
                         if (static_cast<int>(j) == shooter) continue;
                         const Patch& receiver = mesh.patches[j];
-                        const double toSource =
-                            pointToSamples(receiver.centre, receiver.normal, source, points);
+                        const double toSource = receiverPieceToSource(
+                            gridTriangles(static_cast<int>(j), 1).front(), receiver.area,
+                            receiver.normal, source, sourceRadius, pieces, kMaxSplits);
                         values[j] = toSource * receiver.area / source.area;
                       }
                     });
+  row.toPatch.assign(mesh.patches.size(), 0.0f);
   double total = 0.0;
   for (size_t j = 0; j < values.size(); ++j) {
     row.toPatch[j] = static_cast<float>(values[j]);

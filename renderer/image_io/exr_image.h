@@ -13,7 +13,7 @@ struct ExrImage {
   ImageBuffer image;
   Imath::V2i origin{0, 0};  // pixel position of image's (0, 0) in the display window
   Imath::Box2i displayWindow;
-  ExrPixelType storedType = ExrPixelType::Half;  // float when any channel is stored as float
+  ExrPixelType storedType = ExrPixelType::Half;  // Float when any channel is not half
 
   Imath::Box2i dataWindow() const {
     return Imath::Box2i(origin, origin + Imath::V2i(image.width - 1, image.height - 1));

@@ -24,7 +24,9 @@ EncodedExr encodeExr(const ImageBuffer& image, Imath::V2i origin,
                      const ExrWriteOptions& options = {},
                      std::optional<Imath::Box2i> displayWindow = std::nullopt);
 
-// Throws ImageIoError ("EXR bytes: ...") on anything but a complete, undamaged image.
+// Throws ImageIoError ("EXR bytes: ...") when the bytes are not a complete, readable EXR within
+// `limits`. Images from encodeExr carry a digest, so for them any damage at all throws; bytes
+// from other writers get OpenEXR's structural checks only.
 ExrImage decodeExr(std::string_view bytes, const ExrReadLimits& limits = kTileReadLimits);
 
 }  // namespace tessera

@@ -51,6 +51,9 @@ ExrWriteReport fitValuesForExr(std::span<float> values, const ExrWriteOptions& o
 
   if (options.clampToHalf) {
     report.valuesClamped = clampToHalfRange(values);
+    if (report.valuesClamped > 0)
+      spdlog::warn("{}: {} values beyond half range clamped to +-65504", target,
+                   report.valuesClamped);
   } else if (float largest = maxAbsValue(values); largest > kHalfMax) {
     spdlog::warn("{}: value {} is beyond half range (65504); writing float pixels", target,
                  largest);

@@ -156,6 +156,9 @@ ExrWriteReport TiledFrameWriter::finish() {
   report.pixelType = spec_.options.pixelType;
   if (report.nonFiniteReplaced > 0)
     spdlog::warn("{}: {} non-finite values written as 0", target, report.nonFiniteReplaced);
+  if (report.valuesClamped > 0)
+    spdlog::warn("{}: {} values beyond half range clamped to +-65504", target,
+                 report.valuesClamped);
   if (report.pixelType == ExrPixelType::Half && maxAbs_ > kHalfMax) {
     spdlog::warn("{}: value {} is beyond half range (65504); writing float pixels", target,
                  maxAbs_);

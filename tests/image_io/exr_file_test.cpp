@@ -20,6 +20,7 @@
 namespace tessera {
 namespace {
 
+using testing::exrheaderOutput;
 using testing::randomImage;
 
 class ExrFileTest : public testing::ScratchDir {};
@@ -28,18 +29,6 @@ const std::vector<std::string> kRgba = {"R", "G", "B", "A"};
 
 bool bitwiseEqual(float a, float b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
-}
-
-// Runs `exrheader` (from the openexr package) when it is installed; empty otherwise.
-std::string exrheaderOutput(const std::filesystem::path& file) {
-  if (std::system("command -v exrheader > /dev/null 2>&1") != 0) return "";
-  std::string output;
-  FILE* pipe = ::popen(("exrheader '" + file.string() + "' 2>&1").c_str(), "r");
-  if (!pipe) return "";
-  char buffer[4096];
-  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  ::pclose(pipe);
-  return output;
 }
 
 TEST_F(ExrFileTest, FloatRoundTripIsBitExact) {

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -24,6 +26,18 @@ inline ImageBuffer randomImage(int width, int height, std::vector<std::string> c
   std::uniform_int_distribution<int> decade(-6, 0);
   for (float& v : image.pixels) v = unit(rng) * scale * std::pow(10.0f, float(decade(rng)));
   return image;
+}
+
+// Runs `exrheader` (from the openexr package) when it is installed; empty otherwise.
+inline std::string exrheaderOutput(const std::filesystem::path& file) {
+  if (std::system("command -v exrheader > /dev/null 2>&1") != 0) return "";
+  std::string output;
+  FILE* pipe = ::popen(("exrheader '" + file.string() + "' 2>&1").c_str(), "r");
+  if (!pipe) return "";
+  char buffer[4096];
+  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  ::pclose(pipe);
+  return output;
 }
 
 class ScratchDir : public ::testing::Test {

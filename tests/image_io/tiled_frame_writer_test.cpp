@@ -116,6 +116,12 @@ TEST_F(TiledFrameWriterTest, TheFinalFileIsTiledInIncreasingOrder) {
   EXPECT_EQ(file.tileYSize(), 16u);
   EXPECT_EQ(file.header().lineOrder(), Imf::INCREASING_Y);
   EXPECT_EQ(file.header().dataWindow(), Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(39, 23)));
+  const std::string header = testing::exrheaderOutput(path);
+  if (!header.empty()) {  // the openexr tools read it as a half, 16 x 16 tiled file
+    EXPECT_NE(header.find("tile size 16 by 16 pixels"), std::string::npos) << header;
+    EXPECT_NE(header.find("16-bit floating-point"), std::string::npos) << header;
+    EXPECT_NE(header.find("increasing y"), std::string::npos) << header;
+  }
 }
 
 TEST_F(TiledFrameWriterTest, NothingStandsAtTheFinalPathBeforeFinish) {

@@ -1,0 +1,41 @@
+#pragma once
+// A worker's cache of scenes and assets by content hash: each blob is fetched from the master
+// once, verified against its hash, and kept on disk; a job's asset tree is laid out from it.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "tessera/v1/farm.pb.h"
+#include "tessera/v1/scene.pb.h"
+
+namespace tessera::node {
+
+class AssetCache {
+ public:
+  // `fetch` returns a blob's bytes from the master (throws on failure).
+  using Fetch = std::function<std::string(const std::string& contentHash)>;
+  AssetCache(std::filesystem::path directory, Fetch fetch);
+
+  // The scene with this hash (parsed once). Throws std::runtime_error on a bad blob.
+  std::shared_ptr<const v1::Scene> scene(const std::string& sceneHash);
+  // A directory holding the task's assets at their relative paths.
+  std::filesystem::path assetRoot(const v1::TaskAssignment& task);
+
+  uint64_t fetches() const;
+
+ private:
+  std::filesystem::path blob(const std::string& contentHash);
+
+  std::filesystem::path directory_;
+  Fetch fetch_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const v1::Scene>> scenes_;
+  std::map<std::string, std::filesystem::path> roots_;
+  uint64_t fetches_ = 0;
+};
+
+}  // namespace tessera::node

@@ -1,0 +1,28 @@
+#pragma once
+// What a worker renders tiles with. Production uses the renderer library; tests of the farm's
+// plumbing may plug in a double, so a network test does not depend on ray tracing.
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "renderer/tile_renderer.h"
+#include "renderer/util/image_buffer.h"
+#include "tessera/v1/scene.pb.h"
+
+namespace tessera::node {
+
+class TileBackend {
+ public:
+  virtual ~TileBackend() = default;
+  // Renders `rect` of `frame`. `sceneHash` identifies `scene` (for caches); asset paths resolve
+  // against `assetRoot`. Returns early (incomplete) when `cancel` becomes true.
+  virtual ImageBuffer render(const std::string& sceneHash, const v1::Scene& scene,
+                             const std::filesystem::path& assetRoot, int frame, PixelRect rect,
+                             const std::atomic<bool>& cancel, RenderStats& stats) = 0;
+};
+
+// The renderer library on a oneTBB arena of `threads` threads (0: every core).
+std::shared_ptr<TileBackend> makeRendererBackend(int threads);
+
+}  // namespace tessera::node

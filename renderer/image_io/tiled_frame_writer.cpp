@@ -6,6 +6,7 @@
 #include <OpenEXR/ImfTiledOutputFile.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 
@@ -206,6 +207,25 @@ ExrWriteReport TiledFrameWriter::finish() {
 void TiledFrameWriter::abort() {
   std::lock_guard lock(mutex_);
   if (!closed_) closePartial();
+}
+
+int TiledFrameWriter::removeStalePartials(const std::filesystem::path& finalPath) {
+  // Partial names are "<name>.<pid>-<n>.partial.exr" (atomic_output_path.h).
+  const std::string prefix = finalPath.filename().string() + ".";
+  const std::string suffix = ".partial.exr";
+  const std::string ours = prefix + std::to_string(::getpid()) + "-";
+  const std::filesystem::path directory =
+      finalPath.parent_path().empty() ? std::filesystem::path(".") : finalPath.parent_path();
+  int removed = 0;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > prefix.size() + suffix.size() && name.starts_with(prefix) &&
+        name.ends_with(suffix) && !name.starts_with(ours) &&
+        std::filesystem::remove(entry.path(), error))
+      ++removed;
+  }
+  return removed;
 }
 
 }  // namespace tessera

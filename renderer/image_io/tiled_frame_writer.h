@@ -68,6 +68,10 @@ class TiledFrameWriter {
   // Removes the partial file; the final path is untouched.
   void abort();
 
+  // Removes partial files of `finalPath` left by other processes (a master killed mid-frame);
+  // those of this process belong to live writers and stay. Returns how many were removed.
+  static int removeStalePartials(const std::filesystem::path& finalPath);
+
  private:
   int tileIndex(Imath::V2i origin, const ImageBuffer* tile) const;
   void closePartial();

@@ -158,6 +158,20 @@ TEST_F(TiledFrameWriterTest, AbortAndDestructionLeaveNothing) {
   EXPECT_TRUE(entries().empty());
 }
 
+TEST_F(TiledFrameWriterTest, StalePartialsOfOtherProcessesAreRemoved) {
+  const auto path = dir_ / "shot.0007.exr";
+  std::ofstream(dir_ / "shot.0007.exr.999999-3.partial.exr") << "left by a killed master";
+  std::ofstream(dir_ / "shot.0008.exr.999999-4.partial.exr") << "another frame's";
+  std::ofstream(dir_ / "shot.0007.exr") << "a finished frame";
+  const ImageBuffer frame = randomImage(16, 16, kChannels);
+  TiledFrameWriter live(path, specFor(frame, 16));
+  EXPECT_EQ(TiledFrameWriter::removeStalePartials(path), 1);
+  EXPECT_TRUE(std::filesystem::exists(live.partialPath()));
+  EXPECT_EQ(entries(),
+            (std::vector<std::string>{live.partialPath().filename().string(), "shot.0007.exr",
+                                      "shot.0008.exr.999999-4.partial.exr"}));
+}
+
 TEST_F(TiledFrameWriterTest, HalfOverflowInAnyTileGivesAFloatFrame) {
   ImageBuffer frame = randomImage(32, 32, kChannels);
   frame.at(20, 25, 1) = 2.0e5f;

@@ -66,7 +66,7 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSa
       primary->normal = hit->ns;
       primary->albedo = m.hasDiffuse() ? m.diffuse : m.specular;
     }
-    if (countEmission && m.isEmissive() && (hit->frontFace || m.twoSided))
+    if ((countEmission || !hit->emitterSampled) && m.isEmissive() && (hit->frontFace || m.twoSided))
       L += throughput * m.emission;
     if (kind == IntegratorKind::kRadiosity) {
       if (radiosity) L += throughput * radiosity->radiance(*hit);

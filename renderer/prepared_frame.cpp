@@ -356,17 +356,19 @@ void PreparedFrame::buildLights(const v1::Scene& scene) {
         continue;
     }
     plan_.areaLights++;
+    rec.emittersSampled = true;
     objects_.push_back(std::move(rec));
   }
   // Emissive triangles of meshes become triangle area lights (moving ones at shutter open).
   // (Only the scene's objects: the geometry of the lights above comes after them.)
   for (int oi = 0; oi < scene.objects_size(); ++oi) {
-    const auto& rec = objects_[oi];
+    auto& rec = objects_[oi];
     if (rec.kind != ObjectRecord::Kind::kMesh) continue;
     size_t emissive = 0;
     for (int m : rec.mesh.triangleMaterial)
       if (materials_[m].isEmissive()) ++emissive;
     if (!emissive) continue;
+    rec.emittersSampled = true;
     int zonesPerTriangle =
         std::max<int>(1, static_cast<int>(defaultZones / std::max<size_t>(1, emissive)));
     for (size_t t = 0; t < rec.mesh.triangleMaterial.size(); ++t) {
@@ -626,6 +628,7 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
     }
   }
   hit.objectP = pObj;
+  hit.emitterSampled = o.emittersSampled;
   if (o.moving) {
     hit.p = transformPoint(toWorld, pObj);
     hit.ng = transformNormal(toWorld, ngObj);

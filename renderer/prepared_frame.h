@@ -31,6 +31,9 @@ struct SurfaceHit {
   Vec2 uv{0, 0};     // surface parameterisation (OBJ texcoords where present)
   float t = 0;       // ray distance
   bool frontFace = true;
+  // False for emitters that next-event estimation does not sample (emissive spheres and
+  // moving meshes): their emission is then counted wherever a ray finds it.
+  bool emitterSampled = false;
   const Material* material = nullptr;
   int object = -1;
   int primitive = -1;
@@ -106,6 +109,7 @@ class PreparedFrame {
     float radius = 0;      // sphere/disk
     int material = 0;      // sphere/disk
     bool moving = false;
+    bool emittersSampled = false;    // its emissive triangles are lights
     std::vector<Imath::M44f> steps;  // object-to-world at evenly spaced shutter times
   };
   const std::vector<ObjectRecord>& objects() const { return objects_; }

@@ -167,9 +167,10 @@ TEST_F(TiledFrameWriterTest, StalePartialsOfOtherProcessesAreRemoved) {
   TiledFrameWriter live(path, specFor(frame, 16));
   EXPECT_EQ(TiledFrameWriter::removeStalePartials(path), 1);
   EXPECT_TRUE(std::filesystem::exists(live.partialPath()));
-  EXPECT_EQ(entries(),
-            (std::vector<std::string>{live.partialPath().filename().string(), "shot.0007.exr",
-                                      "shot.0008.exr.999999-4.partial.exr"}));
+  std::vector<std::string> expected = {live.partialPath().filename().string(), "shot.0007.exr",
+                                       "shot.0008.exr.999999-4.partial.exr"};
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(entries(), expected);
 }
 
 TEST_F(TiledFrameWriterTest, HalfOverflowInAnyTileGivesAFloatFrame) {

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "renderer/image_io/atomic_output_path.h"
+#include "renderer/image_io/exr_image.h"
 #include "renderer/image_io/exr_write_options.h"
 #include "renderer/util/image_buffer.h"
 
@@ -55,6 +56,8 @@ class TiledFrameWriter {
   // in order, and not have been written before. Throws ImageIoError naming what is wrong.
   // Safe to call from several threads.
   void writeTile(const ImageBuffer& tile, Imath::V2i origin);
+  // A tile as decodeExr() returns it, placed at its data window's origin.
+  void writeTile(const ExrImage& tile) { writeTile(tile.image, tile.origin); }
 
   bool hasTile(Imath::V2i origin) const;
   int tilesWritten() const;

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "renderer/image_io/exr_file.h"
+#include "renderer/image_io/exr_memory.h"
 #include "renderer/image_io/image_io_error.h"
 #include "tests/image_io/test_support.h"
 
@@ -64,10 +65,12 @@ TEST_F(TiledFrameWriterTest, ShuffledTilesGiveTheSamePixelsAndTheSameBytes) {
   for (const Tile& t : tiles) first.writeTile(t.image, t.origin);
   first.finish();
 
+  // The second frame takes its tiles as a master does: EXR bytes from workers, decoded.
   std::shuffle(tiles.begin(), tiles.end(), std::mt19937(11));
   const auto shuffled = dir_ / "shuffled.exr";
   TiledFrameWriter second(shuffled, specFor(frame, 32, asFloat));
-  for (const Tile& t : tiles) second.writeTile(t.image, t.origin);
+  for (const Tile& t : tiles)
+    second.writeTile(decodeExr(encodeExr(t.image, t.origin, asFloat).bytes));
   second.finish();
 
   const ExrImage a = readExrFile(inOrder), b = readExrFile(shuffled);

@@ -27,4 +27,13 @@ HeightGradient heightGradient(const std::function<float(float, float)>& height, 
           (height(u, v + hv) - height(u, v - hv)) / (2.0f * hv)};
 }
 
+HeightGradient solidHeightGradient(const std::function<float(const Imath::V3f&)>& height,
+                                   const Imath::V3f& p, const Imath::V3f& dPdu,
+                                   const Imath::V3f& dPdv, float du, float dv, float minimumStep) {
+  const float hu = std::max(std::fabs(du), minimumStep);
+  const float hv = std::max(std::fabs(dv), minimumStep);
+  return {(height(p + dPdu * hu) - height(p - dPdu * hu)) / (2.0f * hu),
+          (height(p + dPdv * hv) - height(p - dPdv * hv)) / (2.0f * hv)};
+}
+
 }  // namespace tessera::textures

@@ -27,4 +27,11 @@ Imath::V3f bumpNormal(const Imath::V3f& n, const Imath::V3f& dPdu, const Imath::
 HeightGradient heightGradient(const std::function<float(float u, float v)>& height, float u,
                               float v, float du, float dv, float minimumStep = 1e-4f);
 
+// The same for a solid (procedural) height field h(P) in object space: b_u and b_v are its
+// derivatives along the surface tangents, h(P +- du dP/du) and h(P +- dv dP/dv).
+HeightGradient solidHeightGradient(const std::function<float(const Imath::V3f& p)>& height,
+                                   const Imath::V3f& p, const Imath::V3f& dPdu,
+                                   const Imath::V3f& dPdv, float du, float dv,
+                                   float minimumStep = 1e-4f);
+
 }  // namespace tessera::textures

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "renderer/textures/grain_field.h"
 #include "renderer/textures/normal_map.h"
 #include "renderer/textures/tangent_frame.h"
 #include "tests/textures/test_random.h"
@@ -96,6 +97,53 @@ TEST(TangentFrame, GrainParallelToTheNormalFallsBackToAValidFrame) {
   EXPECT_NEAR(frame.t.length(), 1.0f, 1e-6f);
   EXPECT_NEAR(frame.t.dot(frame.n), 0.0f, 1e-6f);
   EXPECT_NEAR((frame.t.cross(frame.b) - frame.n).length(), 0.0f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace tessera::textures
+
+namespace tessera::textures {
+namespace {
+
+TEST(BumpMapping, SolidHeightFieldAgreesWithTheSurfaceParameterization) {
+  // On the plane P(u, v) = (2u, v, 0) a solid field h(P) = A sin(k x) is the surface field
+  // A sin(2 k u): both gradients must agree, and the normal must match the analytic one.
+  const float amplitude = 0.03f, k = 5.0f;
+  auto solid = [&](const Imath::V3f& p) { return amplitude * std::sin(k * p.x); };
+  auto surface = [&](float u, float) { return amplitude * std::sin(2.0f * k * u); };
+  for (int i = 0; i < 50; ++i) {
+    const float u = 0.021f * static_cast<float>(i);
+    const HeightGradient a =
+        solidHeightGradient(solid, {2 * u, 0.3f, 0}, {2, 0, 0}, {0, 1, 0}, 1e-3f, 1e-3f);
+    const HeightGradient b = heightGradient(surface, u, 0.3f, 1e-3f, 1e-3f);
+    ASSERT_NEAR(a.du, b.du, 1e-3f * (1 + std::fabs(b.du)));
+    ASSERT_NEAR(a.dv, 0.0f, 1e-5f);
+    const Imath::V3f n = bumpNormal({0, 0, 1}, {2, 0, 0}, {0, 1, 0}, a);
+    const Imath::V3f exact = Imath::V3f(-amplitude * k * std::cos(k * 2 * u), 0, 1).normalized();
+    ASSERT_LT((n - exact).length(), 0.01f);
+  }
+}
+
+}  // namespace
+}  // namespace tessera::textures
+
+namespace tessera::textures {
+namespace {
+
+TEST(GrainField, RadialGrainRunsAroundTheAxis) {
+  const Imath::V3f center(1, 2, 0), axis(0, 0, 1);
+  for (float angle : {0.0f, 0.7f, 2.0f, 4.5f}) {
+    const Imath::V3f p = center + Imath::V3f(std::cos(angle), std::sin(angle), 0.3f) * 2.0f;
+    const Imath::V3f grain = radialGrain(p, center, axis);
+    EXPECT_NEAR(grain.dot(axis), 0.0f, 1e-5f);
+    EXPECT_NEAR(grain.dot(Imath::V3f(std::cos(angle), std::sin(angle), 0)), 0.0f, 1e-5f);
+    // Counter-clockwise about +z, as the right-hand rule says.
+    EXPECT_NEAR(grain.normalized().dot(Imath::V3f(-std::sin(angle), std::cos(angle), 0)), 1.0f,
+                1e-5f);
+    // In the frame of a disk facing +z, T follows the circle.
+    const TangentFrame frame = TangentFrame::fromNormalAndGrain(axis, grain);
+    EXPECT_NEAR(frame.t.dot(grain.normalized()), 1.0f, 1e-5f);
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "renderer/textures/constant_environment.h"
 #include "renderer/textures/lat_long_environment.h"
@@ -168,6 +169,8 @@ TEST(LatLongEnvironment, ImportanceSamplingAgreesWithUniformAtLowerVariance) {
   EXPECT_NEAR(importance.mean, reference, 4 * importanceError + 1e-3 * reference);
   EXPECT_NEAR(importance.mean, uniform.mean, 4 * (uniformError + importanceError));
   EXPECT_LT(importance.variance, 0.05 * uniform.variance);
+  RecordProperty("variance_ratio_uniform_over_importance",
+                 std::to_string(uniform.variance / importance.variance));
 }
 
 // A white Lambertian surface of reflectivity rho under radiance 1 from every direction

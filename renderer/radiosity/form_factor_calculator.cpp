@@ -9,7 +9,8 @@ std::unique_ptr<FormFactorCalculator> makeFormFactorCalculator(const PatchScene&
                                                                const RadiositySettings& settings) {
   if (settings.method == FormFactorMethod::kRayCast)
     return std::make_unique<RayCastFormFactors>(scene, settings.raySamples);
-  return std::make_unique<HemicubeFormFactors>(scene, settings.hemicubeResolution);
+  return std::make_unique<HemicubeFormFactors>(scene, settings.hemicubeResolution,
+                                               settings.hemicubeOrigins);
 }
 
 }  // namespace tessera::radiosity

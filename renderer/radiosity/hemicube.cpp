@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -11,7 +12,8 @@ namespace {
 
 // A unit tangent frame around the patch normal, from the patch's first edge, so the hemicube's
 // orientation is a property of the geometry and the patch index (and the same at any scale).
-void tangentFrame(const PatchMesh& mesh, int patchIndex, Imath::V3f& t, Imath::V3f& b) {
+void tangentFrame(const PatchMesh& mesh, int patchIndex, int turnIndex, Imath::V3f& t,
+                  Imath::V3f& b) {
   const Patch& patch = mesh.patches[patchIndex];
   const Imath::V3f& p0 = mesh.vertexPositions[patch.vertices[0]];
   const Imath::V3f& p1 = mesh.vertexPositions[patch.vertices[1]];
@@ -23,10 +25,10 @@ void tangentFrame(const PatchMesh& mesh, int patchIndex, Imath::V3f& t, Imath::V
   }
   const Imath::V3f t0 = edge.normalized();
   const Imath::V3f b0 = patch.normal.cross(t0);
-  // Turn each patch's hemicube about the normal by its own angle (golden-ratio sequence over the
-  // patch index). Aligned hemicubes on a regular patch grid alias the same way everywhere and the
-  // errors add up (1.5% on opposed squares at 64 pixels); turned ones average out.
-  const double turns = std::fmod(0.6180339887498949 * patchIndex, 1.0);
+  // Turn each hemicube about the normal by its own angle (golden-ratio sequence over the
+  // hemicube index). Aligned hemicubes on a regular patch grid alias the same way everywhere and
+  // the errors add up (1.5% on opposed squares at 64 pixels); turned ones average out.
+  const double turns = std::fmod(0.6180339887498949 * turnIndex, 1.0);
   const double angle = 2.0 * std::numbers::pi * turns;
   const float c = static_cast<float>(std::cos(angle)), s = static_cast<float>(std::sin(angle));
   t = t0 * c + b0 * s;
@@ -73,36 +75,72 @@ std::vector<HemicubeFormFactors::Pixel> HemicubeFormFactors::buildPixels(int res
   return pixels;
 }
 
-HemicubeFormFactors::HemicubeFormFactors(const PatchScene& scene, int resolution)
-    : scene_(scene), pixels_(buildPixels(resolution)) {}
+HemicubeFormFactors::HemicubeFormFactors(const PatchScene& scene, int resolution,
+                                         int originsPerSide)
+    : scene_(scene), originsPerSide_(std::max(1, originsPerSide)) {
+  // The rays are shared among the origins: each hemicube has 1/side of the resolution, so the
+  // cost of a row does not depend on the number of origins.
+  const int sub = std::max(2, (resolution / originsPerSide_) & ~1);
+  pixels_ = buildPixels(sub);
+}
+
+std::vector<Imath::V3f> HemicubeFormFactors::origins(int shooter) const {
+  const PatchMesh& mesh = scene_.mesh();
+  const Patch& patch = mesh.patches[shooter];
+  const int n = originsPerSide_;
+  if (n == 1) return {patch.centre};
+  const Imath::V3d a(mesh.vertexPositions[patch.vertices[0]]);
+  const Imath::V3d b(mesh.vertexPositions[patch.vertices[1]]);
+  const Imath::V3d c(mesh.vertexPositions[patch.vertices[2]]);
+  auto at = [&](double u, double v) {
+    const Imath::V3d q = a + (b - a) * (u / n) + (c - a) * (v / n);
+    return Imath::V3f(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z));
+  };
+  // Centroids of the n x n similar sub-triangles: each origin stands for an equal area.
+  std::vector<Imath::V3f> points;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i + j < n; ++i) {
+      points.push_back(at(i + 1.0 / 3.0, j + 1.0 / 3.0));
+      if (i + j < n - 1) points.push_back(at(i + 2.0 / 3.0, j + 2.0 / 3.0));
+    }
+  }
+  return points;
+}
 
 void HemicubeFormFactors::computeRow(int shooter, FormFactorRow& row) const {
   const PatchMesh& mesh = scene_.mesh();
   const Patch& patch = mesh.patches[shooter];
-  Imath::V3f t, b;
-  tangentFrame(mesh, shooter, t, b);
   const Imath::V3f n = patch.normal;
   // Rays start on the patch plane; a near distance relative to the patch size skips the shooter
   // itself at grazing angles at any scene scale.
   const float tNear = static_cast<float>(1e-4 * std::sqrt(patch.area));
+  const std::vector<Imath::V3f> from = origins(shooter);
+  const size_t perOrigin = pixels_.size();
+  std::vector<Imath::V3f> tangents(from.size()), bitangents(from.size());
+  for (size_t o = 0; o < from.size(); ++o)
+    tangentFrame(mesh, shooter, static_cast<int>(shooter * from.size() + o), tangents[o],
+                 bitangents[o]);
 
-  std::vector<int> seen(pixels_.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels_.size(), 1024),
+  std::vector<int> seen(perOrigin * from.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, seen.size(), 1024),
                     [&](const tbb::blocked_range<size_t>& range) {
                       for (size_t k = range.begin(); k != range.end(); ++k) {
-                        const Imath::V3f& d = pixels_[k].direction;
-                        const Imath::V3f world = t * d.x + b * d.y + n * d.z;
-                        seen[k] = scene_.firstHit(patch.centre, world, tNear);
+                        const size_t o = k / perOrigin;
+                        const Imath::V3f& d = pixels_[k % perOrigin].direction;
+                        const Imath::V3f world = tangents[o] * d.x + bitangents[o] * d.y + n * d.z;
+                        seen[k] = scene_.firstHit(from[o], world, tNear);
                       }
                     });
   // Summed in pixel order, so the row does not depend on how the pixels were scheduled.
+  const double weight = 1.0 / static_cast<double>(from.size());
   std::vector<double> sums(mesh.patches.size(), 0.0);
   double escaped = 0.0;
-  for (size_t k = 0; k < pixels_.size(); ++k) {
+  for (size_t k = 0; k < seen.size(); ++k) {
+    const double f = pixels_[k % perOrigin].deltaFormFactor * weight;
     if (seen[k] >= 0 && seen[k] != shooter)
-      sums[seen[k]] += pixels_[k].deltaFormFactor;
+      sums[seen[k]] += f;
     else
-      escaped += pixels_[k].deltaFormFactor;
+      escaped += f;
   }
   row.toPatch.resize(sums.size());
   for (size_t j = 0; j < sums.size(); ++j) row.toPatch[j] = static_cast<float>(sums[j]);

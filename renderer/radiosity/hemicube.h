@@ -28,15 +28,22 @@ class HemicubeFormFactors : public FormFactorCalculator {
     double deltaFormFactor;
   };
 
-  HemicubeFormFactors(const PatchScene& scene, int resolution);
+  // `originsPerSide` > 1 places originsPerSide^2 hemicubes of resolution / originsPerSide
+  // pixels each at the centroids of the shooter's similar sub-triangles and averages them: the
+  // same number of rays, but the shooter's area is integrated instead of point-sampled at its
+  // centre, which is what patch-level reciprocity needs next to shared edges.
+  HemicubeFormFactors(const PatchScene& scene, int resolution, int originsPerSide = 1);
   void computeRow(int shooter, FormFactorRow& row) const override;
 
   // The pixels of the top face then the four side faces (each resolution x resolution / 2).
+  // The per-origin table in use is pixels().
   static std::vector<Pixel> buildPixels(int resolution);
   const std::vector<Pixel>& pixels() const { return pixels_; }
 
  private:
+  std::vector<Imath::V3f> origins(int shooter) const;
   const PatchScene& scene_;
+  int originsPerSide_ = 1;
   std::vector<Pixel> pixels_;
 };
 

@@ -22,6 +22,10 @@ void validate(const RadiositySettings& s) {
   require(
       s.hemicubeResolution >= 2 && s.hemicubeResolution % 2 == 0 && s.hemicubeResolution <= 8192,
       "hemicube_resolution", "an even number in [2, 8192]", s.hemicubeResolution);
+  require(s.hemicubeOrigins >= 1 && s.hemicubeOrigins <= 16 &&
+              s.hemicubeOrigins * 2 <= s.hemicubeResolution,
+          "hemicube_origins", "a number in [1, 16], at most hemicube_resolution / 2",
+          s.hemicubeOrigins);
   require(s.raySamples >= 1 && s.raySamples <= 65536, "ray_samples", "a number in [1, 65536]",
           s.raySamples);
   require(s.solver == RadiositySolver::kProgressive || s.solver == RadiositySolver::kGaussSeidel,

@@ -23,6 +23,11 @@ struct RadiositySettings {
   FormFactorMethod method = FormFactorMethod::kHemicube;
   // Pixels along the top face of the hemicube (the side faces are half as tall). Even, >= 2.
   int hemicubeResolution = 128;
+  // Hemicubes per shooter along each side of its sub-triangle grid (origins^2 hemicubes of
+  // resolution / origins pixels each: same rays, area-integrated shooter). 1 is the classic
+  // single hemicube at the patch centre; 4 (16 hemicubes of 32 pixels at the default resolution)
+  // brings the furnace's worst patch from 10% to about 1%.
+  int hemicubeOrigins = 4;
   // Ray-cast: sample points per source patch (rounded down to a square number, >= 1).
   int raySamples = 16;
   RadiositySolver solver = RadiositySolver::kProgressive;

@@ -33,6 +33,7 @@ uint64_t solutionKey(const std::vector<RadiositySurface>& surfaces, const Radios
   h.f64(s.patchSize);
   h.u64(static_cast<uint64_t>(s.method));
   h.u64(static_cast<uint64_t>(s.hemicubeResolution));
+  h.u64(static_cast<uint64_t>(s.hemicubeOrigins));
   h.u64(static_cast<uint64_t>(s.raySamples));
   h.u64(static_cast<uint64_t>(s.solver));
   h.f64(s.shootingThreshold);

@@ -61,6 +61,7 @@ void expectErrorFalls(const Configuration& c, RadiositySettings settings,
 TEST(HemicubeAccuracy, ErrorFallsWithResolution) {
   RadiositySettings settings;
   settings.patchSize = 0.1;
+  settings.hemicubeOrigins = 1;  // one hemicube of exactly the resolution under test
   for (const Configuration& c : {disks(), perpendicularSquares(), opposedSquares()})
     expectErrorFalls(c, settings, {4, 16, 64},
                      [](RadiositySettings& s, int v) { s.hemicubeResolution = v; });

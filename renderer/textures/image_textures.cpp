@@ -44,9 +44,9 @@ ImageTextures::ImageTextures(std::filesystem::path cacheDirectory, float maxCach
   // A private system (shared = false): two scenes in one process never see each other's files.
   system_ = OIIO::TextureSystem::create(false);
   system_->attribute("max_memory_MB", maxCacheMegabytes);
+  // Every file it sees is already tiled and mip-mapped (ours or maketx's); automip only guards
+  // against a user file that claims to be a texture but lacks levels.
   system_->attribute("automip", 1);
-  // Files are ours and do not change while rendering.
-  system_->attribute("autotile", 64);
 }
 
 ImageTextures::~ImageTextures() {
@@ -86,7 +86,11 @@ TextureId ImageTextures::load(const std::filesystem::path& file, const std::stri
     OIIO::ImageSpec config;
     config.tile_width = 64;
     config.tile_height = 64;
-    config.format = OIIO::TypeDesc::FLOAT;
+    // Half keeps 8-bit sources exactly enough (its step near 1 is 2^-11 against 8-bit's 2^-8)
+    // at half the disk and cache of float; 16-bit and float sources stay float.
+    config.format = image.storedFormat.basetype == OIIO::TypeDesc::UINT8 ? OIIO::TypeDesc::HALF
+                                                                         : OIIO::TypeDesc::FLOAT;
+    config.attribute("compression", "zip");
     config.attribute("maketx:filtername", "box");
     if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, image.pixels,
                                           out.string(), config)) {

@@ -48,6 +48,7 @@ LinearImage readLinearImage(const std::filesystem::path& file, const std::string
   const OIIO::ImageSpec spec = input->spec();
   LinearImage result;
   result.fileIsMipmapped = spec.tile_width > 0 && input->seek_subimage(0, 1);
+  result.storedFormat = spec.format;
   input->close();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
     throw TextureError(fmt::format("{}: texture file '{}' has no pixels ({} x {}, {} channels)",

@@ -19,6 +19,7 @@ struct LinearImage {
   OIIO::ImageBuf pixels;  // float, the file's channels (at most 4)
   bool wasDecodedFromSrgb = false;
   bool fileIsMipmapped = false;  // tiled with several MIP levels (e.g. made by maketx)
+  OIIO::TypeDesc storedFormat;   // the file's own pixel type (UINT8, HALF, FLOAT, ...)
 };
 
 // Throws TextureError "<owner>: texture file '<file>' ..." when the file is missing, cannot be

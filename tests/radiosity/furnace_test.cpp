@@ -21,7 +21,7 @@ std::vector<RadiositySurface> furnace(float rho, float emission) {
 RadiositySettings furnaceSettings(RadiositySolver solver) {
   RadiositySettings s;
   s.solver = solver;
-  s.patchSize = 0.6;  // 3 divisions per triangle, 108 patches
+  s.patchSize = 0.6;          // 3 divisions per triangle, 108 patches
   s.hemicubeResolution = 64;  // 4 x 4 origins of 16 pixels
   s.shootingThreshold = 1e-5;
   s.maxShots = 400000;

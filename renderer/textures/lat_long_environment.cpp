@@ -26,6 +26,15 @@ void validate(const std::vector<float>& rgb, int width, int height) {
   if (rgb.size() != static_cast<size_t>(width) * static_cast<size_t>(height) * 3)
     throw TextureError(fmt::format("environment map: {} values given for {} x {} RGB texels",
                                    rgb.size(), width, height));
+  // A NaN or infinite texel would poison the sampling distribution; negative radiance has no
+  // meaning. Name the first bad texel so the map can be fixed.
+  for (size_t i = 0; i < rgb.size(); ++i)
+    if (!std::isfinite(rgb[i]) || rgb[i] < 0.0f) {
+      const size_t texel = i / 3;
+      throw TextureError(fmt::format(
+          "environment map: texel (x {}, y {}) channel {} is {}, expected a finite value >= 0",
+          texel % static_cast<size_t>(width), texel / static_cast<size_t>(width), i % 3, rgb[i]));
+    }
 }
 
 // luminance x sin(theta) per texel, with the luminance maximised over the 3 x 3 neighbourhood
@@ -72,7 +81,11 @@ LatLongEnvironment LatLongEnvironment::load(const std::filesystem::path& file,
     const bool grey = channels < 3;
     for (int c = 0; c < 3; ++c) rgb[3 * i + c] = it[grey ? 0 : c];
   }
-  return LatLongEnvironment(std::move(rgb), spec.width, spec.height, options);
+  try {
+    return LatLongEnvironment(std::move(rgb), spec.width, spec.height, options);
+  } catch (const TextureError& e) {
+    throw TextureError(fmt::format("{}: '{}': {}", owner, file.string(), e.what()));
+  }
 }
 
 LatLongEnvironment::LatLongEnvironment(std::vector<float> rgb, int width, int height,
@@ -130,6 +143,8 @@ Imath::C3f LatLongEnvironment::lookupUv(const Imath::V2f& uv) const {
 }
 
 Imath::C3f LatLongEnvironment::radiance(const Imath::V3f& direction) const {
+  if (!std::isfinite(direction.x) || !std::isfinite(direction.y) || !std::isfinite(direction.z))
+    return Imath::C3f(0.0f);
   return lookupUv(directionToUv(toMap(direction)));
 }
 
@@ -146,6 +161,8 @@ EnvironmentSample LatLongEnvironment::sample(float u1, float u2) const {
 }
 
 float LatLongEnvironment::pdf(const Imath::V3f& direction) const {
+  if (!std::isfinite(direction.x) || !std::isfinite(direction.y) || !std::isfinite(direction.z))
+    return 0.0f;
   const Imath::V2f uv = directionToUv(toMap(direction));
   const float sinTheta = std::sin(uv.y * kPi);
   if (sinTheta <= 0.0f) return 0.0f;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -242,6 +243,21 @@ TEST(LatLongEnvironment, MissingOrBrokenFilesNameTheFileAndOwner) {
     EXPECT_NE(message.find("does not exist"), std::string::npos) << message;
   }
   EXPECT_THROW(LatLongEnvironment({1, 1, 1}, 1, 1), TextureError);
+  // Non-finite or negative texels are refused, naming the texel.
+  std::vector<float> bad(4 * 2 * 3, 1.0f);
+  bad[(1 * 4 + 2) * 3 + 1] = std::numeric_limits<float>::infinity();
+  try {
+    LatLongEnvironment(bad, 4, 2);
+    FAIL() << "expected TextureError";
+  } catch (const TextureError& e) {
+    EXPECT_NE(std::string(e.what()).find("texel (x 2, y 1) channel 1 is inf"), std::string::npos)
+        << e.what();
+  }
+  // A NaN direction (a broken ray upstream) gets no light rather than undefined behaviour.
+  const LatLongEnvironment fine(std::vector<float>(4 * 2 * 3, 1.0f), 4, 2);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(fine.radiance({nan, 0, 1}), Imath::C3f(0.0f));
+  EXPECT_EQ(fine.pdf({nan, 0, 1}), 0.0f);
   EXPECT_THROW(LatLongEnvironment({1, 1}, 1, 2), TextureError);
 }
 

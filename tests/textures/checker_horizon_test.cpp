@@ -12,6 +12,7 @@
 #include "renderer/textures/image_textures.h"
 #include "renderer/textures/planar_mapping.h"
 #include "tests/textures/temp_directory.h"
+#include "tests/textures/test_images.h"
 #include "tests/textures/test_random.h"
 
 namespace tessera::textures {
@@ -136,6 +137,50 @@ TEST(CheckerHorizon, FarRegionConvergesToMeanGreyAt16Samples) {
       statistics(render(textures, id, TextureFilter::kAnisotropic, true), 0.0f, 0.1f);
   ASSERT_GT(near.count, 300);
   EXPECT_GT(near.sharpFraction, 0.75);
+}
+
+// Along the image's centre column, towards the horizon, the footprint grows and the mip level
+// read grows with it as log2 of the footprint's width in texels (a texture whose level L holds
+// the value L, at the checker's scale of 8 texels per unit).
+TEST(CheckerHorizon, MipLevelFollowsTheFootprintTowardsTheHorizon) {
+  TempDirectory dir;
+  ImageTextures textures;
+  const int size = 64;
+  const TextureId levels = textures.load(testing::writeLevelCodedMipmap(dir, size), "levels",
+                                         "map_Kd", TextureEncoding::kData);
+  const float tanHalf = std::tan(std::numbers::pi_v<float> / 6.0f);
+  const Imath::V3f origin(0, 1, 0), normal(0, 1, 0);
+  const PlanarMapping plane(MappingFrame::fromAxis({0, 0, 0}, {0, 1, 0}, {1, 0, 0}));
+  const LinearTextureMap map{8.0f, 0.0f, 8.0f, 0.0f};
+  const Imath::V3f dDdx(2.0f * tanHalf / kImageSize, 0, 0),
+      dDdy(0, -2.0f * tanHalf / kImageSize, 0);
+  float previous = 0.0f, finest = 1e9f;
+  int checkedRows = 0;
+  for (int py = kImageSize - 1; py > kImageSize / 2; --py) {
+    const Imath::V3f d(0.1f * tanHalf, (1.0f - 2.0f * (py + 0.5f) / kImageSize) * tanHalf, -1.0f);
+    const float t = -origin.dot(normal) / d.dot(normal);
+    const Imath::V3f p = origin + d * t;
+    const Imath::V3f dPdx = (dDdx - d * (dDdx.dot(normal) / d.dot(normal))) * t;
+    const Imath::V3f dPdy = (dDdy - d * (dDdy.dot(normal) / d.dot(normal))) * t;
+    const TextureCoordinates c = toTextureCoordinates(plane.parameterize(p), map, dPdx, dPdy);
+    const float major = std::max(std::hypot(c.footprint.dsdx, c.footprint.dtdx),
+                                 std::hypot(c.footprint.dsdy, c.footprint.dtdy)) *
+                        static_cast<float>(size);
+    const float expected = std::clamp(std::log2(major), 0.0f, std::log2(float(size)));
+    const float level = textures.lookupScalar(levels, c.st, c.footprint, TextureFilter::kTrilinear);
+    EXPECT_NEAR(level, expected, 0.6f) << "row " << py << " footprint " << major << " texels";
+    // Rows are visited from the bottom of the image up to the horizon: never a finer level.
+    EXPECT_GE(level, previous - 1e-3f) << "row " << py;
+    previous = level;
+    finest = std::min(finest, level);
+    ++checkedRows;
+  }
+  EXPECT_EQ(checkedRows, kImageSize / 2 - 1);
+  // The column spans the whole pyramid: from the finest levels near the camera to the
+  // coarsest at the horizon.
+  EXPECT_LT(finest, 1.0f);
+  EXPECT_GT(previous, 5.0f);
+  EXPECT_LT(textures.lookupScalar(levels, {0.5f, 0.5f}, {}, TextureFilter::kTrilinear), 0.01f);
 }
 
 }  // namespace

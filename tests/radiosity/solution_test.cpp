@@ -1,0 +1,245 @@
+// The solution as the farm and the integrators see it: a key that changes with every input that
+// matters, bytes that round-trip exactly and are checked on the way in, a cache, and Gouraud
+// lookups with the direct part kept apart (B_indirect = B - E - B_direct).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "renderer/radiosity/radiosity_error.h"
+#include "renderer/radiosity/radiosity_lookup.h"
+#include "renderer/radiosity/radiosity_solve.h"
+#include "renderer/radiosity/solution_key.h"
+#include "renderer/radiosity/solution_serialization.h"
+#include "test_scenes.h"
+
+namespace tessera::radiosity::testing {
+namespace {
+
+RadiositySettings quick() {
+  RadiositySettings s;
+  s.patchSize = 0.34;
+  s.hemicubeResolution = 32;
+  s.shootingThreshold = 1e-3;
+  return s;
+}
+
+TEST(SolutionKey, ChangesWithEveryInputThatMatters) {
+  const auto room = cornellLikeRoom();
+  const RadiositySettings s = quick();
+  const uint64_t key = solutionKey(room, s);
+  EXPECT_EQ(key, solutionKey(cornellLikeRoom(), s));
+  auto changed = room;
+  changed[3].reflectivity.y += 0.01f;
+  EXPECT_NE(key, solutionKey(changed, s));
+  changed = room;
+  changed[5].emission.x *= 2.0f;
+  EXPECT_NE(key, solutionKey(changed, s));
+  changed = room;
+  changed[0].positions[1].x += 1e-4f;
+  EXPECT_NE(key, solutionKey(changed, s));
+  changed = room;
+  changed[2].twoSided = true;
+  EXPECT_NE(key, solutionKey(changed, s));
+  RadiositySettings other = s;
+  other.hemicubeResolution = 64;
+  EXPECT_NE(key, solutionKey(room, other));
+  other = s;
+  other.method = FormFactorMethod::kRayCast;
+  EXPECT_NE(key, solutionKey(room, other));
+  // Names and the cache budget do not change the answer.
+  changed = room;
+  changed[0].name = "renamed";
+  EXPECT_EQ(key, solutionKey(changed, s));
+  other = s;
+  other.rowCacheBytes = 1;
+  EXPECT_EQ(key, solutionKey(room, other));
+  EXPECT_EQ(keyToHex(0x0123456789abcdefull), "0123456789abcdef");
+}
+
+TEST(SolutionSerialization, RoundTripsExactly) {
+  const RadiositySolution solution = solveRadiosity(cornellLikeRoom(), quick());
+  const auto bytes = serializeSolution(solution);
+  const RadiositySolution back = deserializeSolution(bytes);
+  EXPECT_EQ(serializeSolution(back), bytes);
+  EXPECT_EQ(back.key, solution.key);
+  EXPECT_EQ(back.report.message, solution.report.message);
+  EXPECT_EQ(back.patchCount(), solution.patchCount());
+  EXPECT_EQ(back.patchRadiosity[7], solution.patchRadiosity[7]);
+  EXPECT_EQ(back.layout[5][1].firstFront, solution.layout[5][1].firstFront);
+}
+
+TEST(SolutionSerialization, RefusesDamagedBytesWithTheFieldAndOffset) {
+  const auto bytes = serializeSolution(solveRadiosity(cornellLikeRoom(), quick()));
+  // Every truncation is refused, never a crash.
+  for (size_t size = 0; size < bytes.size(); size += 1 + size / 7) {
+    std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + size);
+    EXPECT_THROW(deserializeSolution(cut), RadiosityError) << size;
+  }
+  try {
+    deserializeSolution(std::vector<uint8_t>(bytes.begin(), bytes.begin() + 30));
+    FAIL();
+  } catch (const RadiosityError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated at offset"), std::string::npos) << e.what();
+  }
+  auto wrong = bytes;
+  wrong[0] = 'X';
+  EXPECT_THROW(deserializeSolution(wrong), RadiosityError);
+  wrong = bytes;
+  wrong.push_back(0);
+  EXPECT_THROW(deserializeSolution(wrong), RadiosityError);
+  // A NaN where a radiosity should be: find the first patch_radiosity float after the vertices.
+  RadiositySolution s = deserializeSolution(bytes);
+  s.patchRadiosity[0].x = std::numeric_limits<float>::quiet_NaN();
+  try {
+    deserializeSolution(serializeSolution(s));
+    FAIL();
+  } catch (const RadiosityError& e) {
+    EXPECT_NE(std::string(e.what()).find("'patch_radiosity'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SolutionCache, SolvesOnceAndReadsBackFromDisk) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("tessera-radiosity-cache-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const auto room = cornellLikeRoom();
+  int solves = 0;
+  std::shared_ptr<const RadiositySolution> first;
+  {
+    SolutionCache cache(dir);
+    const uint64_t key = solutionKey(room, quick());
+    first = cache.findOrSolve(key, [&] {
+      ++solves;
+      return solveRadiosity(room, quick());
+    });
+    EXPECT_EQ(cache.findOrSolve(key,
+                                [&] {
+                                  ++solves;
+                                  return solveRadiosity(room, quick());
+                                }),
+              first);
+    EXPECT_TRUE(std::filesystem::exists(cache.pathFor(key)));
+  }
+  EXPECT_EQ(solves, 1);
+  SolutionCache fresh(dir);
+  const auto fromDisk = solveRadiosityCached(room, quick(), fresh);
+  EXPECT_EQ(serializeSolution(*fromDisk), serializeSolution(*first));
+  // A damaged file is ignored, not trusted.
+  { std::ofstream(fresh.pathFor(12345), std::ios::binary) << "garbage"; }
+  SolutionCache another(dir);
+  EXPECT_EQ(another.find(12345), nullptr);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RadiosityLookup, InterpolatesBetweenVertexValues) {
+  const auto room = cornellLikeRoom();
+  const RadiositySolution solution = solveRadiosity(room, quick());
+  const TriangleLayout& layout = solution.layout[0][0];
+  const int n = layout.divisions;
+  ASSERT_GT(n, 1);
+  // At a grid vertex the lookup is that vertex's value; halfway along a patch edge, the mean.
+  const auto& up = solution.patchVertices[layout.firstFront + gridPatchOffset(n, 1, 1, false)];
+  const RadiositySample atCorner =
+      lookupRadiosity(solution, 0, 0, 1.0f / n + 1e-6f, 1.0f / n + 1e-6f);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(atCorner.radiosity[c], solution.vertexRadiosity[up[0]][c], 1e-4);
+  const RadiositySample halfway = lookupRadiosity(solution, 0, 0, 1.5f / n, 1.0f / n + 1e-6f);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(halfway.radiosity[c],
+                0.5f * (solution.vertexRadiosity[up[0]][c] + solution.vertexRadiosity[up[1]][c]),
+                1e-4);
+  // Inside a down triangle: the patch is the down one of that cell.
+  const RadiositySample down = lookupRadiosity(solution, 0, 0, 1.8f / n, 1.8f / n);
+  EXPECT_EQ(down.patch, layout.firstFront + gridPatchOffset(n, 1, 1, true));
+  // Out of range ids are refused, wild barycentrics clamped.
+  EXPECT_THROW(lookupRadiosity(solution, 9, 0, 0.1f, 0.1f), RadiosityError);
+  EXPECT_THROW(lookupRadiosity(solution, 0, 2, 0.1f, 0.1f), RadiosityError);
+  EXPECT_GE(lookupRadiosity(solution, 0, 0, 5.0f, -3.0f).patch, 0);
+}
+
+TEST(RadiosityLookup, FurnaceIsUniformEverywhere) {
+  auto box = closedBox(1.0f, Imath::C3f(0.5f));
+  for (auto& f : box) f.emission = Imath::C3f(1.0f);
+  RadiositySettings s = quick();
+  s.solver = RadiositySolver::kGaussSeidel;
+  const RadiositySolution solution = solveRadiosity(box, s);
+  for (int face = 0; face < 6; ++face)
+    for (float u : {0.0f, 0.13f, 0.5f, 0.77f})
+      for (float v : {0.0f, 0.2f}) {
+        const RadiositySample b = lookupRadiosity(solution, face, 1, u, v * (1.0f - u));
+        EXPECT_NEAR(b.radiosity.x, 2.0f, 2e-4f);
+        // Emission 1, direct 0.5 (half of the emission comes back once), the rest indirect.
+        EXPECT_NEAR(b.indirect.x, 0.5f, 2e-4f);
+      }
+}
+
+TEST(RadiosityLookup, DirectLightIsKeptApart) {
+  // An emitter (rho 0) facing a grey receiver: all light at the receiver is direct.
+  std::vector<RadiositySurface> pair = {
+      quad({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, Imath::C3f(0.0f), Imath::C3f(4.0f)),
+      quad({0, 0, 1}, {0, 1, 0}, {1, 0, 0}, Imath::C3f(0.5f))};
+  RadiositySettings s = quick();
+  s.shootingThreshold = 1e-6;
+  for (RadiositySolver solver : {RadiositySolver::kProgressive, RadiositySolver::kGaussSeidel}) {
+    s.solver = solver;
+    RadiositySolution solution = solveRadiosity(pair, s);
+    for (size_t i = 0; i < solution.patchCount(); ++i) {
+      EXPECT_NEAR(solution.patchIndirect(i).x, 0.0f, 1e-6f) << toString(solver);
+      EXPECT_NEAR(solution.patchRadiosity[i].x,
+                  solution.patchEmission[i].x + solution.patchDirect[i].x, 1e-6f);
+    }
+    // A third, reflecting wall adds light that bounced first: indirect at the receiver.
+    auto triple = pair;
+    triple.push_back(quad({0, 0, 0}, {0, 1, 0}, {0, 0, 1}, Imath::C3f(0.8f)));
+    solution = solveRadiosity(triple, s);
+    double indirect = 0.0;
+    for (size_t i = 0; i < solution.patchCount(); ++i) indirect += solution.patchIndirect(i).x;
+    EXPECT_GT(indirect, 0.01) << toString(solver);
+    const RadiositySample sample = lookupRadiosity(solution, 1, 0, 0.3f, 0.3f);
+    EXPECT_GT(sample.indirect.x, 0.0f);
+    EXPECT_LT(sample.indirect.x, sample.radiosity.x);
+  }
+}
+
+TEST(RadiosityLookup, TwoSidedSurfacesHaveTwoSides) {
+  // A two-sided sheet lit from its front only: the back stays dark.
+  RadiositySurface sheet = quad({0, 0, 1}, {0, 1, 0}, {1, 0, 0}, Imath::C3f(0.5f));
+  sheet.twoSided = true;
+  std::vector<RadiositySurface> scene = {
+      quad({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, Imath::C3f(0.0f), Imath::C3f(1.0f)), sheet};
+  const RadiositySolution solution = solveRadiosity(scene, quick());
+  EXPECT_GT(lookupRadiosity(solution, 1, 0, 0.3f, 0.3f, false).radiosity.x, 0.05f);
+  EXPECT_EQ(lookupRadiosity(solution, 1, 0, 0.3f, 0.3f, true).radiosity.x, 0.0f);
+  EXPECT_EQ(lookupRadiosity(solution, 0, 0, 0.3f, 0.3f, true).patch, -1);
+}
+
+TEST(RadiositySolve, SnapshotsComeAfterEveryKShots) {
+  std::vector<int64_t> shots;
+  SnapshotObserver observer{5,
+                            [&](const RadiositySolution& s) { shots.push_back(s.report.shots); }};
+  const RadiositySolution solution = solveRadiosity(cornellLikeRoom(), quick(), observer);
+  ASSERT_GE(shots.size(), 2u);
+  for (size_t k = 0; k < shots.size(); ++k) EXPECT_EQ(shots[k], static_cast<int64_t>(5 * (k + 1)));
+  EXPECT_LE(shots.back(), solution.report.shots);
+}
+
+TEST(RadiositySolve, RefusesBadSettingsByName) {
+  RadiositySettings s = quick();
+  s.hemicubeResolution = 33;
+  try {
+    solveRadiosity(cornellLikeRoom(), s);
+    FAIL();
+  } catch (const RadiosityError& e) {
+    EXPECT_NE(std::string(e.what()).find("hemicube_resolution = 33"), std::string::npos);
+  }
+  s = quick();
+  s.solver = RadiositySolver::kGaussSeidel;
+  s.maxMatrixPatches = 10;
+  EXPECT_THROW(solveRadiosity(cornellLikeRoom(), s), RadiosityError);
+}
+
+}  // namespace
+}  // namespace tessera::radiosity::testing

@@ -15,8 +15,8 @@ class PerlinNoise {
   explicit PerlinNoise(uint64_t seed = 0);
 
   // Gradient noise, zero at every integer lattice point, continuous with continuous first and
-  // second derivatives (quintic fade). Values lie in about [-1, 1] (the exact bound of the
-  // 12-gradient set is a little under 1.04; see tests/textures/perlin_noise_test.cpp).
+  // second derivatives (quintic fade). Values lie in about [-1, 1]: 2e7 random points reach
+  // |n| = 1.0004 at most; tests/textures/perlin_noise_test.cpp allows 1.05.
   float noise(const Imath::V3f& p) const;
 
   // Fractal Brownian motion: sum over octaves of gain^i * noise(lacunarity^i * p).

@@ -228,6 +228,11 @@ struct FarmWorker::Impl {
 
   void runTask(const v1::TaskAssignment& task) {
     const auto stop = stopFlag(task.lease_id());
+    if (*stop) {  // called off while it waited behind the previous task
+      counters.tilesCancelled++;
+      release(task.lease_id());
+      return;
+    }
     try {
       const auto scene = cache->scene(task.scene_hash());
       const auto assetRoot = cache->assetRoot(task);

@@ -1,0 +1,46 @@
+#pragma once
+// The client side of the job API, as `tessera submit|status|watch|cancel` and the local farm
+// use it. Errors come back as FarmCallError carrying the gRPC status.
+#include <grpcpp/grpcpp.h>
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tessera/v1/farm.grpc.pb.h"
+
+namespace tessera::node {
+
+struct FarmCallError : std::runtime_error {
+  FarmCallError(grpc::StatusCode code, const std::string& message)
+      : std::runtime_error(message), code(code) {}
+  grpc::StatusCode code;
+};
+
+class FarmClient {
+ public:
+  FarmClient(const std::string& masterAddress, std::string clientToken,
+             const std::filesystem::path& rootCertificate = {});
+
+  std::string submit(const v1::JobSpec& spec);
+  v1::JobStatus status(const std::string& jobId);
+  std::vector<v1::JobStatus> list(bool includeFinished);
+  v1::JobStatus cancel(const std::string& jobId);
+  // Calls `onEvent` for every progress event; returns the final status.
+  v1::JobStatus watch(const std::string& jobId, uint32_t minIntervalMs,
+                      const std::function<void(const v1::JobStatus&)>& onEvent);
+
+ private:
+  std::unique_ptr<grpc::ClientContext> context() const;
+
+  std::string token_;
+  std::unique_ptr<v1::JobService::Stub> stub_;
+};
+
+// One line for a status: "j-3 'shot' RUNNING 120/480 tiles, 2/12 frames, ETA 31 s".
+std::string describeStatus(const v1::JobStatus& status);
+
+}  // namespace tessera::node

@@ -6,6 +6,10 @@ foreach(_src ${_bench_srcs})
   if(_name MATCHES "^bench_textures")
     # Texture benchmarks need only their library (no node, no gRPC build).
     target_link_libraries(${_name} PRIVATE tessera_textures benchmark::benchmark)
+  elseif(_name MATCHES "^bench_radiosity")
+    # Radiosity benchmarks need only their library and the OBJ reader for the Cornell box.
+    target_link_libraries(${_name} PRIVATE tessera_radiosity tinyobjloader::tinyobjloader
+                          benchmark::benchmark)
   else()
     target_link_libraries(${_name} PRIVATE tessera_node benchmark::benchmark)
   endif()

@@ -11,6 +11,7 @@
 #include "node/render_options.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/image_io/exr_file.h"
+#include "renderer/image_io/png_preview.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/scene_error.h"
 #include "renderer/scene_loader.h"
@@ -22,6 +23,9 @@ struct RenderArgs {
   std::string scenePath;
   std::string output;
   std::string preview;
+  std::string dither = "floyd-steinberg";
+  double gamma = 0;  // 0: sRGB
+  double exposure = 0;
   int threads = 0;
   bool quiet = false;
   bool inProcess = true;
@@ -109,6 +113,20 @@ int runRender(const RenderArgs& args) {
       spdlog::warn("{}: {} values clamped to half range", out, report.valuesClamped);
     if (stats.nonFiniteSamples)
       spdlog::warn("{} non-finite sample(s) were dropped", stats.nonFiniteSamples.load());
+    if (!args.preview.empty()) {
+      DisplayMapping mapping;
+      if (args.gamma > 0) {
+        mapping.transfer = TransferFunction::Gamma;
+        mapping.gamma = static_cast<float>(args.gamma);
+      }
+      mapping.exposureStops = static_cast<float>(args.exposure);
+      mapping.dither = args.dither == "none"      ? Dither::None
+                       : args.dither == "ordered" ? Dither::Ordered
+                                                  : Dither::FloydSteinberg;
+      std::string png = framePath(args.preview, f);
+      writePngPreview(png, image, mapping);
+      if (!args.quiet) spdlog::info("frame {}: wrote preview {}", f, png);
+    }
     double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!args.quiet)
       spdlog::info(
@@ -128,7 +146,12 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("scene", args->scenePath, "Scene file")->required();
   cmd->add_option("-o,--output", args->output, "Output EXR (use #### for frame numbers)")
       ->required();
-  cmd->add_option("--preview", args->preview, "Also write a PNG preview");
+  cmd->add_option("--preview", args->preview, "Also write a PNG preview (#### for frames)");
+  cmd->add_option("--dither", args->dither, "PNG dither: floyd-steinberg, ordered or none")
+      ->check(CLI::IsMember({"floyd-steinberg", "ordered", "none"}));
+  cmd->add_option("--gamma", args->gamma, "PNG transfer: a plain gamma instead of sRGB")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--exposure", args->exposure, "PNG exposure in stops");
   cmd->add_option("--threads", args->threads, "Threads (default: all cores)")
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--frame", args->frame, "Render only this frame");

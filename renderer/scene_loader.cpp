@@ -24,13 +24,28 @@ class FirstErrorCollector : public google::protobuf::io::ErrorCollector {
                 const std::string& message) override {
     if (!hasError) {
       hasError = true;
+      errorLine = line;
       text = fmt::format("line {}, column {}: {}", line + 1, column + 1, message);
     }
   }
   void AddWarning(int, google::protobuf::io::ColumnNumber, const std::string&) override {}
   bool hasError = false;
+  int errorLine = -1;
   std::string text;
 };
+
+// The source line an error points at, trimmed, so the message shows the field it is about.
+std::string sourceLine(const std::string& text, int line) {
+  std::istringstream in(text);
+  std::string l;
+  for (int i = 0; std::getline(in, l); ++i)
+    if (i == line) {
+      auto b = l.find_first_not_of(" \t");
+      auto e = l.find_last_not_of(" \t\r");
+      return b == std::string::npos ? "" : l.substr(b, e - b + 1);
+    }
+  return "";
+}
 
 std::string readFile(const std::filesystem::path& path) {
   std::error_code ec;
@@ -133,9 +148,12 @@ v1::Scene parseScene(const std::string& text, const std::string& displayName, bo
     google::protobuf::TextFormat::Parser parser;
     FirstErrorCollector errors;
     parser.RecordErrorsTo(&errors);
-    if (!parser.ParseFromString(text, &scene))
-      throw SceneError(
-          fmt::format("{}: {}", displayName, errors.hasError ? errors.text : "invalid scene text"));
+    if (!parser.ParseFromString(text, &scene)) {
+      std::string where = errors.errorLine >= 0 ? sourceLine(text, errors.errorLine) : "";
+      throw SceneError(fmt::format("{}: {}{}", displayName,
+                                   errors.hasError ? errors.text : "invalid scene text",
+                                   where.empty() ? "" : fmt::format(" (in: {})", where)));
+    }
   }
   validateScene(scene, displayName);
   return scene;

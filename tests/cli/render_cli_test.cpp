@@ -1,0 +1,152 @@
+// `tessera render` as a user runs it: outputs that other tools read, and clear errors.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "renderer/image_io/exr_file.h"
+#include "run_command.h"
+
+namespace tessera {
+namespace {
+using testing::runTessera;
+namespace fs = std::filesystem;
+
+class RenderCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("tessera_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  fs::path dir_;
+};
+
+const char* kSmallScene = R"(
+camera { position { x: 0 y: 0 z: -3 } look_at { x: 0 y: 0 z: 0 } fov_degrees: 40 width: 24 height: 16 }
+materials { name: "white" diffuse { r: 0.8 g: 0.8 b: 0.8 } }
+objects { name: "ball" material: "white" sphere { center { x: 0 y: 0 z: 0 } radius: 1 } }
+lights { point { position { x: 0 y: 2 z: -2 } intensity { r: 10 g: 10 b: 10 } } }
+)";
+const char* kRenderBlock = "render { samples_per_pixel: 4 }\n";
+
+TEST_F(RenderCli, WritesAnExrThatExrheaderReadsAndAPngPreview) {
+  auto scene = write("s.txtpb", std::string(kSmallScene) + kRenderBlock);
+  auto out = dir_ / "out.exr";
+  auto png = dir_ / "out.png";
+  auto r = runTessera("render " + scene.string() + " -o " + out.string() + " --preview " +
+                      png.string() + " --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  ExrImage img = readExrFile(out);
+  EXPECT_EQ(img.image.width, 24);
+  EXPECT_EQ(img.image.height, 16);
+  EXPECT_TRUE(fs::file_size(png) > 0);
+  if (std::system("command -v exrheader > /dev/null 2>&1") == 0) {
+    std::string cmd = "exrheader " + out.string() + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string text;
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, n);
+    EXPECT_EQ(pclose(p), 0);
+    EXPECT_NE(text.find("16-bit floating-point"), std::string::npos) << text;
+    EXPECT_NE(text.find("dataWindow (type box2i): (0 0) - (23 15)"), std::string::npos) << text;
+  }
+}
+
+TEST_F(RenderCli, ValuesBeyondHalfRangeGiveAFloatFileWithoutInf) {
+  std::string bright = std::string(kSmallScene) + kRenderBlock;
+  bright.replace(bright.find("r: 10 g: 10 b: 10"), 17, "r: 1e9 g: 1e9 b: 1e9");
+  auto scene = write("bright.txtpb", bright);
+  auto out = dir_ / "bright.exr";
+  auto r = runTessera("render " + scene.string() + " -o " + out.string() + " --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("float"), std::string::npos) << r.output;  // the warning
+  ExrImage img = readExrFile(out);
+  EXPECT_EQ(img.storedType, ExrPixelType::Float);
+  float maxV = 0;
+  for (float v : img.image.pixels) {
+    ASSERT_TRUE(std::isfinite(v));
+    maxV = std::max(maxV, v);
+  }
+  EXPECT_GT(maxV, 65504.0f);
+}
+
+TEST_F(RenderCli, MissingSceneFileIsAClearError) {
+  auto r = runTessera("render " + (dir_ / "nope.txtpb").string() + " -o " + (dir_ / "o.exr").string());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("nope.txtpb: no such file"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "o.exr"));
+}
+
+TEST_F(RenderCli, MalformedSceneNamesTheLine) {
+  auto scene = write("bad.txtpb", "camera {\n  fov_degrees: 40\n  width: 10\n  height: {\n}\n");
+  auto r = runTessera("render " + scene.string() + " -o " + (dir_ / "o.exr").string());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("bad.txtpb: line 4"), std::string::npos) << r.output;
+}
+
+TEST_F(RenderCli, UnknownFieldIsNamed) {
+  auto scene = write("unk.txtpb", std::string(kSmallScene) + "\nrender { sample_count: 3 }\n");
+  auto r = runTessera("render " + scene.string() + " -o " + (dir_ / "o.exr").string());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("sample_count"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("line 7"), std::string::npos) << r.output;
+}
+
+TEST_F(RenderCli, NegativeSampleCountIsRefused) {
+  auto scene = write("s.txtpb", std::string(kSmallScene) + kRenderBlock);
+  auto r = runTessera("render " + scene.string() + " -o " + (dir_ / "o.exr").string() +
+                      " --spp -4");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("--spp"), std::string::npos) << r.output;
+  auto inFile = write("neg.txtpb", std::string(kSmallScene) + "render { samples_per_pixel: -4 }\n");
+  r = runTessera("render " + inFile.string() + " -o " + (dir_ / "o.exr").string());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("samples_per_pixel"), std::string::npos) << r.output;
+}
+
+TEST_F(RenderCli, SemanticErrorsNameTheFieldPath) {
+  std::string text = std::string(kSmallScene) + kRenderBlock;
+  text += "materials { name: \"glass\" ior: 0.5 }\n";
+  auto scene = write("ior.txtpb", text);
+  auto r = runTessera("render " + scene.string() + " -o " + (dir_ / "o.exr").string());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("materials[1].ior must be >= 1"), std::string::npos) << r.output;
+}
+
+TEST_F(RenderCli, ObjRendersDirectlyWithCameraFlags) {
+  fs::path obj = fs::path(TESSERA_SOURCE_DIR) / "scenes/cornell-box/cornell_box.obj";
+  auto out = dir_ / "box.exr";
+  auto r = runTessera("render " + obj.string() + " -o " + out.string() +
+                      " --look-from 278,273,-800 --look-at 278,273,0 --fov 39.3 --res 16x16 "
+                      "--spp 4 --integrator path --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  ExrImage img = readExrFile(out);
+  EXPECT_EQ(img.image.width, 16);
+  double sum = 0;
+  for (float v : img.image.pixels) sum += v;
+  EXPECT_GT(sum, 0);
+}
+
+TEST_F(RenderCli, NonFiniteCoordinatesAreRefusedNamingTheObject) {
+  std::string text = std::string(kSmallScene) + kRenderBlock;
+  text += "objects { name: \"broken\" material: \"white\" sphere { center { x: nan y: 0 z: 0 } radius: 1 } }\n";
+  auto scene = write("nan.txtpb", text);
+  auto r = runTessera("render " + scene.string() + " -o " + (dir_ / "o.exr").string());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("objects[1] ('broken').sphere.center.x must be a finite number"),
+            std::string::npos)
+      << r.output;
+}
+
+}  // namespace
+}  // namespace tessera

@@ -64,6 +64,26 @@ TEST(ImageTextures, ReadsPngJpegExrAndHdrAsLinearValues) {
             textures.load(dir / "tex_grey.png", "grey", "map_Kd").index);
 }
 
+TEST(ImageTextures, SixteenBitAndAlphaAndGreyImages) {
+  TempDirectory dir;
+  ImageTextures textures;
+  // 16-bit PNG: sRGB-decoded at full precision (kept as float, not half).
+  const float encoded = 40000.0f / 65535.0f;
+  writeConstant(dir / "tex_deep.png", 8, 8, 3, encoded, OIIO::TypeDesc::UINT16);
+  const TextureId deep = textures.load(dir / "tex_deep.png", "deep", "map_Kd");
+  EXPECT_NEAR(textures.lookupColor(deep, {0.5f, 0.5f}, {}).y, srgbToLinear(encoded), 1e-4f);
+  // RGBA: the colour channels are decoded and looked up (alpha is not part of the colour).
+  writeConstant(dir / "tex_rgba.png", 8, 8, 4, encoded, OIIO::TypeDesc::UINT16);
+  const TextureId rgba = textures.load(dir / "tex_rgba.png", "leaf", "map_Kd");
+  EXPECT_EQ(textures.channelCount(rgba), 4);
+  EXPECT_NEAR(textures.lookupColor(rgba, {0.5f, 0.5f}, {}).z, srgbToLinear(encoded), 1e-4f);
+  // One grey channel replicates into RGB.
+  writeConstant(dir / "tex_grey1.exr", 8, 8, 1, 0.25f, OIIO::TypeDesc::FLOAT);
+  const TextureId grey = textures.load(dir / "tex_grey1.exr", "grey", "map_Kd");
+  EXPECT_EQ(textures.lookupColor(grey, {0.2f, 0.7f}, {}), Imath::C3f(0.25f));
+  EXPECT_EQ(textures.meanColor(grey), Imath::C3f(0.25f));
+}
+
 void expectErrorNames(const std::function<void()>& action, const std::vector<std::string>& parts) {
   try {
     action();

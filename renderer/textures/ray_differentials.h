@@ -27,7 +27,7 @@ Imath::V3f unitDirectionDifferential(const Imath::V3f& unnormalised, const Imath
 // hits the tangent plane with normal n at distance t (as in pbrt: intersect the offset rays
 // with the tangent plane). Empty when the ray runs parallel to the plane.
 struct SurfaceDifferential {
-  Imath::V3f dPdx, dPdy;
+  Imath::V3f dPdx{0.0f, 0.0f, 0.0f}, dPdy{0.0f, 0.0f, 0.0f};
 };
 std::optional<SurfaceDifferential> transferToSurface(const RayDifferential& ray,
                                                      const Imath::V3f& d, float t,

@@ -11,6 +11,8 @@ namespace tessera::textures {
 namespace {
 
 const Imath::V3f kOrigin(0.2f, -0.1f, 3.0f);
+// A flat surface's normal does not change (Imath vectors are not zeroed by {}).
+const Imath::V3f kNoChange(0.0f, 0.0f, 0.0f);
 
 struct Traced {
   Imath::V3f d, p, n, reflected, refracted;
@@ -81,12 +83,13 @@ TEST(RayDifferentials, FlatMirrorMirrorsTheDifferentialsAndTotalReflectionIsRepo
   const auto surface = transferToSurface(ray, d, 2.0f, n);
   ASSERT_TRUE(surface.has_value());
   EXPECT_NEAR(surface->dPdx.z, 0.0f, 1e-7f);  // stays in the plane
-  const RayDifferential r = reflectDifferential(ray, d, n, *surface, {}, {});
+  const RayDifferential r = reflectDifferential(ray, d, n, *surface, kNoChange, kNoChange);
   EXPECT_NEAR((r.dDdx - Imath::V3f(0.01f, 0.0f, -0.002f)).length(), 0.0f, 1e-7f);
   EXPECT_NEAR((r.dDdy - Imath::V3f(0.0f, 0.01f, 0.003f)).length(), 0.0f, 1e-7f);
   // From glass into air at 60 degrees incidence: beyond the critical angle of 41.8 degrees.
   const Imath::V3f grazing(std::sin(1.047f), 0.0f, -std::cos(1.047f));
-  EXPECT_FALSE(refractDifferential(ray, grazing, n, 1.5f, *surface, {}, {}).has_value());
+  EXPECT_FALSE(
+      refractDifferential(ray, grazing, n, 1.5f, *surface, kNoChange, kNoChange).has_value());
   // A ray parallel to the plane has no hit differential.
   EXPECT_FALSE(transferToSurface(ray, {1, 0, 0}, 1.0f, n).has_value());
 }

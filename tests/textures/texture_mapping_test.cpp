@@ -55,7 +55,8 @@ TEST(CylindricalMapping, HearnBakerQuarterCylinderExample) {
   expectNear(at(0.5f, 0.25f), {r * std::cos(kPi / 4), r * std::sin(kPi / 4), 0.25f}, 1e-6f);
   // And back: the point (r cos 30deg, r sin 30deg, 0.75) has s = 1/3, t = 0.75.
   const Imath::V3f p(r * std::cos(kPi / 6), r * std::sin(kPi / 6), 0.75f);
-  const TextureCoordinates st = toTextureCoordinates(cylinder.parameterize(p), quarter, {}, {});
+  const TextureCoordinates st =
+      toTextureCoordinates(cylinder.parameterize(p), quarter, Imath::V3f(0.0f), Imath::V3f(0.0f));
   EXPECT_NEAR(st.st.x, 1.0f / 3.0f, 1e-6f);
   EXPECT_NEAR(st.st.y, 0.75f, 1e-6f);
   // Along s the surface moves r pi/2 per unit of s, tangentially.
@@ -155,7 +156,8 @@ TEST(TextureFootprint, PixelDifferentialsProjectOntoTheTangentPlane) {
   EXPECT_NEAR(c.footprint.dtdy, 0.08f, 1e-7f);
   // Non-orthogonal tangents: dPdx = a dPdu + b dPdv is recovered exactly.
   const SurfaceParameterization skew{{0, 0}, {1, 0, 0}, {1, 1, 0}};
-  const TextureCoordinates k = toTextureCoordinates(skew, {}, {0.3f + 0.5f, 0.5f, 0.0f}, {});
+  const TextureCoordinates k =
+      toTextureCoordinates(skew, {}, {0.3f + 0.5f, 0.5f, 0.0f}, Imath::V3f(0.0f));
   EXPECT_NEAR(k.footprint.dsdx, 0.3f, 1e-6f);
   EXPECT_NEAR(k.footprint.dtdx, 0.5f, 1e-6f);
   // Degenerate tangents give no footprint rather than NaN.

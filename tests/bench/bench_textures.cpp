@@ -77,6 +77,27 @@ BENCHMARK(BM_ImageLookup)
     ->Arg(static_cast<int>(TextureFilter::kTrilinear))
     ->Arg(static_cast<int>(TextureFilter::kNearestLevel));
 
+// Scene-preparation cost of one texture: read, sRGB-decode, mip-map into the cache, open.
+void BM_LoadTexture(benchmark::State& state) {
+  TextureFixture& f = fixture();
+  const int size = static_cast<int>(state.range(0));
+  const std::string file = (f.dir / ("tex_load_" + std::to_string(size) + ".png")).string();
+  {
+    std::vector<uint8_t> pixels(static_cast<size_t>(size) * size * 3);
+    for (size_t i = 0; i < pixels.size(); ++i) pixels[i] = static_cast<uint8_t>((i * 37) & 255);
+    auto out = OIIO::ImageOutput::create(file);
+    out->open(file, OIIO::ImageSpec(size, size, 3, OIIO::TypeDesc::UINT8));
+    out->write_image(OIIO::TypeDesc::UINT8, pixels.data());
+    out->close();
+  }
+  for (auto _ : state) {
+    ImageTextures textures;  // fresh each time: load() would otherwise return the cached id
+    benchmark::DoNotOptimize(textures.load(file, "bench", "map_Kd"));
+  }
+  state.SetItemsProcessed(state.iterations() * size * size);
+}
+BENCHMARK(BM_LoadTexture)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
+
 void BM_PerlinNoise(benchmark::State& state) {
   const PerlinNoise noise(1);
   uint32_t i = 0;

@@ -4,7 +4,9 @@
 
 #include <stdexcept>
 
+#include "renderer/image_io/exr_file.h"
 #include "renderer/image_io/exr_memory.h"
+#include "renderer/image_io/png_preview.h"
 #include "renderer/image_io/tiled_frame_writer.h"
 #include "scheduler/output_pattern.h"
 
@@ -45,6 +47,10 @@ std::string FrameAssembler::assemble(const JobRecord& job, const Task& assembly,
     writer.writeTile(decoded.image, {tile.x0, tile.y0});
   }
   writer.finish();
+  if (job.spec.write_preview()) {
+    // The preview is made from the file as written, so it shows exactly what was delivered.
+    writePngPreview(outputRoot_ / previewPath(relative), readExrFile(target).image);
+  }
   return relative;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // Builds a finished frame from its spooled tiles and moves it into place atomically (with a PNG
-// preview beside it). Tiles are combined in the graph's fixed order, so the bytes of the frame
+// preview beside it when the job asks for one). Tiles are combined in the graph's fixed order, so the bytes of the frame
 // do not depend on which worker sent which tile first.
 #include <filesystem>
 #include <string>

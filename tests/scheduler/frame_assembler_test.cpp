@@ -30,7 +30,9 @@ std::vector<std::string> renderJob(unsigned seed, const std::filesystem::path& r
   TileSpool spool(root / "spool");
   TileIntake intake(scheduler, spool);
   FrameAssembler assembler(root / "out", spool);
-  const std::string id = scheduler.submit(testing::smallJob(2));
+  JobRecord job = testing::smallJob(2);
+  job.spec.set_write_preview(true);
+  const std::string id = scheduler.submit(job);
   std::vector<LeaseGrant> grants;
   while (auto grant = scheduler.lease("w")) grants.push_back(*grant);
   std::shuffle(grants.begin(), grants.end(), std::mt19937(seed));
@@ -61,6 +63,18 @@ TEST(FrameAssembler, FrameHoldsEveryTileAtItsPlace) {
         for (size_t c = 0; c < 4; ++c)
           ASSERT_EQ(image.image.at(x, y, c), testing::expectedValue(frame, x, y, c))
               << "frame " << frame << " pixel " << x << "," << y;
+  }
+  // A PNG preview of the frame's size stands beside each frame.
+  for (int frame = 1; frame <= 2; ++frame) {
+    const std::string png = fileBytes(root / "out" / fmt::format("out/shot.{:04}.png", frame));
+    ASSERT_GT(png.size(), 24u);
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+    auto bigEndian = [&](size_t at) {
+      return (uint8_t(png[at]) << 24) | (uint8_t(png[at + 1]) << 16) | (uint8_t(png[at + 2]) << 8) |
+             uint8_t(png[at + 3]);
+    };
+    EXPECT_EQ(bigEndian(16), 100u);  // IHDR width
+    EXPECT_EQ(bigEndian(20), 70u);   // IHDR height
   }
   std::filesystem::remove_all(root);
 }

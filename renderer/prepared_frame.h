@@ -82,6 +82,9 @@ class PreparedFrame {
   const v1::Scene& scene() const { return scene_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
   const RadiositySolutionView* radiosity() const { return radiosity_.get(); }
+  // Attaches a solved radiosity solution (before the frame is shared between threads).
+  void attachRadiosity(std::unique_ptr<RadiositySolutionView> solution);
+  RenderPlan& mutablePlan() { return plan_; }
   // World-space triangles of static diffuse geometry with material ids (for radiosity meshing).
   struct StaticTriangle {
     Vec3 p[3];
@@ -92,6 +95,8 @@ class PreparedFrame {
   std::vector<StaticTriangle> staticTriangles() const;
   const std::vector<Material>& materials() const { return materials_; }
   float sceneRadius() const { return sceneRadius_; }
+  // The Embree scene itself, for benchmarks that compare against bare Embree calls.
+  RTCScene embreeScene() const { return scene3_; }
 
   struct Mesh {
     std::vector<Vec3> positions;

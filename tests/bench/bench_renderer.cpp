@@ -1,0 +1,100 @@
+// Renderer throughput: the full pipeline's primary rays against a bare rtcIntersect1 loop over
+// the same rays and scene, and the Cornell box at 512 x 512, 16 spp, on 1 and 2 threads.
+#include <benchmark/benchmark.h>
+#include <tbb/task_arena.h>
+
+#include "renderer/frame_renderer.h"
+#include "renderer/prepared_frame.h"
+#include "renderer/scene_loader.h"
+
+namespace {
+using namespace tessera;
+
+v1::Scene cornell(int res, uint32_t spp, uint32_t depth) {
+  v1::Scene s = loadSceneFile(std::string(TESSERA_BENCH_SOURCE_DIR) +
+                              "/scenes/cornell-box/cornell_box.txtpb");
+  s.mutable_camera()->set_width(res);
+  s.mutable_camera()->set_height(res);
+  s.mutable_render()->set_samples_per_pixel(spp);
+  s.mutable_render()->set_max_depth(depth);
+  return s;
+}
+
+const std::string& assets() {
+  static std::string a = std::string(TESSERA_BENCH_SOURCE_DIR) + "/scenes/cornell-box";
+  return a;
+}
+
+void BM_PrimaryRaysFullPipeline(benchmark::State& state) {
+  // max_depth 0: camera ray, hit, emission; no shading rays.
+  v1::Scene s = cornell(256, 16, 0);
+  PreparedFrame frame(s, assets(), 0);
+  tbb::task_arena one(1);
+  for (auto _ : state) {
+    one.execute([&] { benchmark::DoNotOptimize(renderFrame(frame, 64)); });
+  }
+  state.counters["rays/s"] =
+      benchmark::Counter(256.0 * 256 * 16 * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PrimaryRaysFullPipeline)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PrimaryRaysBareEmbree(benchmark::State& state) {
+  v1::Scene s = cornell(256, 16, 0);
+  PreparedFrame frame(s, assets(), 0);
+  // The same jittered camera rays, generated up front so only rtcIntersect1 is timed.
+  std::vector<Ray> rays;
+  for (int y = 0; y < 256; ++y)
+    for (int x = 0; x < 256; ++x)
+      for (int k = 0; k < 16; ++k)
+        rays.push_back(frame.camera().generateRay(x + (k % 4 + 0.5f) / 4, y + (k / 4 + 0.5f) / 4,
+                                                  Vec2(0.5f, 0.5f), 0));
+  RTCScene scene = frame.embreeScene();
+  for (auto _ : state) {
+    unsigned hits = 0;
+    for (const Ray& r : rays) {
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      RTCRayHit rh;
+      rh.ray.org_x = r.origin.x;
+      rh.ray.org_y = r.origin.y;
+      rh.ray.org_z = r.origin.z;
+      rh.ray.dir_x = r.direction.x;
+      rh.ray.dir_y = r.direction.y;
+      rh.ray.dir_z = r.direction.z;
+      rh.ray.tnear = 0;
+      rh.ray.tfar = std::numeric_limits<float>::infinity();
+      rh.ray.time = 0;
+      rh.ray.mask = ~0u;
+      rh.ray.id = 0;
+      rh.ray.flags = 0;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene, &ctx, &rh);
+      hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    }
+    benchmark::DoNotOptimize(hits);
+  }
+  state.counters["rays/s"] =
+      benchmark::Counter(double(rays.size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PrimaryRaysBareEmbree)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_CornellBox512x512x16spp(benchmark::State& state) {
+  v1::Scene s = cornell(512, 16, 64);
+  PreparedFrame frame(s, assets(), 0);
+  tbb::task_arena arena(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    arena.execute([&] { benchmark::DoNotOptimize(renderFrame(frame, 64)); });
+  }
+}
+BENCHMARK(BM_CornellBox512x512x16spp)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

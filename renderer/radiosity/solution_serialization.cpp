@@ -6,94 +6,20 @@
 #include <cmath>
 #include <cstring>
 
+#include "renderer/radiosity/byte_stream.h"
 #include "renderer/radiosity/radiosity_error.h"
 
 namespace tessera::radiosity {
-
-static_assert(std::endian::native == std::endian::little,
-              "solution bytes are little-endian and written by memcpy");
 
 namespace {
 
 constexpr char kMagic[8] = {'T', 'S', 'R', 'A', 'D', 'S', 'O', 'L'};
 constexpr uint32_t kVersion = 1;
 
-class Writer {
- public:
-  template <typename T>
-  void put(const T& v) {
-    const auto* p = reinterpret_cast<const uint8_t*>(&v);
-    bytes.insert(bytes.end(), p, p + sizeof(T));
-  }
-  void colour(const Imath::C3f& c) {
-    put(c.x);
-    put(c.y);
-    put(c.z);
-  }
-  void colours(const std::vector<Imath::C3f>& cs) {
-    for (const auto& c : cs) colour(c);
-  }
-  std::vector<uint8_t> bytes;
-};
-
-class Reader {
- public:
-  explicit Reader(const std::vector<uint8_t>& bytes) : bytes_(bytes) {}
-  template <typename T>
-  T get(const char* field) {
-    need(sizeof(T), field);
-    T v;
-    std::memcpy(&v, bytes_.data() + offset_, sizeof(T));
-    offset_ += sizeof(T);
-    return v;
-  }
-  void need(size_t size, const char* field) const {
-    if (bytes_.size() - offset_ < size)
-      throw RadiosityError(fmt::format(
-          "radiosity solution bytes: truncated at offset {} reading '{}' (need {} bytes, {} left)",
-          offset_, field, size, bytes_.size() - offset_));
-  }
-  // A count of items of `itemSize` bytes each that must fit in what is left.
-  uint64_t count(const char* field, size_t itemSize) {
-    const size_t at = offset_;
-    const uint64_t n = get<uint64_t>(field);
-    if (itemSize > 0 && n > (bytes_.size() - offset_) / itemSize)
-      throw RadiosityError(fmt::format(
-          "radiosity solution bytes: '{}' at offset {} says {} items, but only {} bytes follow",
-          field, at, n, bytes_.size() - offset_));
-    return n;
-  }
-  float finite(const char* field) {
-    const size_t at = offset_;
-    const float v = get<float>(field);
-    if (!std::isfinite(v))
-      throw RadiosityError(
-          fmt::format("radiosity solution bytes: '{}' at offset {} is {}, expected a finite value",
-                      field, at, v));
-    return v;
-  }
-  Imath::C3f colour(const char* field) {
-    const float r = finite(field), g = finite(field), b = finite(field);
-    return Imath::C3f(r, g, b);
-  }
-  std::vector<Imath::C3f> colours(size_t n, const char* field) {
-    std::vector<Imath::C3f> cs;
-    cs.reserve(n);
-    for (size_t i = 0; i < n; ++i) cs.push_back(colour(field));
-    return cs;
-  }
-  size_t offset() const { return offset_; }
-  size_t size() const { return bytes_.size(); }
-
- private:
-  const std::vector<uint8_t>& bytes_;
-  size_t offset_ = 0;
-};
-
 }  // namespace
 
 std::vector<uint8_t> serializeSolution(const RadiositySolution& s) {
-  Writer w;
+  ByteWriter w;
   for (char c : kMagic) w.put(c);
   w.put(kVersion);
   w.put(s.key);
@@ -136,7 +62,7 @@ std::vector<uint8_t> serializeSolution(const RadiositySolution& s) {
 }
 
 RadiositySolution deserializeSolution(const std::vector<uint8_t>& bytes) {
-  Reader r(bytes);
+  ByteReader r(bytes, "radiosity solution bytes");
   r.need(sizeof(kMagic), "magic");
   if (std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
     throw RadiosityError(

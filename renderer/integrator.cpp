@@ -66,12 +66,14 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSa
       primary->normal = hit->ns;
       primary->albedo = m.hasDiffuse() ? m.diffuse : m.specular;
     }
-    if ((countEmission || !hit->emitterSampled) && m.isEmissive() && (hit->frontFace || m.twoSided))
-      L += throughput * m.emission;
     if (kind == IntegratorKind::kRadiosity) {
+      // The solution's B / pi already includes the emission of surfaces in the solution.
       if (radiosity) L += throughput * radiosity->radiance(*hit);
       break;
     }
+    if ((countEmission || !hit->emitterSampled) && m.isEmissive() &&
+        (hit->frontFace || m.twoSided))
+      L += throughput * m.emission;
     if (depth >= maxDepth) break;
     Bsdf bsdf(m, hit->ns, hit->ng, hit->frontFace);
     Vec3 wo = -ray.direction;

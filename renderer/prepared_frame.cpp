@@ -582,6 +582,7 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
       uint32_t i0 = mesh.indices[3 * hit.primitive], i1 = mesh.indices[3 * hit.primitive + 1],
                i2 = mesh.indices[3 * hit.primitive + 2];
       float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
+      hit.barycentric = Vec2(u, v);
       const Vec3 &a = mesh.positions[i0], &b = mesh.positions[i1], &c = mesh.positions[i2];
       pObj = a * w + b * u + c * v;
       ngObj = normalizedSafe((b - a).cross(c - a));

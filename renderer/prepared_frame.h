@@ -28,6 +28,7 @@ struct SurfaceHit {
   Vec3 p{0, 0, 0};   // the point, reconstructed on the surface (barycentric or projected)
   Vec3 ng{0, 0, 1};  // unit geometric normal, on the front side
   Vec3 ns{0, 0, 1};  // unit shading normal, same side as ng
+  Vec2 barycentric{0, 0};  // Embree's (u, v) on a triangle: p = (1-u-v) p0 + u p1 + v p2
   Vec2 uv{0, 0};     // surface parameterisation (OBJ texcoords where present)
   float t = 0;       // ray distance
   bool frontFace = true;

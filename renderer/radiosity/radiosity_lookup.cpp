@@ -75,6 +75,30 @@ RadiositySample lookupRadiosity(const RadiositySolution& s, int surface, int tri
   return blend(s, patch, vertices, w, withAmbient);
 }
 
+RadiositySample lookupRadiosityAt(const RadiositySolution& s, const RadiositySurface& surface,
+                                  int surfaceIndex, int triangle, const Imath::V3f& point,
+                                  bool back, bool withAmbient) {
+  if (triangle < 0 || static_cast<size_t>(triangle) >= surface.triangles.size())
+    throw RadiosityError(fmt::format("radiosity lookup: surface {} has no triangle {} (it has {})",
+                                     surfaceIndex, triangle, surface.triangles.size()));
+  const auto& t = surface.triangles[triangle];
+  for (uint32_t index : t)
+    if (index >= surface.positions.size())
+      throw RadiosityError(fmt::format("radiosity lookup: surface {} triangle {} uses vertex {}",
+                                       surfaceIndex, triangle, index));
+  const Imath::V3d p0(surface.positions[t[0]]), p1(surface.positions[t[1]]),
+      p2(surface.positions[t[2]]);
+  // Barycentrics by least squares on the two edges (the point's off-plane part drops out).
+  const Imath::V3d e1 = p1 - p0, e2 = p2 - p0, d = Imath::V3d(point) - p0;
+  const double a = e1.dot(e1), b = e1.dot(e2), c = e2.dot(e2);
+  const double det = a * c - b * b;
+  if (!(det > 0.0)) return {};
+  const double u = (c * d.dot(e1) - b * d.dot(e2)) / det;
+  const double v = (a * d.dot(e2) - b * d.dot(e1)) / det;
+  return lookupRadiosity(s, surfaceIndex, triangle, static_cast<float>(u), static_cast<float>(v),
+                         back, withAmbient);
+}
+
 RadiositySample lookupPatch(const RadiositySolution& s, int patch, float w1, float w2,
                             bool withAmbient) {
   if (patch < 0 || static_cast<size_t>(patch) >= s.patchCount())

@@ -6,6 +6,7 @@
 #include <Imath/ImathColor.h>
 
 #include "renderer/radiosity/radiosity_solution.h"
+#include "renderer/radiosity/radiosity_surface.h"
 
 namespace tessera::radiosity {
 
@@ -21,6 +22,13 @@ struct RadiositySample {
 // solution does not have; (u, v) outside the triangle are clamped onto it.
 RadiositySample lookupRadiosity(const RadiositySolution& solution, int surface, int triangle,
                                 float u, float v, bool back = false, bool withAmbient = false);
+
+// The same at a world-space point on that triangle of `surface` (the input the solution was
+// solved from): the point is projected onto the triangle's plane and its barycentrics computed.
+RadiositySample lookupRadiosityAt(const RadiositySolution& solution,
+                                  const RadiositySurface& surface, int surfaceIndex, int triangle,
+                                  const Imath::V3f& point, bool back = false,
+                                  bool withAmbient = false);
 
 // The same on one patch, with barycentrics (w1, w2) on its own vertices 1 and 2.
 RadiositySample lookupPatch(const RadiositySolution& solution, int patch, float w1, float w2,

@@ -160,6 +160,24 @@ TEST(RadiosityLookup, InterpolatesBetweenVertexValues) {
   EXPECT_GE(lookupRadiosity(solution, 0, 0, 5.0f, -3.0f).patch, 0);
 }
 
+TEST(RadiosityLookup, ByPointEqualsByBarycentrics) {
+  const auto room = cornellLikeRoom();
+  const RadiositySolution solution = solveRadiosity(room, quick());
+  const RadiositySurface& back = room[2];
+  const auto& t = back.triangles[1];
+  for (float u : {0.05f, 0.3f, 0.6f}) {
+    const float v = 0.25f * (1.0f - u);
+    const Imath::V3f p =
+        back.positions[t[0]] * (1.0f - u - v) + back.positions[t[1]] * u + back.positions[t[2]] * v;
+    // Slightly off the plane, as a ray hit would be.
+    const RadiositySample byPoint =
+        lookupRadiosityAt(solution, back, 2, 1, p + Imath::V3f(0, 0, -1e-4f));
+    const RadiositySample byBary = lookupRadiosity(solution, 2, 1, u, v);
+    EXPECT_EQ(byPoint.patch, byBary.patch);
+    EXPECT_NEAR(byPoint.radiosity.y, byBary.radiosity.y, 1e-4f * byBary.radiosity.y);
+  }
+}
+
 TEST(RadiosityLookup, FurnaceIsUniformEverywhere) {
   auto box = closedBox(1.0f, Imath::C3f(0.5f));
   for (auto& f : box) f.emission = Imath::C3f(1.0f);

@@ -65,6 +65,23 @@ TEST(Furnace, ProgressiveSolvesToEOverOneMinusRho) {
                   1e-5 * (1.0 + rho / (1.0 - rho)) + 1e-5);
 }
 
+// The whole solve, not only the form factors, is independent of the scene's scale.
+TEST(Furnace, HoldsAtTinyAndHugeScales) {
+  for (float scale : {1e-3f, 1e5f}) {
+    auto box = closedBox(scale, Imath::C3f(0.7f));
+    for (auto& face : box) face.emission = Imath::C3f(1.0f);
+    for (RadiositySolver solver : {RadiositySolver::kGaussSeidel, RadiositySolver::kProgressive}) {
+      RadiositySettings s = furnaceSettings(solver);
+      s.patchSize = 0.6 * scale;
+      const RadiositySolution solution = solveRadiosity(box, s);
+      ASSERT_TRUE(solution.report.converged) << solution.report.message;
+      double mean = 0.0;
+      for (const auto& b : solution.patchRadiosity) mean += b.x / solution.patchCount();
+      EXPECT_NEAR(mean * 0.3, 1.0, 1e-3) << toString(solver) << " at scale " << scale;
+    }
+  }
+}
+
 // The ambient term makes an early, unconverged progressive solution right on average: the
 // area-weighted mean of B + rho * ambient is E / (1 - rho) after any number of shots.
 TEST(Furnace, AmbientTermCompletesAnEarlySolution) {

@@ -244,6 +244,17 @@ TEST(RadiositySolve, SnapshotsComeAfterEveryKShots) {
   EXPECT_LE(shots.back(), solution.report.shots);
 }
 
+TEST(RadiositySolve, EmptyAndDarkScenesSolveToZero) {
+  const RadiositySolution empty = solveRadiosity({}, quick());
+  EXPECT_EQ(empty.patchCount(), 0u);
+  EXPECT_TRUE(empty.report.converged);
+  EXPECT_NE(empty.report.message.find("no patch emits"), std::string::npos);
+  auto dark = cornellLikeRoom();
+  dark[5].emission = Imath::C3f(0.0f);
+  const RadiositySolution solution = solveRadiosity(dark, quick());
+  for (const auto& b : solution.patchRadiosity) EXPECT_EQ(b, Imath::C3f(0.0f));
+}
+
 TEST(RadiositySolve, RefusesBadSettingsByName) {
   RadiositySettings s = quick();
   s.hemicubeResolution = 33;

@@ -7,5 +7,6 @@ namespace tessera::node {
 
 void registerRenderCommand(CLI::App& app, int& exitCode);   // render_command.cpp
 void registerCompareCommand(CLI::App& app, int& exitCode);  // compare_command.cpp
+void registerFarmCommands(CLI::App& app, int& exitCode);    // farm_commands.cpp
 
 }  // namespace tessera::node

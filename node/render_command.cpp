@@ -97,7 +97,8 @@ int runRender(const RenderArgs& args) {
   options.clampToHalf = scene.render().output().clamp_to_half();
   for (int f : frames) {
     auto start = std::chrono::steady_clock::now();
-    PreparedFrame frame(scene, assetRoot, f);
+    auto prepared = prepareFrame(scene, assetRoot, f);
+    const PreparedFrame& frame = *prepared;
     for (const auto& w : frame.warnings()) spdlog::warn("{}", w);
     if (!args.quiet)
       for (const auto& n : frame.plan().notes) spdlog::info("plan: {}", n);

@@ -1,0 +1,149 @@
+#include "renderer/radiosity_bridge.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "renderer/radiosity/radiosity_lookup.h"
+#include "renderer/radiosity/radiosity_settings_proto.h"
+#include "renderer/radiosity/radiosity_solve.h"
+#include "renderer/radiosity_view.h"
+
+namespace tessera {
+namespace {
+
+radiosity::SolutionCache& processCache() {
+  static radiosity::SolutionCache cache;
+  return cache;
+}
+
+class SolutionView final : public RadiositySolutionView {
+ public:
+  SolutionView(std::shared_ptr<const radiosity::RadiositySolution> solution,
+               std::vector<std::vector<RadiosityTriangleRef>> refs)
+      : solution_(std::move(solution)), refs_(std::move(refs)) {}
+
+  Color radiance(const SurfaceHit& hit) const override {
+    auto s = sample(hit);
+    if (s.patch < 0) {
+      const Material& m = *hit.material;
+      return (hit.frontFace || m.twoSided) ? m.emission : Color(0, 0, 0);
+    }
+    return s.radiosity * kInvPi;
+  }
+
+  Color indirectIrradiance(const SurfaceHit& hit) const override {
+    auto s = sample(hit);
+    if (s.patch < 0) return Color(0, 0, 0);
+    // The solution stores reflected exitance rho H; the integrator wants H itself, so that
+    // the albedo at the pixel (textured or not) can multiply it.
+    const Imath::C3f& rho = solution_->patchReflectivity[s.patch];
+    Color h(0, 0, 0);
+    for (int c = 0; c < 3; ++c) h[c] = rho[c] > 0 ? s.indirect[c] / rho[c] : 0.0f;
+    return h;
+  }
+
+ private:
+  radiosity::RadiositySample sample(const SurfaceHit& hit) const {
+    if (hit.object < 0 || hit.object >= static_cast<int>(refs_.size())) return {};
+    const auto& perObject = refs_[hit.object];
+    if (hit.primitive < 0 || hit.primitive >= static_cast<int>(perObject.size())) return {};
+    const RadiosityTriangleRef& ref = perObject[hit.primitive];
+    if (ref.surface < 0) return {};
+    float u = hit.barycentric.x, v = hit.barycentric.y;
+    if (ref.swapped) std::swap(u, v);
+    return radiosity::lookupRadiosity(*solution_, ref.surface, ref.triangle, u, v, !hit.frontFace,
+                                      !solution_->report.converged);
+  }
+
+  std::shared_ptr<const radiosity::RadiositySolution> solution_;
+  std::vector<std::vector<RadiosityTriangleRef>> refs_;
+};
+
+}  // namespace
+
+// Defined here, beside its only caller, so that prepared_frame.cpp needs no radiosity headers.
+void PreparedFrame::attachRadiosity(std::unique_ptr<RadiositySolutionView> solution) {
+  radiosity_ = std::move(solution);
+}
+
+RadiosityInput radiosityInput(const PreparedFrame& frame) {
+  RadiosityInput in;
+  const auto& objects = frame.objects();
+  const auto& materials = frame.materials();
+  const v1::Scene& scene = frame.scene();
+  in.refs.resize(objects.size());
+  for (size_t oi = 0; oi < objects.size(); ++oi) {
+    const auto& o = objects[oi];
+    if (o.kind != PreparedFrame::ObjectRecord::Kind::kMesh || o.moving) continue;
+    const auto& mesh = o.mesh;
+    in.refs[oi].resize(mesh.triangleMaterial.size());
+    // Open shapes (quads, polygons) reflect on both sides; OBJ meshes and lights on the front.
+    bool open = oi < static_cast<size_t>(scene.objects_size()) &&
+                scene.objects(static_cast<int>(oi)).shape_case() != v1::Object::kMesh;
+    std::map<int, int> surfaceOfMaterial;
+    for (size_t t = 0; t < mesh.triangleMaterial.size(); ++t) {
+      int mi = mesh.triangleMaterial[t];
+      const Material& m = materials[mi];
+      auto it = surfaceOfMaterial.find(mi);
+      if (it == surfaceOfMaterial.end()) {
+        radiosity::RadiositySurface s;
+        s.name = fmt::format("{} / {}", o.name, m.name.empty() ? "material" : m.name);
+        for (int c = 0; c < 3; ++c) {
+          s.reflectivity[c] = std::clamp(m.diffuse[c], 0.0f, 0.999f);
+          s.emission[c] = kPi * m.emission[c];  // exitance of a diffuse emitter, E = pi L
+        }
+        s.twoSided = open || m.twoSided;
+        if (m.isEmissive()) in.hasEmitters = true;
+        in.surfaces.push_back(std::move(s));
+        it = surfaceOfMaterial.emplace(mi, static_cast<int>(in.surfaces.size() - 1)).first;
+      }
+      auto& surface = in.surfaces[it->second];
+      uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
+      // The renderer's front side follows the author's vertex normals where they exist.
+      bool swapped = false;
+      if (!mesh.normals.empty()) {
+        Vec3 ng = (mesh.positions[i1] - mesh.positions[i0])
+                      .cross(mesh.positions[i2] - mesh.positions[i0]);
+        Vec3 avg = mesh.normals[i0] + mesh.normals[i1] + mesh.normals[i2];
+        swapped = avg.dot(ng) < 0;
+      }
+      uint32_t base = static_cast<uint32_t>(surface.positions.size());
+      surface.positions.push_back(mesh.positions[i0]);
+      surface.positions.push_back(mesh.positions[swapped ? i2 : i1]);
+      surface.positions.push_back(mesh.positions[swapped ? i1 : i2]);
+      surface.triangles.push_back({base, base + 1, base + 2});
+      in.refs[oi][t] = {it->second, static_cast<int>(surface.triangles.size() - 1), swapped};
+    }
+  }
+  return in;
+}
+
+void prepareRadiosity(PreparedFrame& frame) {
+  RenderPlan& plan = frame.mutablePlan();
+  const auto requested = frame.scene().render().integrator();
+  bool explicitRadiosity =
+      requested == v1::INTEGRATOR_RADIOSITY || requested == v1::INTEGRATOR_HYBRID;
+  if (!explicitRadiosity && requested != v1::INTEGRATOR_AUTO) return;
+  RadiosityInput input = radiosityInput(frame);
+  if (!explicitRadiosity) {
+    if (!plan.needsRadiosity || !input.hasEmitters) {
+      plan.notes.push_back(
+          input.hasEmitters ? "radiosity: not used (no diffuse surface to interreflect)"
+                            : "radiosity: not used (no emissive surfaces or area lights for it to "
+                              "shoot from; point lights are traced directly)");
+      return;
+    }
+    plan.integrator = IntegratorKind::kHybrid;
+    plan.notes.push_back(
+        "integrator: hybrid (auto; diffuse interreflection from area emitters: radiosity for "
+        "diffuse indirect light, distributed ray tracing for direct light and specular paths)");
+  }
+  radiosity::RadiositySettings settings = radiosity::fromProto(frame.scene().render().radiosity());
+  auto solution = radiosity::solveRadiosityCached(input.surfaces, settings, processCache());
+  const auto& r = solution->report;
+  plan.notes.push_back(fmt::format("radiosity: {} patches, {}; {}", r.patches,
+                                   r.converged ? "converged" : "NOT converged", r.message));
+  frame.attachRadiosity(std::make_unique<SolutionView>(solution, std::move(input.refs)));
+}
+
+}  // namespace tessera

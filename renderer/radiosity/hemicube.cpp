@@ -122,13 +122,21 @@ void HemicubeFormFactors::computeRow(int shooter, FormFactorRow& row) const {
                  bitangents[o]);
 
   std::vector<int> seen(perOrigin * from.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, seen.size(), 1024),
+  // Packets of 16 consecutive pixels of one hemicube (neighbours on a face: coherent rays).
+  const size_t packetsPerOrigin = (perOrigin + PatchScene::kPacket - 1) / PatchScene::kPacket;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, packetsPerOrigin * from.size(), 64),
                     [&](const tbb::blocked_range<size_t>& range) {
-                      for (size_t k = range.begin(); k != range.end(); ++k) {
-                        const size_t o = k / perOrigin;
-                        const Imath::V3f& d = pixels_[k % perOrigin].direction;
-                        const Imath::V3f world = tangents[o] * d.x + bitangents[o] * d.y + n * d.z;
-                        seen[k] = scene_.firstHit(from[o], world, tNear);
+                      Imath::V3f dirs[PatchScene::kPacket];
+                      for (size_t p = range.begin(); p != range.end(); ++p) {
+                        const size_t o = p / packetsPerOrigin;
+                        const size_t first = (p % packetsPerOrigin) * PatchScene::kPacket;
+                        const int count = static_cast<int>(
+                            std::min<size_t>(PatchScene::kPacket, perOrigin - first));
+                        for (int k = 0; k < count; ++k) {
+                          const Imath::V3f& d = pixels_[first + k].direction;
+                          dirs[k] = tangents[o] * d.x + bitangents[o] * d.y + n * d.z;
+                        }
+                        scene_.firstHits(from[o], dirs, count, tNear, &seen[o * perOrigin + first]);
                       }
                     });
   // Summed in pixel order, so the row does not depend on how the pixels were scheduled.

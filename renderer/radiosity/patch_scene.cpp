@@ -80,11 +80,50 @@ int PatchScene::firstHit(const Imath::V3f& origin, const Imath::V3f& dir, float 
   rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene_, &context, &rayHit);
   if (rayHit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return kMiss;
-  const auto& sides = mesh_.geometryPatches[rayHit.hit.primID];
+  return sideOf(rayHit.hit.primID, dir);
+}
+
+int PatchScene::sideOf(unsigned primitive, const Imath::V3f& dir) const {
+  const auto& sides = mesh_.geometryPatches[primitive];
   // Which side was hit is decided by our own patch normal, not Embree's winding convention.
   const Imath::V3f& frontNormal = mesh_.patches[sides[0]].normal;
   if (dir.dot(frontNormal) < 0.0f) return sides[0];
   return sides[1] >= 0 ? sides[1] : kBackOfOneSided;
+}
+
+void PatchScene::firstHits(const Imath::V3f& origin, const Imath::V3f* dirs, int count, float tNear,
+                           int* seen) const {
+  rays_.fetch_add(static_cast<uint64_t>(count), std::memory_order_relaxed);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) int valid[kPacket];
+  alignas(64) RTCRayHit16 packet;
+  for (int k = 0; k < kPacket; ++k) {
+    const bool used = k < count;
+    const Imath::V3f d = used ? dirs[k] : Imath::V3f(0.0f, 0.0f, 1.0f);
+    valid[k] = used ? -1 : 0;
+    packet.ray.org_x[k] = origin.x;
+    packet.ray.org_y[k] = origin.y;
+    packet.ray.org_z[k] = origin.z;
+    packet.ray.dir_x[k] = d.x;
+    packet.ray.dir_y[k] = d.y;
+    packet.ray.dir_z[k] = d.z;
+    packet.ray.tnear[k] = tNear;
+    packet.ray.tfar[k] = std::numeric_limits<float>::infinity();
+    packet.ray.time[k] = 0.0f;
+    packet.ray.mask[k] = 0xFFFFFFFFu;
+    packet.ray.id[k] = static_cast<unsigned>(k);
+    packet.ray.flags[k] = 0;
+    packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect16(valid, scene_, &context, &packet);
+  for (int k = 0; k < count; ++k)
+    seen[k] = packet.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID
+                  ? kMiss
+                  : sideOf(packet.hit.primID[k], dirs[k]);
 }
 
 bool PatchScene::occluded(const Imath::V3f& origin, const Imath::V3f& dir, float tNear,

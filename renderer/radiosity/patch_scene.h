@@ -27,6 +27,11 @@ class PatchScene {
 
   // The patch hit first along origin + t dir for t in (tNear, inf), or kMiss/kBackOfOneSided.
   int firstHit(const Imath::V3f& origin, const Imath::V3f& dir, float tNear) const;
+  // firstHit for up to 16 rays from one origin as one Embree packet (coherent hemicube rays trace
+  // faster together); seen[k] for k < count. Same answers as firstHit, ray for ray.
+  static constexpr int kPacket = 16;
+  void firstHits(const Imath::V3f& origin, const Imath::V3f* dirs, int count, float tNear,
+                 int* seen) const;
   // Whether anything lies on origin + t dir for t in (tNear, tFar).
   bool occluded(const Imath::V3f& origin, const Imath::V3f& dir, float tNear, float tFar) const;
 
@@ -34,6 +39,7 @@ class PatchScene {
   uint64_t raysTraced() const { return rays_.load(std::memory_order_relaxed); }
 
  private:
+  int sideOf(unsigned primitive, const Imath::V3f& dir) const;
   const PatchMesh& mesh_;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;

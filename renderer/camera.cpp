@@ -97,4 +97,26 @@ Ray Camera::generateRay(float filmX, float filmY, Vec2 lensSample, float timeSam
   return ray;
 }
 
+textures::RayDifferential Camera::rayDifferential(float filmX, float filmY,
+                                                  float timeSample) const {
+  double absTime = shutterOpen_;
+  if (shutterClose_ > shutterOpen_)
+    absTime = shutterOpen_ + timeSample * (shutterClose_ - shutterOpen_);
+  Pose pose = moves_ ? poseAt(absTime) : staticPose_;
+  double aspect = static_cast<double>(width_) / height_;
+  double sx = (2.0 * filmX / width_ - 1.0) * tanHalfFov_ * aspect;
+  double sy = (1.0 - 2.0 * filmY / height_) * tanHalfFov_;
+  Imath::V3d dir = pose.forward + sx * pose.right + sy * pose.up;
+  // One pixel to the right moves sx by 2 tan(fov/2) aspect / width; one down lowers sy.
+  Imath::V3d dDdx = pose.right * (2.0 * tanHalfFov_ * aspect / width_);
+  Imath::V3d dDdy = pose.up * (-2.0 * tanHalfFov_ / height_);
+  auto toF = [](const Imath::V3d& v) {
+    return Vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
+  };
+  textures::RayDifferential d;
+  d.dDdx = textures::unitDirectionDifferential(toF(dir), toF(dDdx));
+  d.dDdy = textures::unitDirectionDifferential(toF(dir), toF(dDdy));
+  return d;
+}
+
 }  // namespace tessera

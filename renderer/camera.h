@@ -1,6 +1,7 @@
 #pragma once
 // A perspective camera with an optional thin lens (depth of field) and keyframed motion.
 // Right-handed look-at as gluLookAt: forward = look_at - position, right = forward x up.
+#include "renderer/textures/ray_differentials.h"
 #include "renderer/util/math.h"
 #include "tessera/v1/scene.pb.h"
 
@@ -20,6 +21,10 @@ class Camera {
   // A ray through film position (x, y) in pixels (continuous, y down), lens sample in [0,1)^2,
   // time sample in [0, 1).
   Ray generateRay(float filmX, float filmY, Vec2 lensSample, float timeSample) const;
+  // How the pinhole ray through (filmX, filmY) changes per pixel step in x and y (Igehy's ray
+  // differentials), the source of texture footprints. A thin lens uses the same differentials:
+  // the footprint of the pixel's cone of rays at the plane of focus.
+  textures::RayDifferential rayDifferential(float filmX, float filmY, float timeSample) const;
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -4,8 +4,18 @@
 //   specular, glossy and transmission lobes;
 // - path: the same plus diffuse bounces with Russian roulette: unbiased, the reference;
 // - hybrid: distributed plus the radiosity solution's indirect diffuse light.
+//
+// Environment maps light the scene by next-event estimation (importance-sampled by luminance)
+// combined with BSDF sampling by the power heuristic: an env sample and a BSDF-sampled ray that
+// escapes are weighted p_a^2 / (p_env^2 + p_bsdf^2). The distributed and hybrid integrators
+// never sample the diffuse lobe, so its env light comes from the env samples alone (weight 1);
+// delta lobes (mirror, glass) see the environment along their one direction (weight 1).
+// A constant environment colour is not sampled: BSDF rays that escape see it, as before.
+#include <optional>
+
 #include "renderer/prepared_frame.h"
 #include "renderer/sampler.h"
+#include "renderer/textures/ray_differentials.h"
 
 namespace tessera {
 
@@ -19,8 +29,24 @@ struct PrimaryInfo {
   Color albedo{0, 0, 0};
 };
 
+// `cameraDifferential`, when given, is carried through mirror reflection and refraction to give
+// textured materials their filter footprints (none: point-sampled textures).
 Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSampler& sampler,
-                       RenderStats* stats, PrimaryInfo* primary);
+                       RenderStats* stats, PrimaryInfo* primary,
+                       const std::optional<textures::RayDifferential>& cameraDifferential = {});
+
+// Light from the environment at a hit by one importance-sampled direction, MIS-weighted
+// against BSDF sampling of `lobes` (see above).
+Color environmentLight(const PreparedFrame& frame, const SurfaceHit& hit, const class Bsdf& bsdf,
+                       const Vec3& wo, float time, LobeSet lobes, PixelSampler& sampler,
+                       RenderStats* stats);
+
+// The power heuristic's weight of a strategy with density `a` against one with density `b`.
+inline float powerHeuristic(float a, float b) {
+  if (!(a > 0)) return 0.0f;
+  if (std::isinf(a)) return 1.0f;
+  return (a * a) / (a * a + b * b);
+}
 
 // Direct light at a hit from the frame's lights (all of them when there are few, one chosen
 // by power otherwise), with shadow rays.

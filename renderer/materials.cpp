@@ -24,7 +24,13 @@ Material makeMaterial(const v1::Material& proto, std::string* warning) {
   m.transmissionGloss = static_cast<float>(proto.transmission_gloss());
   m.emission = toColor(proto.emission());
   m.twoSided = proto.two_sided();
+  if (proto.procedural().kind() != v1::ProceduralTexture::PROCEDURAL_NONE) {
+    // The procedural colour replaces `diffuse`: budget energy for its brighter colour.
+    Color a = toColor(proto.procedural().color_a()), b = toColor(proto.procedural().color_b());
+    m.diffuse = Color(std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z));
+  }
   float opaque = 1.0f - m.coverage;
+  m.diffuseScale = opaque;
   m.diffuse *= opaque;
   m.specular *= opaque;
   float worst = std::max(
@@ -33,6 +39,7 @@ Material makeMaterial(const v1::Material& proto, std::string* warning) {
     float s = opaque / worst;
     m.diffuse *= s;
     m.specular *= s;
+    m.diffuseScale *= s;
     if (warning)
       *warning =
           fmt::format("material '{}': diffuse + specular exceeds 1; scaled by {:.3f}", m.name, s);
@@ -50,19 +57,30 @@ float fresnelDielectric(float cosI, float eta) {
   return 0.5f * (rs * rs + rp * rp);
 }
 
-Bsdf::Bsdf(const Material& m, const Vec3& ns, const Vec3& ng, bool frontFace)
-    : m_(m), frontFace_(frontFace) {
+Bsdf::Bsdf(const Material& m, const Vec3& ns, const Vec3& ng, bool frontFace,
+           const SurfaceShading* shading)
+    : m_(m),
+      diffuse_(shading ? shading->diffuse : m.diffuse),
+      specular_(shading ? shading->specular : m.specular),
+      shininess_(shading ? shading->shininess : m.shininess),
+      frontFace_(frontFace) {
   // Orient both normals to the side the ray came from.
   ns_ = frontFace ? ns : -ns;
   ng_ = frontFace ? ng : -ng;
-  phong_ = !isBlack(m.specular) && !m.specularIsMirror();
-  hasNee_ = m.hasDiffuse() || phong_;
+  if (shading && shading->anisotropic && !m.mirror && !isBlack(specular_)) {
+    textures::AnisotropicGlossParameters p = *shading->anisotropic;
+    p.specular = specular_;
+    anisotropic_.emplace(p, textures::TangentFrame::fromNormalAndGrain(ns_, shading->grain));
+  }
+  bool mirrorLike = m.mirror || (!anisotropic_ && shininess_ >= kMirrorExponent);
+  phong_ = !isBlack(specular_) && !mirrorLike;
+  hasNee_ = !isBlack(diffuse_) || phong_;
 }
 
 Bsdf::LobeProbabilities Bsdf::probabilities(LobeSet lobes) const {
   LobeProbabilities p;
-  p.diffuse = lobes == LobeSet::kAll ? luminance(m_.diffuse) : 0.0f;
-  p.specular = luminance(m_.specular);
+  p.diffuse = lobes == LobeSet::kAll ? luminance(diffuse_) : 0.0f;
+  p.specular = luminance(specular_);
   p.dielectric = m_.coverage;
   float sum = p.diffuse + p.specular + p.dielectric;
   if (sum <= 0) return LobeProbabilities{};
@@ -78,11 +96,13 @@ Color Bsdf::evalLobes(const Vec3& wo, const Vec3& wi, bool withDiffuse) const {
   float cosI = wi.dot(ns_);
   if (cosI <= 0) return Color(0, 0, 0);
   Color f(0, 0, 0);
-  if (withDiffuse) f += m_.diffuse * kInvPi;
-  if (phong_) {
+  if (withDiffuse) f += diffuse_ * kInvPi;
+  if (anisotropic_) {
+    f += anisotropic_->eval(wo, wi);
+  } else if (phong_) {
     float cosA = wi.dot(reflect(wo, ns_));
     if (cosA > 0)
-      f += m_.specular * ((m_.shininess + 2.0f) * 0.5f * kInvPi * std::pow(cosA, m_.shininess));
+      f += specular_ * ((shininess_ + 2.0f) * 0.5f * kInvPi * std::pow(cosA, shininess_));
   }
   return f * cosI;
 }
@@ -91,13 +111,24 @@ Color Bsdf::evalNee(const Vec3& wo, const Vec3& wi) const {
   return evalLobes(wo, wi, true);
 }
 
+NeeValue Bsdf::evalNeeParts(const Vec3& wo, const Vec3& wi) const {
+  NeeValue v;
+  v.diffuse = evalLobes(wo, wi, true);
+  if (phong_) {
+    v.glossy = evalLobes(wo, wi, false);
+    v.diffuse -= v.glossy;
+  }
+  return v;
+}
+
 float Bsdf::pdf(const Vec3& wo, const Vec3& wi, LobeSet lobes) const {
   LobeProbabilities p = probabilities(lobes);
   float density = 0;
   float cosI = wi.dot(ns_);
   if (p.diffuse > 0 && cosI > 0) density += p.diffuse * cosI * kInvPi;
   if (phong_ && p.specular > 0)
-    density += p.specular * phongLobePdf(wi.dot(reflect(wo, ns_)), m_.shininess);
+    density += p.specular * (anisotropic_ ? anisotropic_->pdf(wo, wi)
+                                          : phongLobePdf(wi.dot(reflect(wo, ns_)), shininess_));
   return density;
 }
 
@@ -132,13 +163,19 @@ std::optional<BsdfSample> Bsdf::sample(const Vec3& wo, float uLobe, Vec2 u, Lobe
   if (!phong_ && p.specular > 0 && uLobe < p.dielectric + p.specular) {
     Vec3 dir = reflect(wo, ns_);
     if (dir.dot(ng_) <= 0) return std::nullopt;
-    return BsdfSample{dir, m_.specular / p.specular, true, false};
+    return BsdfSample{dir, specular_ / p.specular, true, false};
   }
   // A non-delta lobe: diffuse or Phong; the weight uses the mixture density of both.
   Vec3 dir;
   if (uLobe < p.dielectric + p.specular) {
-    Frame frame = Frame::fromNormal(reflect(wo, ns_));
-    dir = frame.toWorld(samplePhongLobe(u, m_.shininess));
+    if (anisotropic_) {
+      textures::LobeSample ls = anisotropic_->sample(wo, u.x, u.y);
+      if (!(ls.pdf > 0)) return std::nullopt;
+      dir = ls.wi;
+    } else {
+      Frame frame = Frame::fromNormal(reflect(wo, ns_));
+      dir = frame.toWorld(samplePhongLobe(u, shininess_));
+    }
   } else {
     Frame frame = Frame::fromNormal(ns_);
     dir = frame.toWorld(sampleCosineHemisphere(u));
@@ -147,7 +184,7 @@ std::optional<BsdfSample> Bsdf::sample(const Vec3& wo, float uLobe, Vec2 u, Lobe
   if (density <= 0) return std::nullopt;
   Color f = evalLobes(wo, dir, lobes == LobeSet::kAll);
   if (isBlack(f)) return std::nullopt;
-  return BsdfSample{dir, f / density, false, false};
+  return BsdfSample{dir, f / density, false, false, density};
 }
 
 }  // namespace tessera

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "renderer/textures/anisotropic_gloss_lobe.h"
 #include "renderer/util/math.h"
 #include "tessera/v1/scene.pb.h"
 
@@ -25,11 +26,30 @@ struct Material {
   float transmissionGloss = 0;
   Color emission{0, 0, 0};  // radiance
   bool twoSided = false;
+  // Factor makeMaterial applied to diffuse (opacity and energy scaling), so a procedural colour
+  // that replaces `diffuse` is scaled the same way.
+  float diffuseScale = 1;
+  // Index of the material's surface detail (textures, bumps, anisotropic gloss) in its
+  // PreparedFrame, or -1: untextured materials shade exactly as before, at no extra cost.
+  int surfaceDetail = -1;
 
   bool isEmissive() const { return !isBlack(emission); }
   bool isDielectric() const { return coverage > 0; }
   bool hasDiffuse() const { return !isBlack(diffuse); }
   bool specularIsMirror() const { return mirror || shininess >= kMirrorExponent; }
+  bool hasSurfaceDetail() const { return surfaceDetail >= 0; }
+};
+
+// What textures make of a material at one surface point; replaces the material's constants
+// in the BSDF. The shading normal is passed to the Bsdf separately.
+struct SurfaceShading {
+  Color diffuse{0, 0, 0};
+  Color specular{0, 0, 0};
+  float shininess = 0;
+  Vec3 shadingNormal{0, 0, 1};
+  // Set when an anisotropic lobe replaces the Phong lobe; `grain` orients its tangent frame.
+  std::optional<textures::AnisotropicGlossParameters> anisotropic;
+  Vec3 grain{1, 0, 0};
 };
 
 // Converts and makes energy-conserving: the opaque part is scaled by (1 - coverage) and
@@ -43,6 +63,15 @@ struct BsdfSample {
   Color weight;      // f * |cos| / pdf, lobe selection included
   bool specular;     // a delta or sampled-only lobe: emission seen along wi counts
   bool transmitted;  // wi is on the other side of the surface
+  float pdf = 0;     // density of wi for non-specular samples (for multiple importance sampling)
+};
+
+// Next-event estimation's f * |cos|, split so an integrator that never samples the diffuse
+// lobe can give it full weight while the glossy part shares its directions with BSDF sampling.
+struct NeeValue {
+  Color diffuse{0, 0, 0};
+  Color glossy{0, 0, 0};
+  Color total() const { return diffuse + glossy; }
 };
 
 // Which lobes sampling may choose. The distributed integrator follows only specular, glossy
@@ -54,10 +83,14 @@ class Bsdf {
  public:
   // `ns` is the shading normal and `ng` the geometric normal, both unit and on the same side;
   // `frontFace` says whether the incoming ray arrived on the side they point to.
-  Bsdf(const Material& m, const Vec3& ns, const Vec3& ng, bool frontFace);
+  // `shading`, when given, replaces the material's diffuse, specular and shininess (textures)
+  // and may swap the Phong lobe for an anisotropic one.
+  Bsdf(const Material& m, const Vec3& ns, const Vec3& ng, bool frontFace,
+       const SurfaceShading* shading = nullptr);
 
-  // f(wo, wi) * |cos(theta_i)| of the lobes lit by next-event estimation (diffuse, Phong).
+  // f(wo, wi) * |cos(theta_i)| of the lobes lit by next-event estimation (diffuse, gloss).
   Color evalNee(const Vec3& wo, const Vec3& wi) const;
+  NeeValue evalNeeParts(const Vec3& wo, const Vec3& wi) const;
   bool hasNeeLobes() const { return hasNee_; }
   // Density over the sphere of the non-delta lobes' sampling (lobe choice included).
   float pdf(const Vec3& wo, const Vec3& wi, LobeSet lobes = LobeSet::kAll) const;
@@ -70,12 +103,16 @@ class Bsdf {
   };
   LobeProbabilities probabilities(LobeSet lobes) const;
   Color evalLobes(const Vec3& wo, const Vec3& wi, bool withDiffuse) const;
+  NeeValue evalParts(const Vec3& wo, const Vec3& wi) const;
 
   const Material& m_;
+  Color diffuse_, specular_;  // the material's, or the textures' at this point
+  float shininess_;
   Vec3 ns_, ng_;  // oriented towards the side wo is on
   bool frontFace_;
   bool hasNee_;
-  bool phong_;
+  bool phong_;  // a sampled gloss lobe: normalised Phong, or the anisotropic lobe below
+  std::optional<textures::AnisotropicGlossLobe> anisotropic_;
 };
 
 // Unpolarised Fresnel reflectance of a dielectric; cosI > 0, eta = n_incident / n_transmitted.

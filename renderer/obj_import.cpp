@@ -16,6 +16,17 @@ void setRgb(v1::Rgb* out, const float v[3]) {
   out->set_g(v[1]);
   out->set_b(v[2]);
 }
+// Texture maps as MTL names them; paths stay relative to the OBJ's directory (the caller
+// rebases them onto the scene's asset root).
+void addMtlTextures(const tinyobj::material_t& mat, v1::Material* m) {
+  m->set_map_kd(mat.diffuse_texname);
+  m->set_map_ks(mat.specular_texname);
+  m->set_map_ns(mat.specular_highlight_texname);
+  m->set_bump(mat.bump_texname);
+  m->set_normal_map(mat.normal_texname);
+  if (!mat.bump_texname.empty() && mat.bump_texopt.bump_multiplier != 1.0f)
+    m->set_bump_scale(mat.bump_texopt.bump_multiplier);
+}
 }  // namespace
 
 v1::Material materialFromMtl(const std::string& name, const float kd[3], const float ks[3],
@@ -72,6 +83,7 @@ ObjModel importObj(const std::filesystem::path& path) {
     model.materials.push_back(materialFromMtl(mat.name, mat.diffuse, mat.specular,
                                               mat.transmittance, mat.emission, mat.shininess,
                                               mat.ior, mat.dissolve, mat.illum));
+    addMtlTextures(mat, &model.materials.back());
   }
   bool anyNormals = !attrib.normals.empty();
   bool anyUvs = !attrib.texcoords.empty();

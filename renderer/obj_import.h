@@ -24,7 +24,8 @@ struct ObjModel {
 ObjModel importObj(const std::filesystem::path& path);
 
 // The MTL -> scene material mapping: Kd, Ks, Ns, Ni, d/Tr, Tf, Ke, illum (3: mirror;
-// 4, 6, 7, 9: dielectric).
+// 4, 6, 7, 9: dielectric). importObj adds map_Kd, map_Ks, map_Ns, bump/map_bump (with -bm as
+// bump_scale) and norm, with paths relative to the OBJ file's directory.
 v1::Material materialFromMtl(const std::string& name, const float kd[3], const float ks[3],
                              const float tf[3], const float ke[3], float ns, float ni,
                              float dissolve, int illum);

@@ -10,6 +10,8 @@
 #include "renderer/obj_import.h"
 #include "renderer/radiosity_view.h"
 #include "renderer/scene_error.h"
+#include "renderer/textures/lat_long_environment.h"
+#include "renderer/textures/texture_error.h"
 #include "renderer/transforms.h"
 
 namespace tessera {
@@ -101,8 +103,10 @@ PreparedFrame::PreparedFrame(const v1::Scene& scene, const std::filesystem::path
   shutterClose_ = frameTime + tl.shutter_close();
   camera_ = std::make_unique<Camera>(scene.camera(), shutterOpen_, shutterClose_);
   background_ = toColor(scene.environment().color());
+  buildEnvironment(scene, assetRoot);
   buildMaterials(scene);
   buildObjects(scene, assetRoot);
+  buildSurfaceDetail(assetRoot);
   buildLights(scene);
   buildEmbree();
   decideIntegrator(scene);
@@ -129,10 +133,15 @@ void PreparedFrame::buildMaterials(const v1::Scene& scene) {
   def.mutable_diffuse()->set_b(0.7);
   materials_.push_back(makeMaterial(def));
   materialNames_.push_back("");
-  for (const auto& m : scene.materials()) {
+  materialSources_.push_back(def);
+  materialOwners_.push_back("default material");
+  for (int i = 0; i < scene.materials_size(); ++i) {
+    const auto& m = scene.materials(i);
     std::string warning;
     materials_.push_back(makeMaterial(m, &warning));
     materialNames_.push_back(m.name());
+    materialSources_.push_back(m);
+    materialOwners_.push_back(fmt::format("materials[{}] ('{}')", i, m.name()));
     if (!warning.empty()) warnings_.push_back(warning);
   }
 }
@@ -169,6 +178,7 @@ void PreparedFrame::buildObjects(const v1::Scene& scene, const std::filesystem::
       rec.steps.push_back(mf);
     }
     const Imath::M44f& m0 = rec.steps[0];
+    rec.worldToObject = m0.inverse();
     auto place = [&](const Vec3& p) { return rec.moving ? p : transformPoint(m0, p); };
     auto addPolygon = [&](const std::vector<Vec3>& verts, int mat) {
       uint32_t base = static_cast<uint32_t>(rec.mesh.positions.size());
@@ -184,10 +194,20 @@ void PreparedFrame::buildObjects(const v1::Scene& scene, const std::filesystem::
         auto model = cachedObj(resolveAsset(assetRoot, o.mesh().path(), field + ".mesh.path"));
         // OBJ materials join the scene's list, under "<object>/<mtl name>".
         std::vector<int> objMat(model->materials.size());
+        const std::filesystem::path objDir = std::filesystem::path(o.mesh().path()).parent_path();
         for (size_t k = 0; k < model->materials.size(); ++k) {
           std::string warning;
           materials_.push_back(makeMaterial(model->materials[k], &warning));
           materialNames_.push_back(rec.name + "/" + model->materials[k].name());
+          // MTL texture paths are relative to the OBJ; rebase them onto the asset root.
+          v1::Material source = model->materials[k];
+          for (std::string* path :
+               {source.mutable_map_kd(), source.mutable_map_ks(), source.mutable_map_ns(),
+                source.mutable_bump(), source.mutable_normal_map()})
+            if (!path->empty()) *path = (objDir / *path).lexically_normal().string();
+          materialSources_.push_back(std::move(source));
+          materialOwners_.push_back(fmt::format("{}.mesh '{}' material '{}'", field,
+                                                o.mesh().path(), model->materials[k].name()));
           if (!warning.empty()) warnings_.push_back(warning);
           objMat[k] = static_cast<int>(materials_.size() - 1);
         }
@@ -273,6 +293,60 @@ void PreparedFrame::buildObjects(const v1::Scene& scene, const std::filesystem::
     objects_.push_back(std::move(rec));
   }
   if (!bounds.isEmpty()) sceneRadius_ = std::max(1e-30f, 0.5f * bounds.size().length());
+}
+
+void PreparedFrame::buildEnvironment(const v1::Scene& scene,
+                                     const std::filesystem::path& assetRoot) {
+  const auto& env = scene.environment();
+  reflectionMapping_ = env.reflection_mapping();
+  if (env.map().empty()) return;
+  textures::LatLongEnvironmentOptions options;
+  if (env.has_intensity_scale()) {
+    if (!(std::isfinite(env.intensity_scale()) && env.intensity_scale() >= 0))
+      throw SceneError(
+          fmt::format("environment.intensity_scale must be a finite number >= 0 (got {})",
+                      env.intensity_scale()));
+    options.intensityScale = static_cast<float>(env.intensity_scale());
+  }
+  if (!std::isfinite(env.rotation_degrees()))
+    throw SceneError("environment.rotation_degrees must be a finite number");
+  options.rotationDegrees = static_cast<float>(env.rotation_degrees());
+  std::filesystem::path file = resolveAsset(assetRoot, env.map(), "environment.map");
+  try {
+    environmentMap_ = std::make_unique<textures::LatLongEnvironment>(
+        textures::LatLongEnvironment::load(file, "environment.map", options));
+  } catch (const TextureError& e) {
+    throw SceneError(e.what());
+  }
+  environmentSampled_ = !env.has_as_light() || env.as_light();
+}
+
+void PreparedFrame::buildSurfaceDetail(const std::filesystem::path& assetRoot) {
+  for (size_t i = 0; i < materials_.size(); ++i) {
+    const v1::Material& source = materialSources_[i];
+    if (!wantsSurfaceDetail(source)) continue;
+    const std::string& owner = materialOwners_[i];
+    auto resolve = [&](const std::string& path, const std::string& field) {
+      return resolveAsset(assetRoot, path, owner + "." + field);
+    };
+    auto images = [&]() -> textures::ImageTextures& {
+      if (!textures_) textures_ = std::make_unique<textures::ImageTextures>();
+      return *textures_;
+    };
+    surfaceDetails_.push_back(makeSurfaceDetail(source, owner, resolve, images));
+    materials_[i].surfaceDetail = static_cast<int>(surfaceDetails_.size() - 1);
+  }
+  materialSources_.clear();
+  materialOwners_.clear();
+}
+
+Color PreparedFrame::radiosityReflectivity(int materialIndex) const {
+  const Material& m = materials_.at(materialIndex);
+  if (!m.hasSurfaceDetail()) return m.diffuse;
+  const SurfaceDetail& d = surfaceDetails_[m.surfaceDetail];
+  if (d.procedural) return d.proceduralMean * m.diffuseScale;
+  if (d.diffuseMap.valid()) return textures_->meanColor(d.diffuseMap) * m.diffuse;
+  return m.diffuse;
 }
 
 void PreparedFrame::buildLights(const v1::Scene& scene) {
@@ -684,8 +758,30 @@ bool PreparedFrame::occluded(const Vec3& from, const Vec3& n, const Vec3& dir, f
   return ray.tfar < 0;  // Embree sets tfar to -inf on a hit
 }
 
-Color PreparedFrame::background(const Vec3&) const {
-  return background_;
+Color PreparedFrame::background(const Vec3& dir) const {
+  return environmentMap_ ? environmentMap_->radiance(dir) : background_;
+}
+
+bool PreparedFrame::escapes(const Vec3& from, const Vec3& n, const Vec3& dir, float time) const {
+  float side = dir.dot(n) >= 0 ? 1.0f : -1.0f;
+  Vec3 org = from + n * (side * offsetFor(from));
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay ray;
+  ray.org_x = org.x;
+  ray.org_y = org.y;
+  ray.org_z = org.z;
+  ray.dir_x = dir.x;
+  ray.dir_y = dir.y;
+  ray.dir_z = dir.z;
+  ray.tnear = 0.0f;
+  ray.tfar = std::numeric_limits<float>::infinity();
+  ray.time = time;
+  ray.mask = 0xFFFFFFFF;
+  ray.id = 0;
+  ray.flags = 0;
+  rtcOccluded1(scene3_, &ctx, &ray);
+  return ray.tfar >= 0;
 }
 
 std::vector<PreparedFrame::StaticTriangle> PreparedFrame::staticTriangles() const {

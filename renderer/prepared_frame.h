@@ -16,6 +16,9 @@
 #include "renderer/lights.h"
 #include "renderer/materials.h"
 #include "renderer/scene_loader.h"
+#include "renderer/surface_detail.h"
+#include "renderer/textures/environment.h"
+#include "renderer/textures/image_textures.h"
 #include "renderer/util/math.h"
 #include "tessera/v1/scene.pb.h"
 
@@ -25,12 +28,12 @@ class RadiositySolutionView;  // optional diffuse indirect light for the hybrid 
 
 // A ray's hit, in world space.
 struct SurfaceHit {
-  Vec3 p{0, 0, 0};   // the point, reconstructed on the surface (barycentric or projected)
-  Vec3 ng{0, 0, 1};  // unit geometric normal, on the front side
-  Vec3 ns{0, 0, 1};  // unit shading normal, same side as ng
+  Vec3 p{0, 0, 0};         // the point, reconstructed on the surface (barycentric or projected)
+  Vec3 ng{0, 0, 1};        // unit geometric normal, on the front side
+  Vec3 ns{0, 0, 1};        // unit shading normal, same side as ng
   Vec2 barycentric{0, 0};  // Embree's (u, v) on a triangle: p = (1-u-v) p0 + u p1 + v p2
-  Vec2 uv{0, 0};     // surface parameterisation (OBJ texcoords where present)
-  float t = 0;       // ray distance
+  Vec2 uv{0, 0};           // surface parameterisation (OBJ texcoords where present)
+  float t = 0;             // ray distance
   bool frontFace = true;
   // False for emitters that next-event estimation does not sample (emissive spheres and
   // moving meshes): their emission is then counted wherever a ray finds it.
@@ -78,7 +81,28 @@ class PreparedFrame {
   const std::vector<std::unique_ptr<Light>>& lights() const { return lights_; }
   // Cumulative light power for choosing one light among many.
   const std::vector<float>& lightPowerCdf() const { return lightCdf_; }
+  // Radiance of rays that leave the scene: the environment map, or the constant colour.
   Color background(const Vec3& dir) const;
+  // The environment when it lights the scene by next-event estimation (a map with as_light),
+  // else null: a constant colour is found by BSDF-sampled rays only.
+  const textures::Environment* environmentLight() const {
+    return environmentSampled_ ? environmentMap_.get() : nullptr;
+  }
+  // Mirror and glass directions look the environment up instead of tracing (the seed's fast
+  // mode).
+  bool reflectionMapping() const { return reflectionMapping_; }
+  // True when nothing blocks the ray from the surface point `from` (normal `n`) to infinity.
+  bool escapes(const Vec3& from, const Vec3& n, const Vec3& dir, float time) const;
+  // A material's surface detail (Material::surfaceDetail indexes it).
+  const SurfaceDetail& surfaceDetail(int index) const { return surfaceDetails_[index]; }
+  // True when some material has surface detail (camera rays then carry differentials).
+  bool hasSurfaceDetail() const { return !surfaceDetails_.empty(); }
+  // The frame's image textures (null when no material uses one).
+  const textures::ImageTextures* imageTextures() const { return textures_.get(); }
+  // Mean diffuse reflectivity of a material over its surface, for radiosity patches:
+  // the texture's mean colour times Kd (or the procedural's mean); the final shading
+  // multiplies by the texture at the pixel.
+  Color radiosityReflectivity(int materialIndex) const;
   int frame() const { return frame_; }
   const v1::Scene& scene() const { return scene_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -117,6 +141,7 @@ class PreparedFrame {
     bool moving = false;
     bool emittersSampled = false;    // its emissive triangles are lights
     std::vector<Imath::M44f> steps;  // object-to-world at evenly spaced shutter times
+    Imath::M44f worldToObject;       // inverse of steps[0], for object-space textures
   };
   const std::vector<ObjectRecord>& objects() const { return objects_; }
 
@@ -125,6 +150,8 @@ class PreparedFrame {
   void buildObjects(const v1::Scene& scene, const std::filesystem::path& assetRoot);
   void buildLights(const v1::Scene& scene);
   void buildEmbree();
+  void buildSurfaceDetail(const std::filesystem::path& assetRoot);
+  void buildEnvironment(const v1::Scene& scene, const std::filesystem::path& assetRoot);
   void decideIntegrator(const v1::Scene& scene);
   int materialIndex(const std::string& name) const;
   Imath::M44f objectToWorldAt(const ObjectRecord& o, float time) const;
@@ -147,6 +174,14 @@ class PreparedFrame {
   RTCScene scene3_ = nullptr;
   std::vector<RTCScene> instanceScenes_;
   std::unique_ptr<RadiositySolutionView> radiosity_;
+  // Surface detail: the scene's and MTL's texture fields, kept until buildSurfaceDetail.
+  std::vector<v1::Material> materialSources_;  // parallel to materials_ while building
+  std::vector<std::string> materialOwners_;    // "materials[2] ('brick')" for messages
+  std::unique_ptr<textures::ImageTextures> textures_;
+  std::vector<SurfaceDetail> surfaceDetails_;
+  std::unique_ptr<textures::Environment> environmentMap_;
+  bool environmentSampled_ = false;
+  bool reflectionMapping_ = false;
 };
 
 }  // namespace tessera

@@ -55,6 +55,9 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
   const uint32_t setSize = sampler.samplesPerSet();
   const uint32_t baseSamples = s.samplesPerPixel;
   const uint32_t maxSamples = s.adaptiveThreshold > 0 ? s.adaptiveMaxSamples : baseSamples;
+  // Texture footprints shrink with the samples that share the pixel (1 / sqrt(n), as pbrt).
+  const bool differentials = frame.hasSurfaceDetail();
+  const float footprintScale = 1.0f / std::sqrt(static_cast<float>(baseSamples));
   PixelResult r;
   r.minDepth = std::numeric_limits<float>::max();
   uint32_t index = 0;
@@ -66,7 +69,11 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
     float timeSample = time ? sampler.next1D() : 0.0f;
     Ray ray = camera.generateRay(x + pos.x, y + pos.y, lensSample, timeSample);
     PrimaryInfo primary;
-    Color L = estimateRadiance(frame, ray, sampler, stats, &primary);
+    std::optional<textures::RayDifferential> differential;
+    if (differentials)
+      differential =
+          camera.rayDifferential(x + pos.x, y + pos.y, timeSample).scaled(footprintScale);
+    Color L = estimateRadiance(frame, ray, sampler, stats, &primary, differential);
     ++index;
     if (stats) {
       stats->cameraRays.fetch_add(1, std::memory_order_relaxed);

@@ -38,6 +38,9 @@ Configuration opposedSquares() {
           opposedRectangles(1, 1, 1)};
 }
 
+// The issue asks for 2% at the default settings; they are better than 0.1%, and we hold 0.5%.
+constexpr double kDefaultBound = 0.005;
+
 double relativeError(const Configuration& c, const RadiositySettings& settings) {
   PatchedScene scene(c.surfaces, settings);
   return std::abs(scene.surfaceFormFactor(0, 1) - c.exact) / c.exact;
@@ -70,7 +73,7 @@ TEST(HemicubeAccuracy, ErrorFallsWithResolution) {
 TEST(HemicubeAccuracy, BelowTwoPercentAtDefaults) {
   const RadiositySettings defaults;
   for (const Configuration& c : {disks(), perpendicularSquares(), opposedSquares()})
-    EXPECT_LT(relativeError(c, defaults), 0.02) << c.name;
+    EXPECT_LT(relativeError(c, defaults), kDefaultBound) << c.name;
 }
 
 TEST(RayCastAccuracy, ErrorFallsWithSamples) {
@@ -99,7 +102,7 @@ TEST(RayCastAccuracy, BelowTwoPercentAtDefaults) {
   RadiositySettings defaults;
   defaults.method = FormFactorMethod::kRayCast;
   for (const Configuration& c : {disks(), perpendicularSquares(), opposedSquares()})
-    EXPECT_LT(relativeError(c, defaults), 0.02) << c.name;
+    EXPECT_LT(relativeError(c, defaults), kDefaultBound) << c.name;
 }
 
 // A sanity check that the error metric can fail: a wrong geometry is far off.

@@ -143,7 +143,8 @@ class FarmHarness {
   }
   std::string address() const { return "127.0.0.1:" + std::to_string(port); }
 
-  void startWorkers(int count, std::shared_ptr<PatternBackend> backend) {
+  // `backend` null: the real renderer.
+  void startWorkers(int count, std::shared_ptr<TileBackend> backend) {
     for (int i = 0; i < count; ++i) {
       WorkerOptions worker;
       worker.masterAddress = address();

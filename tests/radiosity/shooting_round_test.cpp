@@ -4,6 +4,7 @@
 #include "renderer/radiosity/shooting_round.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <cstring>
@@ -144,6 +145,23 @@ TEST(ShootingRound, SameSplitGivesTheSameBytes) {
   EXPECT_EQ(0, std::memcmp(first.patchRadiosity.data(), uncached.patchRadiosity.data(),
                            first.patchCount() * sizeof(Imath::C3f)));
   EXPECT_GT(uncached.report.rowsComputed, first.report.rowsComputed);
+}
+
+TEST(ShootingRound, ThreadCountDoesNotChangeABit) {
+  for (FormFactorMethod method : {FormFactorMethod::kHemicube, FormFactorMethod::kRayCast}) {
+    RadiositySettings s = roomSettings();
+    s.patchSize = 0.4;
+    s.method = method;
+    s.shootersPerRound = 3;
+    s.shootingThreshold = 1e-2;
+    const auto parallel = serializeSolution(solveRadiosity(cornellLikeRoom(), s));
+    std::vector<uint8_t> serial;
+    {
+      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      serial = serializeSolution(solveRadiosity(cornellLikeRoom(), s));
+    }
+    EXPECT_EQ(parallel, serial) << toString(method);
+  }
 }
 
 TEST(SolverAgreement, GaussSeidelAndProgressiveAgree) {

@@ -7,6 +7,7 @@ namespace tessera::node {
 
 void registerRenderCommand(CLI::App& app, int& exitCode);   // render_command.cpp
 void registerCompareCommand(CLI::App& app, int& exitCode);  // compare_command.cpp
+void registerPlanCommand(CLI::App& app, int& exitCode);     // plan_command.cpp
 void registerFarmCommands(CLI::App& app, int& exitCode);    // farm_commands.cpp
 
 }  // namespace tessera::node

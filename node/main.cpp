@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   int exitCode = 0;
   tessera::node::registerRenderCommand(app, exitCode);
   tessera::node::registerCompareCommand(app, exitCode);
+  tessera::node::registerPlanCommand(app, exitCode);
   tessera::node::registerFarmCommands(app, exitCode);
   try {
     app.parse(argc, argv);

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "node/commands.h"
+#include "node/local_farm.h"
 #include "node/render_options.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/image_io/exr_file.h"
@@ -28,7 +29,8 @@ struct RenderArgs {
   double exposure = 0;
   int threads = 0;
   bool quiet = false;
-  bool inProcess = true;
+  bool inProcess = false;
+  int workers = 0;
   std::optional<int> frame;
   RenderOverrides overrides;
 };
@@ -72,6 +74,50 @@ std::string framePath(const std::string& pattern, int frame) {
          (last == std::string::npos ? "" : pattern.substr(last));
 }
 
+DisplayMapping displayMapping(const RenderArgs& args) {
+  DisplayMapping mapping;
+  if (args.gamma > 0) {
+    mapping.transfer = TransferFunction::Gamma;
+    mapping.gamma = static_cast<float>(args.gamma);
+  }
+  mapping.exposureStops = static_cast<float>(args.exposure);
+  mapping.dither = args.dither == "none"      ? Dither::None
+                   : args.dither == "ordered" ? Dither::Ordered
+                                              : Dither::FloydSteinberg;
+  return mapping;
+}
+
+// The default path: a local farm (in-process master, worker threads, real gRPC on loopback).
+int runOnLocalFarm(const RenderArgs& args, const v1::Scene& scene, const std::vector<int>& frames) {
+  LocalFarmOptions options;
+  options.scenePath = args.scenePath;
+  options.scene = scene;
+  options.output = args.output;
+  options.frameStart = frames.front();
+  options.frameEnd = frames.back();
+  options.workers = args.workers;
+  options.threadsPerWorker = args.threads > 0 ? args.threads : 1;
+  options.writePreview = false;  // written below with this command's display mapping
+  options.quiet = args.quiet;
+  LocalFarmReport report;
+  int rc = runLocalFarm(options, &report);
+  if (rc != 0) {
+    spdlog::error("render failed: {}", report.error.empty() ? "see the log above" : report.error);
+    return rc;
+  }
+  for (int f : frames) {
+    std::string out = framePath(args.output, f);
+    if (!args.preview.empty()) {
+      std::string png = framePath(args.preview, f);
+      writePngPreview(png, readExrFile(out).image, displayMapping(args));
+      if (!args.quiet) spdlog::info("frame {}: wrote preview {}", f, png);
+    }
+    if (!args.quiet) spdlog::info("frame {}: wrote {}", f, out);
+  }
+  if (!args.quiet) spdlog::info("local farm: {} tile renders", report.tilesRendered);
+  return 0;
+}
+
 int runRender(const RenderArgs& args) {
   v1::Scene scene = loadSceneFile(args.scenePath);
   applyOverrides(args.overrides, scene);
@@ -91,6 +137,7 @@ int runRender(const RenderArgs& args) {
   } else {
     frames.push_back(tl.frame_start());
   }
+  if (!args.inProcess) return runOnLocalFarm(args, scene, frames);
   ExrWriteOptions options;
   options.pixelType = scene.render().output().pixel_type() == v1::PIXEL_FLOAT ? ExrPixelType::Float
                                                                               : ExrPixelType::Half;
@@ -115,15 +162,7 @@ int runRender(const RenderArgs& args) {
     if (stats.nonFiniteSamples)
       spdlog::warn("{} non-finite sample(s) were dropped", stats.nonFiniteSamples.load());
     if (!args.preview.empty()) {
-      DisplayMapping mapping;
-      if (args.gamma > 0) {
-        mapping.transfer = TransferFunction::Gamma;
-        mapping.gamma = static_cast<float>(args.gamma);
-      }
-      mapping.exposureStops = static_cast<float>(args.exposure);
-      mapping.dither = args.dither == "none"      ? Dither::None
-                       : args.dither == "ordered" ? Dither::Ordered
-                                                  : Dither::FloydSteinberg;
+      DisplayMapping mapping = displayMapping(args);
       std::string png = framePath(args.preview, f);
       writePngPreview(png, image, mapping);
       if (!args.quiet) spdlog::info("frame {}: wrote preview {}", f, png);
@@ -153,10 +192,15 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--gamma", args->gamma, "PNG transfer: a plain gamma instead of sRGB")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--exposure", args->exposure, "PNG exposure in stops");
-  cmd->add_option("--threads", args->threads, "Threads (default: all cores)")
+  cmd->add_option("--threads", args->threads,
+                  "Threads (in-process: total, default all cores; local farm: per worker)")
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--frame", args->frame, "Render only this frame");
   cmd->add_flag("--quiet", args->quiet, "Print only warnings and errors");
+  cmd->add_flag("--in-process", args->inProcess,
+                "Render in this process without the local farm (same pixels)");
+  cmd->add_option("--workers", args->workers, "Local farm workers (default: one per core)")
+      ->check(CLI::Range(1, 1024));
   addRenderOverrideFlags(*cmd, args->overrides);
   cmd->callback([args, &exitCode]() {
     try {

@@ -3,7 +3,7 @@
 include(GoogleTest)
 set(_link_image_io tessera_image_io)
 set(_link_textures tessera_textures)
-set(_link_radiosity tessera_radiosity)
+set(_link_radiosity tessera_radiosity OpenEXR::OpenEXR)  # OpenEXR: the Cycles reference image
 set(_link_scheduler tessera_scheduler)
 set(_link_renderer tessera_renderer)
 # Everything else (farm, cli, extremes, ...) links the whole node and may run the binary.

@@ -159,10 +159,14 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSa
     }
     if (diff) diff = s->specular ? bounceDifferential(frame, *hit, ray, *diff, *s) : std::nullopt;
     if (diffuseBounces && depth >= 3) {
-      // Russian roulette keeps long paths unbiased at bounded cost.
-      float q = std::min(0.95f, maxComponent(throughput));
-      if (sampler.next1D() >= q) break;
-      throughput /= q;
+      // Russian roulette keeps long paths unbiased at bounded cost. Paths survive with
+      // probability equal to their throughput (when below one), so the surviving throughput is
+      // renormalised to one and never grows: reflectivity near 1 gives long paths, not spikes.
+      float q = std::min(1.0f, maxComponent(throughput));
+      if (q < 1.0f) {
+        if (sampler.next1D() >= q) break;
+        throughput /= q;
+      }
     }
     ray = frame.spawnRay(*hit, s->wi, ray.time);
     if (stats) stats->bounceRays.fetch_add(1, std::memory_order_relaxed);

@@ -40,6 +40,9 @@ void checkMaterial(const std::vector<RadiositySurface>& surfaces, size_t s) {
   }
 }
 
+// Vertices shared between triangles whose normals differ by less than 30 degrees.
+constexpr double kCreaseCosine = 0.8660254037844387;
+
 // Vertices are keyed by their exact float bits within one side of one surface.
 struct VertexKey {
   int surface;
@@ -101,13 +104,24 @@ PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double p
   if (patchSize <= 0.0) patchSize = mesh.sceneDiagonal / 16.0;
   mesh.patchSize = patchSize;
 
-  std::map<VertexKey, uint32_t> vertexIds;
-  auto vertexId = [&](int s, bool back, const Imath::V3f& p) {
+  // Per position, the vertices made there so far with the normal of the triangle that made each:
+  // a triangle shares one only within the crease angle, so a box's faces keep their own
+  // radiosity at its edges while a finely tessellated curved surface stays smooth.
+  struct SharedVertex {
+    Imath::V3d normal;
+    uint32_t id;
+  };
+  std::map<VertexKey, std::vector<SharedVertex>> vertexIds;
+  auto vertexId = [&](int s, bool back, const Imath::V3f& p, const Imath::V3d& normal) {
     VertexKey key{s, back, {}};
     std::memcpy(key.bits, &p.x, sizeof(key.bits));
-    auto [it, inserted] = vertexIds.try_emplace(key, mesh.vertexPositions.size());
-    if (inserted) mesh.vertexPositions.push_back(p);
-    return it->second;
+    auto& candidates = vertexIds[key];
+    for (const SharedVertex& v : candidates)
+      if (v.normal.dot(normal) >= kCreaseCosine) return v.id;
+    const auto id = static_cast<uint32_t>(mesh.vertexPositions.size());
+    mesh.vertexPositions.push_back(p);
+    candidates.push_back({normal, id});
+    return id;
   };
 
   int64_t patchCount = 0;
@@ -152,7 +166,8 @@ PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double p
         for (int j = 0; j <= n; ++j) {
           rowStart[j] = static_cast<int>(ids.size());
           for (int i = 0; i + j <= n; ++i)
-            ids.push_back(vertexId(static_cast<int>(s), back, toV3f(gridPoint(a, b, c, n, i, j))));
+            ids.push_back(
+                vertexId(static_cast<int>(s), back, toV3f(gridPoint(a, b, c, n, i, j)), normal));
         }
         auto grid = [&](int i, int j) { return ids[rowStart[j] + i]; };
         auto addPatch = [&](uint32_t v0, uint32_t v1, uint32_t v2) {

@@ -2,8 +2,9 @@
 // The surfaces of a scene cut into patches: every input triangle is split into an n x n grid of
 // similar sub-triangles (n from the target patch size), so a patch is a small triangle with one
 // reflectivity, emission, area and normal. Vertices are shared between the patches of one side
-// of one surface, so per-vertex radiosity can be the area-weighted average of the adjacent
-// patches (Gouraud display). Different surfaces never share vertices: creases stay sharp.
+// of one surface whose normals differ by less than 30 degrees, so per-vertex radiosity can be the
+// area-weighted average of the adjacent patches (Gouraud display) while creases (a box's edges)
+// stay sharp. Different surfaces never share vertices.
 #include <Imath/ImathColor.h>
 #include <Imath/ImathVec.h>
 

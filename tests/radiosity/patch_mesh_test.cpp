@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "renderer/radiosity/radiosity_error.h"
 #include "test_scenes.h"
@@ -55,6 +56,27 @@ TEST(PatchMesh, SurfacesDoNotShareVertices) {
   const PatchMesh mesh = buildPatchMesh(
       {quad({0, 0, 0}, {1, 0, 0}, {0, 1, 0}), quad({0, 0, 0}, {0, 1, 0}, {0, 0, 1})}, 2.0, 100);
   EXPECT_EQ(mesh.vertexPositions.size(), 8u);
+}
+
+TEST(PatchMesh, CreasesWithinOneSurfaceStaySharp) {
+  // One surface folded along x = 1: at 90 degrees the two halves keep their own vertices on the
+  // fold, at 10 degrees they share them.
+  auto folded = [](float degrees) {
+    const float a = degrees * std::numbers::pi_v<float> / 180.0f;
+    RadiositySurface s;
+    s.positions = {{0, 0, 0},
+                   {1, 0, 0},
+                   {1, 1, 0},
+                   {0, 1, 0},
+                   {1 + std::cos(a), 0, std::sin(a)},
+                   {1 + std::cos(a), 1, std::sin(a)}};
+    s.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}};
+    return s;
+  };
+  const size_t sharp = buildPatchMesh({folded(90.0f)}, 2.0, 100).vertexPositions.size();
+  const size_t smooth = buildPatchMesh({folded(10.0f)}, 2.0, 100).vertexPositions.size();
+  EXPECT_EQ(sharp, 8u);
+  EXPECT_EQ(smooth, 6u);
 }
 
 TEST(PatchMesh, GridOffsetsMatchTheLayout) {

@@ -174,12 +174,14 @@ TEST(CornellReference, RadiosityViewMatchesCycles) {
     const PatchMesh mesh = buildPatchMesh(surfaces, s.patchSize, s.maxPatches);
     return relativeMse(renderRadiosity(mesh, solution, ref.width), ref);
   };
-  // Measured: 0.024 at 428 patches, 0.011 at 1,444 (and 0.0072 at 2,712, 0.0029 at 10,146 with
-  // finer settings, docs/PERFORMANCE.md): the error is discretisation and halves with the patch
-  // size; a systematic error would not fall.
+  // Measured: 0.0079 at 428 patches, 0.0025 at 1,444 (finer settings in docs/PERFORMANCE.md):
+  // the error is discretisation and falls to a third when the patch size halves; a systematic
+  // error would not fall.
   const double coarse = errorAt(box, 160.0), fine = errorAt(box, 80.0);
-  EXPECT_LT(fine, 0.6 * coarse);
-  EXPECT_LT(fine, 0.015);
+  std::printf("relative MSE against Cycles: %.3g (patch 160 mm), %.3g (patch 80 mm)\n", coarse,
+              fine);
+  EXPECT_LT(fine, 0.5 * coarse);
+  EXPECT_LT(fine, 0.004);
   // The measure sees a units mistake: emission as radiance instead of exitance (E = Ke).
   auto wrongUnits = box;
   for (auto& surface : wrongUnits) surface.emission /= std::numbers::pi_v<float>;

@@ -116,6 +116,7 @@ struct WorkerArgs {
   std::string cache;
   std::string healthListen;
   int threads = 0;
+  bool verbose = false;
 };
 
 void registerWorker(CLI::App& app, int& exitCode) {
@@ -132,7 +133,9 @@ void registerWorker(CLI::App& app, int& exitCode) {
   cmd->add_option("--cache", args->cache, "Scene and asset cache directory");
   cmd->add_option("--health-listen", args->healthListen,
                   "HOST:PORT for the grpc.health.v1 service (default: none)");
+  cmd->add_flag("--verbose", args->verbose, "Log every tile rendered");
   cmd->callback([args, &exitCode] {
+    if (args->verbose) spdlog::set_level(spdlog::level::debug);
     const sigset_t signals = blockStopSignals();
     std::unique_ptr<grpc::Server> health;
     if (!args->healthListen.empty()) {

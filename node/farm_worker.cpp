@@ -251,8 +251,8 @@ struct FarmWorker::Impl {
         return;
       }
       counters.tilesRendered++;
-      spdlog::info("worker {}: rendered job {} frame {} tile {},{} in {} ms", workerId,
-                   task.job_id(), task.frame(), task.x0(), task.y0(), micros / 1000);
+      spdlog::debug("worker {}: rendered job {} frame {} tile {},{} in {} ms", workerId,
+                    task.job_id(), task.frame(), task.x0(), task.y0(), micros / 1000);
       const EncodedExr encoded =
           encodeExr(tile, {task.x0(), task.y0()}, tileWriteOptions(task, *scene));
       upload(task, encoded.bytes, stats.cameraRays.load(), static_cast<uint64_t>(micros));

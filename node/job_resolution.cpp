@@ -67,12 +67,14 @@ scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limit
                      fmt::format("{} is outside [{}, {}]", settings.tileSize, limits.minTileSize,
                                  limits.maxTileSize));
 
-  if (spec.frame_start() == 0 && spec.frame_end() == 0) {
+  if (spec.has_frame_start()) {
+    job.frameStart = spec.frame_start();
+    job.frameEnd = spec.has_frame_end() ? spec.frame_end() : job.frameStart;
+  } else if (spec.has_frame_end()) {
+    throw InvalidJob("spec.frame_start", "is required when frame_end is given");
+  } else {
     job.frameStart = scene.timeline().frame_start();
     job.frameEnd = std::max(scene.timeline().frame_end(), job.frameStart);
-  } else {
-    job.frameStart = spec.frame_start();
-    job.frameEnd = spec.frame_end();
   }
   if (job.frameEnd < job.frameStart)
     throw InvalidJob("spec.frame_end",

@@ -39,6 +39,14 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
   if (output.parent_path().string().find('#') != std::string::npos)
     throw InvalidJob("output", "'#' frame numbers belong in the file name, not the directory");
 
+  // The farm's own lines (registrations, assembled frames) are noise for a quiet render.
+  struct ScopedLogLevel {
+    spdlog::level::level_enum saved = spdlog::get_level();
+    explicit ScopedLogLevel(bool quiet) {
+      if (quiet) spdlog::set_level(spdlog::level::warn);
+    }
+    ~ScopedLogLevel() { spdlog::set_level(saved); }
+  } logLevel(options.quiet);
   ScratchDirectory scratch{std::filesystem::temp_directory_path() /
                            fmt::format("tessera-local-farm-{}-{}", getpid(), randomToken())};
   MasterOptions master;
@@ -86,8 +94,8 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
   *spec.mutable_scene() = scene;
   spec.set_output_pattern(output.filename().string());
   if (options.frameStart || options.frameEnd) {
-    spec.set_frame_start(options.frameStart.value_or(options.frameEnd.value_or(0)));
-    spec.set_frame_end(options.frameEnd.value_or(spec.frame_start()));
+    spec.set_frame_start(options.frameStart.value_or(*options.frameEnd));
+    spec.set_frame_end(options.frameEnd.value_or(*options.frameStart));
   }
   spec.set_write_preview(options.writePreview);
   FarmClient client(address, master.clientToken);

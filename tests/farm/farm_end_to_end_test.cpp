@@ -103,8 +103,8 @@ class FarmProcesses : public ::testing::Test {
   }
   void startWorker() {
     workers.push_back(std::make_unique<ChildProcess>(
-        std::vector<std::string>{"worker", "--master", "127.0.0.1:" + port, "--threads", "1",
-                                 "--cache",
+        std::vector<std::string>{"worker", "--verbose", "--master", "127.0.0.1:" + port,
+                                 "--threads", "1", "--cache",
                                  (root / fmt::format("cache{}", workers.size())).string()},
         root / fmt::format("worker{}.log", workers.size()), environment));
   }

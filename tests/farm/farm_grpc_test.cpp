@@ -159,6 +159,9 @@ TEST(FarmGrpc, LimitsAreRefusedNamingTheField) {
   frames.set_frame_start(5);
   frames.set_frame_end(2);
   expectInvalid(farm, frames, "spec.frame_end");
+  v1::JobSpec endOnly = testing::smallJob("e.exr");
+  endOnly.clear_frame_start();
+  expectInvalid(farm, endOnly, "spec.frame_start");
   v1::JobSpec priority = testing::smallJob("p.exr");
   priority.set_priority(1000);
   expectInvalid(farm, priority, "spec.priority");
@@ -217,6 +220,30 @@ TEST(FarmGrpc, CancelStopsARunningTaskAndTellsTheClient) {
   EXPECT_EQ(farm.workers[0]->counters().tilesAccepted.load(), 0u);
   EXPECT_EQ(farm.client().status(id).state(), v1::JOB_CANCELLED);
   EXPECT_FALSE(std::filesystem::exists(farm.options.outputRoot / "c.exr"));
+}
+
+}  // namespace
+}  // namespace tessera::node
+
+namespace tessera::node {
+namespace {
+
+TEST(FarmGrpc, FrameRangeDefaultsToTheSceneTimelineAndFrameZeroAloneIsOneFrame) {
+  testing::FarmHarness farm;
+  farm.startMaster();
+  v1::JobSpec single = testing::smallJob("zero.exr");
+  single.set_frame_start(0);
+  single.clear_frame_end();
+  EXPECT_EQ(farm.client().status(farm.client().submit(single)).tiles_total(), 12u);
+  v1::JobSpec timeline = testing::smallJob("timeline.####.exr");
+  timeline.clear_frame_start();
+  timeline.clear_frame_end();
+  timeline.mutable_scene()->mutable_timeline()->set_frame_start(3);
+  timeline.mutable_scene()->mutable_timeline()->set_frame_end(6);
+  const v1::JobStatus status = farm.client().status(farm.client().submit(timeline));
+  EXPECT_EQ(status.frame_start(), 3);
+  EXPECT_EQ(status.frame_end(), 6);
+  EXPECT_EQ(status.tiles_total(), 4u * 12u);
 }
 
 }  // namespace

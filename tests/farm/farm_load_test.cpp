@@ -61,7 +61,9 @@ TEST(FarmLoad, TenConcurrentJobsOnFourWorkersAllCompleteWithEveryTileAssembledOn
   // Tiles go to the spool on disk, not to the master's memory.
   const long growthKilobytes = residentKilobytes() - residentBefore;
   EXPECT_LT(growthKilobytes, 256 * 1024) << "master memory grew by " << growthKilobytes << " KiB";
-  // Finished jobs leave no spooled tiles behind.
+  // Finished jobs leave no spooled tiles behind (removed by the housekeeping thread, which
+  // shutdown joins).
+  farm.master->shutdown();
   for (const auto& id : jobs)
     EXPECT_FALSE(std::filesystem::exists(farm.options.dataDirectory / "spool" / id));
 }

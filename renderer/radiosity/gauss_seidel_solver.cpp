@@ -12,7 +12,8 @@
 namespace tessera::radiosity {
 
 RadiosityState solveGaussSeidel(const PatchMesh& mesh, const FormFactorRows& rows,
-                                const RadiositySettings& settings, SolveReport& report) {
+                                const RadiositySettings& settings, RadiosityState initial,
+                                SolveReport& report) {
   const size_t n = mesh.patches.size();
   report.solver = RadiositySolver::kGaussSeidel;
   report.patches = n;
@@ -25,11 +26,11 @@ RadiosityState solveGaussSeidel(const PatchMesh& mesh, const FormFactorRows& row
   // Rows are independent; each is deterministic, so computing them in parallel is safe.
   tbb::parallel_for(size_t{0}, n, [&](size_t k) { matrix[k] = rows.row(static_cast<int>(k)); });
 
-  RadiosityState state = RadiosityState::initial(mesh);
+  RadiosityState state = std::move(initial);
+  // The source term of each patch: its emission plus the reflected point-light irradiance.
+  const std::vector<RgbD> source = state.radiosity;
   double maxEmission = 0.0;
-  for (const Patch& p : mesh.patches)
-    maxEmission =
-        std::max({maxEmission, double(p.emission.x), double(p.emission.y), double(p.emission.z)});
+  for (const RgbD& e : source) maxEmission = std::max({maxEmission, e.x, e.y, e.z});
   for (const Patch& p : mesh.patches)
     report.maxReflectivity = std::max({report.maxReflectivity, double(p.reflectivity.x),
                                        double(p.reflectivity.y), double(p.reflectivity.z)});
@@ -37,12 +38,12 @@ RadiosityState solveGaussSeidel(const PatchMesh& mesh, const FormFactorRows& row
     RgbD gathered(0.0);
     for (size_t j = 0; j < n; ++j)
       gathered += toRgbD(mesh.patches[j].emission) * matrix[k]->toPatch[j];
-    state.direct[k] = times(toRgbD(mesh.patches[k].reflectivity), gathered);
+    state.direct[k] += times(toRgbD(mesh.patches[k].reflectivity), gathered);
     state.unshot[k] = state.unshotEmission[k] = RgbD(0.0);
   }
   if (maxEmission <= 0.0) {
     report.converged = true;
-    report.message = "no patch emits: the radiosity is zero everywhere";
+    report.message = "no patch emits and no light reaches one: the radiosity is zero everywhere";
     report.rowsComputed = rows.rowsComputed();
     return state;
   }
@@ -55,8 +56,7 @@ RadiosityState solveGaussSeidel(const PatchMesh& mesh, const FormFactorRows& row
       RgbD gathered(0.0);
       for (size_t j = 0; j < n; ++j)
         if (f[j] != 0.0f) gathered += state.radiosity[j] * f[j];
-      const RgbD updated =
-          toRgbD(mesh.patches[k].emission) + times(toRgbD(mesh.patches[k].reflectivity), gathered);
+      const RgbD updated = source[k] + times(toRgbD(mesh.patches[k].reflectivity), gathered);
       const RgbD d = updated - state.radiosity[k];
       change = std::max({change, std::abs(d.x), std::abs(d.y), std::abs(d.z)});
       state.radiosity[k] = updated;

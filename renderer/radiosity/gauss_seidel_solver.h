@@ -10,9 +10,12 @@
 
 namespace tessera::radiosity {
 
-// The returned state has no unshot radiosity; `direct` is rho_k sum_j F_kj E_j.
-// Throws RadiosityError when the mesh has more than settings.maxMatrixPatches patches.
+// Solves B_k = S_k + rho_k sum_j F_kj B_j with the source S = initial.radiosity (E, plus rho H
+// from point lights). The returned state has no unshot radiosity; `direct` is
+// initial.direct + rho_k sum_j F_kj E_j. Throws RadiosityError when the mesh has more than
+// settings.maxMatrixPatches patches.
 RadiosityState solveGaussSeidel(const PatchMesh& mesh, const FormFactorRows& rows,
-                                const RadiositySettings& settings, SolveReport& report);
+                                const RadiositySettings& settings, RadiosityState initial,
+                                SolveReport& report);
 
 }  // namespace tessera::radiosity

@@ -22,11 +22,11 @@ struct Patch {
   int geometry = 0;                    // triangle in PatchMesh::geometry (the Embree primitive id)
   bool back = false;                   // the back-side twin of a two-sided surface
   std::array<uint32_t, 3> vertices{};  // into PatchMesh::vertexPositions
-  Imath::V3f centre;
-  Imath::V3f normal;  // unit; the back twin's normal is flipped
+  Imath::V3f centre{0.0f, 0.0f, 0.0f};
+  Imath::V3f normal{0.0f, 0.0f, 1.0f};  // unit; the back twin's normal is flipped
   double area = 0.0;
-  Imath::C3f reflectivity;
-  Imath::C3f emission;
+  Imath::C3f reflectivity{0.0f, 0.0f, 0.0f};
+  Imath::C3f emission{0.0f, 0.0f, 0.0f};
 };
 
 // Where the patches of one input triangle are: its grid has `divisions` sub-triangles per edge

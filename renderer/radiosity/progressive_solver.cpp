@@ -21,16 +21,16 @@ double maxReflectivity(const PatchMesh& mesh) {
 }  // namespace
 
 RadiosityState solveProgressive(const PatchMesh& mesh, const FormFactorRows& rows,
-                                const RadiositySettings& settings, SolveReport& report,
-                                const RoundObserver& observer) {
-  RadiosityState state = RadiosityState::initial(mesh);
+                                const RadiositySettings& settings, RadiosityState initial,
+                                SolveReport& report, const RoundObserver& observer) {
+  RadiosityState state = std::move(initial);
   report.solver = RadiositySolver::kProgressive;
   report.patches = mesh.patches.size();
   report.maxReflectivity = maxReflectivity(mesh);
-  const double emitted = emittedPower(mesh);
+  const double emitted = unshotPower(mesh, state);
   if (emitted <= 0.0) {
     report.converged = true;
-    report.message = "no patch emits: the radiosity is zero everywhere";
+    report.message = "no patch emits and no light reaches one: the radiosity is zero everywhere";
     return state;
   }
   const double target = settings.shootingThreshold * emitted;

@@ -15,8 +15,10 @@ namespace tessera::radiosity {
 // Called after every round with the state and the number of shots so far (display snapshots).
 using RoundObserver = std::function<void(const RadiosityState&, int64_t shots)>;
 
+// Starts from `initial` (RadiosityState::initial); the threshold is relative to its unshot power,
+// which is the emitted power plus what point lights delivered.
 RadiosityState solveProgressive(const PatchMesh& mesh, const FormFactorRows& rows,
-                                const RadiositySettings& settings, SolveReport& report,
-                                const RoundObserver& observer = {});
+                                const RadiositySettings& settings, RadiosityState initial,
+                                SolveReport& report, const RoundObserver& observer = {});
 
 }  // namespace tessera::radiosity

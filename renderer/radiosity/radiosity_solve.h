@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "renderer/radiosity/radiosity_point_light.h"
 #include "renderer/radiosity/radiosity_settings.h"
 #include "renderer/radiosity/radiosity_solution.h"
 #include "renderer/radiosity/radiosity_surface.h"
@@ -25,9 +26,15 @@ RadiositySolution solveRadiosity(const std::vector<RadiositySurface>& surfaces,
                                  const RadiositySettings& settings,
                                  const SnapshotObserver& snapshots = {});
 
-// The same through `cache`, keyed by solutionKey(surfaces, settings).
+// With point (and spot) lights, whose first bounce is direct light like that of emitting patches.
+RadiositySolution solveRadiosity(const std::vector<RadiositySurface>& surfaces,
+                                 const std::vector<RadiosityPointLight>& pointLights,
+                                 const RadiositySettings& settings,
+                                 const SnapshotObserver& snapshots = {});
+
+// The same through `cache`, keyed by solutionKey(surfaces, settings, pointLights).
 std::shared_ptr<const RadiositySolution> solveRadiosityCached(
     const std::vector<RadiositySurface>& surfaces, const RadiositySettings& settings,
-    SolutionCache& cache);
+    SolutionCache& cache, const std::vector<RadiosityPointLight>& pointLights = {});
 
 }  // namespace tessera::radiosity

@@ -2,7 +2,8 @@
 
 namespace tessera::radiosity {
 
-RadiosityState RadiosityState::initial(const PatchMesh& mesh) {
+RadiosityState RadiosityState::initial(const PatchMesh& mesh,
+                                       const std::vector<RgbD>& pointIrradiance) {
   RadiosityState state;
   const size_t n = mesh.patches.size();
   state.radiosity.resize(n);
@@ -12,6 +13,12 @@ RadiosityState RadiosityState::initial(const PatchMesh& mesh) {
   for (size_t i = 0; i < n; ++i) {
     const RgbD e = toRgbD(mesh.patches[i].emission);
     state.radiosity[i] = state.unshot[i] = state.unshotEmission[i] = e;
+    if (!pointIrradiance.empty()) {
+      const RgbD reflected = times(toRgbD(mesh.patches[i].reflectivity), pointIrradiance[i]);
+      state.radiosity[i] += reflected;
+      state.unshot[i] += reflected;
+      state.direct[i] = reflected;
+    }
   }
   return state;
 }

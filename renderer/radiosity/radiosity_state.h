@@ -17,8 +17,10 @@ struct RadiosityState {
   std::vector<RgbD> unshotEmission;  // the own-emission part of unshot
   std::vector<RgbD> direct;          // B received from emission shots
 
-  // B = unshot = E, direct = 0.
-  static RadiosityState initial(const PatchMesh& mesh);
+  // B = unshot = E, direct = 0. With `pointIrradiance` (per patch, from point lights), the
+  // reflected rho H is added to B and unshot and counts as direct; unshotEmission stays E.
+  static RadiosityState initial(const PatchMesh& mesh,
+                                const std::vector<RgbD>& pointIrradiance = {});
 };
 
 // Sum over patches and channels of unshot * area (W).

@@ -27,7 +27,8 @@ class Fnv1a {
 
 }  // namespace
 
-uint64_t solutionKey(const std::vector<RadiositySurface>& surfaces, const RadiositySettings& s) {
+uint64_t solutionKey(const std::vector<RadiositySurface>& surfaces, const RadiositySettings& s,
+                     const std::vector<RadiosityPointLight>& pointLights) {
   Fnv1a h;
   h.u64(1);  // version of this key's layout
   h.f64(s.patchSize);
@@ -54,6 +55,17 @@ uint64_t solutionKey(const std::vector<RadiositySurface>& surfaces, const Radios
     for (int c = 0; c < 3; ++c) h.f64(surface.reflectivity[c]);
     for (int c = 0; c < 3; ++c) h.f64(surface.emission[c]);
     h.u64(surface.twoSided ? 1 : 0);
+  }
+  // Appended only when present, so keys of scenes without point lights are unchanged.
+  if (!pointLights.empty()) {
+    h.u64(pointLights.size());
+    for (const RadiosityPointLight& l : pointLights) {
+      for (int c = 0; c < 3; ++c) h.f64(l.position[c]);
+      for (int c = 0; c < 3; ++c) h.f64(l.intensity[c]);
+      for (int c = 0; c < 3; ++c) h.f64(l.direction[c]);
+      h.f64(l.cosCone);
+      h.f64(l.cosEdge);
+    }
   }
   return h.value();
 }

@@ -7,13 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "renderer/radiosity/radiosity_point_light.h"
 #include "renderer/radiosity/radiosity_settings.h"
 #include "renderer/radiosity/radiosity_surface.h"
 
 namespace tessera::radiosity {
 
 uint64_t solutionKey(const std::vector<RadiositySurface>& surfaces,
-                     const RadiositySettings& settings);
+                     const RadiositySettings& settings,
+                     const std::vector<RadiosityPointLight>& pointLights = {});
 
 // 16 lowercase hex digits, for file names and logs.
 std::string keyToHex(uint64_t key);

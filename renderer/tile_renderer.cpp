@@ -7,13 +7,16 @@
 
 #include "renderer/integrator.h"
 #include "renderer/prepared_frame.h"
+#include "renderer/radiosity_bridge.h"
 
 namespace tessera {
 
 std::shared_ptr<const PreparedFrame> prepareFrame(const v1::Scene& scene,
                                                   const std::filesystem::path& assetRoot,
                                                   int frame) {
-  return std::make_shared<const PreparedFrame>(scene, assetRoot, frame);
+  auto prepared = std::make_shared<PreparedFrame>(scene, assetRoot, frame);
+  prepareRadiosity(*prepared);
+  return prepared;
 }
 
 std::vector<std::string> outputChannels(const v1::Scene& scene) {

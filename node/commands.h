@@ -9,5 +9,7 @@ void registerRenderCommand(CLI::App& app, int& exitCode);   // render_command.cp
 void registerCompareCommand(CLI::App& app, int& exitCode);  // compare_command.cpp
 void registerPlanCommand(CLI::App& app, int& exitCode);     // plan_command.cpp
 void registerFarmCommands(CLI::App& app, int& exitCode);    // farm_commands.cpp
+// tradeoff_command.cpp
+void registerTradeoffCommand(CLI::App& app, int& exitCode);
 
 }  // namespace tessera::node

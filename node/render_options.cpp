@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "node/quality_presets.h"
 #include "renderer/scene_loader.h"
 
 namespace tessera::node {
@@ -24,6 +25,9 @@ v1::Vec3 parseVec3(const std::string& flag, const std::string& text) {
 }  // namespace
 
 void addRenderOverrideFlags(CLI::App& cmd, RenderOverrides& o) {
+  cmd.add_option("--quality", o.quality,
+                 "Preset draft, preview, final or reference (explicit flags override it)")
+      ->check(CLI::IsMember(qualityPresetNames()));
   cmd.add_option("--spp", o.spp, "Samples per pixel (overrides the scene)")
       ->check(CLI::Range(1u, 1u << 20));
   cmd.add_option("--integrator", o.integrator, "distributed, path, radiosity, hybrid or auto")
@@ -39,6 +43,7 @@ void addRenderOverrideFlags(CLI::App& cmd, RenderOverrides& o) {
 }
 
 void applyOverrides(const RenderOverrides& o, v1::Scene& scene) {
+  if (!o.quality.empty()) applyQualityPreset(qualityPreset(o.quality), scene);
   auto* r = scene.mutable_render();
   if (o.spp) r->set_samples_per_pixel(*o.spp);
   if (!o.integrator.empty()) {

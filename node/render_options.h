@@ -9,6 +9,7 @@
 namespace tessera::node {
 
 struct RenderOverrides {
+  std::string quality;  // a preset of node/quality_presets.h, applied before the flags below
   std::optional<uint32_t> spp;
   std::string integrator;  // distributed | path | radiosity | hybrid | auto
   std::optional<uint32_t> maxDepth;
@@ -21,7 +22,8 @@ struct RenderOverrides {
 
 void addRenderOverrideFlags(CLI::App& cmd, RenderOverrides& o);
 
-// Applies the overrides; throws std::invalid_argument naming the flag on bad values.
+// Applies the quality preset (if any), then the explicit flags; throws std::invalid_argument naming
+// the flag on bad values.
 void applyOverrides(const RenderOverrides& o, v1::Scene& scene);
 
 }  // namespace tessera::node

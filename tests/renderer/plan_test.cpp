@@ -1,0 +1,139 @@
+// The render plan models only what a scene requires (issue 6): each feature is on for scenes
+// that need it and off for scenes that do not, and the savings are real (counted rays).
+#include <gtest/gtest.h>
+
+#include "renderer/frame_renderer.h"
+#include "renderer/prepared_frame.h"
+#include "renderer/tile_renderer.h"
+#include "scene_builders.h"
+
+namespace tessera {
+namespace {
+using namespace tessera::testing;
+
+v1::Scene baseScene() {
+  v1::Scene s;
+  setCamera(s, vec(0, 1, -4), vec(0, 0.5, 0), 16, 16, 40);
+  addDiffuse(s, "white", 0.5);
+  addQuad(s, "white", vec(-5, 0, -5), vec(0, 0, 10), vec(10, 0, 0));
+  addSphere(s, "white", vec(0, 0.5, 0), 0.5);
+  auto* l = s.add_lights()->mutable_point();
+  *l->mutable_position() = vec(0, 3, -1);
+  *l->mutable_intensity() = rgb(5, 5, 5);
+  s.mutable_render()->set_samples_per_pixel(4);
+  s.mutable_render()->set_integrator(v1::INTEGRATOR_DISTRIBUTED);
+  return s;
+}
+
+TEST(Plan, MotionGeometryOnlyForObjectsThatMoveWithinTheShutter) {
+  v1::Scene s = baseScene();
+  EXPECT_EQ(PreparedFrame(s, ".", 0).plan().movingObjects, 0);
+  auto* a = s.mutable_objects(1)->mutable_animation();
+  a->add_keyframes()->set_time(0);
+  auto* k = a->add_keyframes();
+  k->set_time(1);
+  *k->mutable_transform()->mutable_translate() = vec(1, 0, 0);
+  EXPECT_EQ(PreparedFrame(s, ".", 0).plan().movingObjects, 0);  // the shutter is closed
+  s.mutable_timeline()->set_shutter_close(0.5);
+  EXPECT_EQ(PreparedFrame(s, ".", 0).plan().movingObjects, 1);
+  // Motion that ends before the shutter opens is no motion.
+  s.mutable_timeline()->set_shutter_open(2);
+  s.mutable_timeline()->set_shutter_close(3);
+  EXPECT_EQ(PreparedFrame(s, ".", 0).plan().movingObjects, 0);
+}
+
+TEST(Plan, PinholeDrawsNoLensSamplesAndALensDoes) {
+  v1::Scene s = baseScene();
+  EXPECT_FALSE(PreparedFrame(s, ".", 0).plan().lensSampling);
+  s.mutable_camera()->mutable_lens()->set_aperture_radius(0.1);
+  s.mutable_camera()->mutable_lens()->set_focus_distance(4);
+  EXPECT_TRUE(PreparedFrame(s, ".", 0).plan().lensSampling);
+}
+
+TEST(Plan, PointLightsTakeOneShadowRayPerHit) {
+  v1::Scene s = baseScene();
+  s.mutable_render()->set_max_depth(1);
+  PreparedFrame f(s, ".", 0);
+  RenderStats stats;
+  ImageBuffer img = renderFrame(f, 16, &stats);
+  uint64_t hits = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) hits += static_cast<uint64_t>(img.at(x, y, 3) * 4 + 0.5);
+  // At most one per hit (none where the light is behind the surface); diffuse surfaces do not
+  // recurse in the distributed integrator.
+  EXPECT_LE(stats.shadowRays.load(), hits);
+  EXPECT_GT(stats.shadowRays.load(), hits / 2);
+  EXPECT_EQ(stats.bounceRays.load(), 0u);
+}
+
+TEST(Plan, RadiosityOnlyWhereDiffuseSurfacesAndAreaEmittersMeet) {
+  v1::Scene s = baseScene();
+  s.mutable_render()->set_integrator(v1::INTEGRATOR_AUTO);
+  {
+    auto f = prepareFrame(s, ".", 0);  // point light only: nothing for radiosity to shoot from
+    EXPECT_EQ(f->plan().integrator, IntegratorKind::kDistributed);
+    EXPECT_EQ(f->radiosity(), nullptr);
+  }
+  auto* r = s.add_lights()->mutable_rect();
+  *r->mutable_corner() = vec(-0.5, 3, -0.5);
+  *r->mutable_edge1() = vec(1, 0, 0);
+  *r->mutable_edge2() = vec(0, 0, 1);
+  *r->mutable_radiance() = rgb(5, 5, 5);
+  s.mutable_render()->mutable_radiosity()->set_patch_size(1.0);
+  {
+    auto f = prepareFrame(s, ".", 0);
+    EXPECT_EQ(f->plan().integrator, IntegratorKind::kHybrid);
+    EXPECT_NE(f->radiosity(), nullptr);
+  }
+  // Mirrors only: no diffuse interreflection to model.
+  auto* m = s.mutable_materials(0);
+  m->clear_diffuse();
+  *m->mutable_specular() = rgb(0.9, 0.9, 0.9);
+  m->set_mirror(true);
+  {
+    auto f = prepareFrame(s, ".", 0);
+    EXPECT_EQ(f->plan().integrator, IntegratorKind::kDistributed);
+    EXPECT_EQ(f->radiosity(), nullptr);
+  }
+}
+
+TEST(Plan, OutputCarriesOnlyTheChannelsAskedFor) {
+  v1::Scene s = baseScene();
+  EXPECT_EQ(outputChannels(s), (std::vector<std::string>{"R", "G", "B", "A"}));
+  s.mutable_render()->mutable_output()->add_channels("depth");
+  s.mutable_render()->mutable_output()->add_channels("samples");
+  EXPECT_EQ(outputChannels(s), (std::vector<std::string>{"R", "G", "B", "A", "Z", "samples.Y"}));
+  PreparedFrame f(s, ".", 0);
+  ImageBuffer img = renderFrame(f, 16);
+  EXPECT_EQ(img.channels.size(), 6u);
+  EXPECT_FLOAT_EQ(img.at(8, 8, 5), 4.0f);  // samples per pixel
+}
+
+TEST(Plan, AdaptiveSubdivisionTracesMoreWhereThePixelIsNoisy) {
+  v1::Scene s = baseScene();
+  auto* r = s.add_lights()->mutable_rect();  // a soft shadow: noisy penumbra pixels
+  *r->mutable_corner() = vec(-1, 2, -1);
+  *r->mutable_edge1() = vec(2, 0, 0);
+  *r->mutable_edge2() = vec(0, 0, 2);
+  *r->mutable_radiance() = rgb(3, 3, 3);
+  s.mutable_render()->set_samples_per_pixel(16);
+  s.mutable_render()->set_adaptive_threshold(0.01);
+  s.mutable_render()->set_adaptive_max_samples(128);
+  s.mutable_render()->mutable_output()->add_channels("samples");
+  PreparedFrame f(s, ".", 0);
+  ImageBuffer img = renderFrame(f, 16);
+  int iS = img.channelIndex("samples.Y");
+  float lo = 1e9f, hi = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      float n = img.at(x, y, iS);
+      EXPECT_EQ(static_cast<int>(n) % 16, 0);  // whole jittered sets
+      lo = std::min(lo, n);
+      hi = std::max(hi, n);
+    }
+  EXPECT_EQ(lo, 16);   // the flat background needs no more
+  EXPECT_EQ(hi, 128);  // the penumbra reaches the cap
+}
+
+}  // namespace
+}  // namespace tessera

@@ -82,10 +82,17 @@ grpc::Status JobService::WatchJob(grpc::ServerContext* context, const v1::WatchJ
       *event.mutable_status() = scheduler.status(request->job_id());
       if (!writer->Write(event)) return grpc::Status::OK;  // the client went away
       if (isFinal(event.status().state())) return grpc::Status::OK;
-      // Wait for a change, but never send more often than the interval asks.
+      // Next event: after the interval if anything changed, at once when the job ends.
       const auto next = std::chrono::steady_clock::now() + interval;
-      scheduler.waitForChange(seen, std::chrono::seconds(5));
-      std::this_thread::sleep_until(next);
+      while (!context->IsCancelled()) {
+        if (isFinal(scheduler.status(request->job_id()).state())) break;
+        const auto now = std::chrono::steady_clock::now();
+        const uint64_t current = scheduler.changeCount();
+        if (now >= next && current != seen) break;
+        scheduler.waitForChange(
+            current, now < next ? std::chrono::duration_cast<std::chrono::milliseconds>(next - now)
+                                : std::chrono::milliseconds(5000));
+      }
     }
     return {grpc::StatusCode::CANCELLED, "watch cancelled by the client"};
   } catch (const scheduler::JobNotFound& missing) {

@@ -20,7 +20,10 @@ class JobStore {
  public:
   virtual ~JobStore() = default;
   virtual void beginBatch() = 0;
-  virtual void commitBatch() = 0;
+  // `durable` false lets the store keep the transaction open for later batches (see
+  // StoreBatch::Lazy); flush() commits whatever is pending.
+  virtual void commitBatch(bool durable = true) = 0;
+  virtual void flush() = 0;
   virtual void insertJob(const JobRecord& job, const std::vector<Task>& tasks) = 0;
   virtual void updateJobState(const std::string& jobId, v1::JobState state,
                               const std::string& error) = 0;
@@ -32,19 +35,27 @@ class JobStore {
 
 // Groups the writes of one scheduler operation; commits on scope exit (also on exceptions, since
 // the in-memory state has changed as far as it got).
+//
+// A Lazy batch (granting a lease) may ride along with the next durable commit or the next
+// flush (at most ~100 ms later): losing it in a crash only means the task is leased again after
+// the restart and the old lease's result is refused, so nothing accepted is ever lost. This
+// halves the commits per task, which is what bounds the scheduler's capacity.
 class StoreBatch {
  public:
-  explicit StoreBatch(JobStore* store) : store_(store) {
+  enum Durability { Durable, Lazy };
+  explicit StoreBatch(JobStore* store, Durability durability = Durable)
+      : store_(store), durable_(durability == Durable) {
     if (store_) store_->beginBatch();
   }
   ~StoreBatch() {
-    if (store_) store_->commitBatch();
+    if (store_) store_->commitBatch(durable_);
   }
   StoreBatch(const StoreBatch&) = delete;
   StoreBatch& operator=(const StoreBatch&) = delete;
 
  private:
   JobStore* store_;
+  bool durable_;
 };
 
 }  // namespace tessera::scheduler

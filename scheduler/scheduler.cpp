@@ -171,7 +171,7 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   if (!best) return std::nullopt;
   Task& task = tasks_.at(best->ready.front());
   best->ready.pop_front();
-  StoreBatch batch(store_);
+  StoreBatch batch(store_, StoreBatch::Lazy);
   task.state = TaskState::Leased;
   Lease lease{newLeaseId(task.id), task.id, task.jobId, workerId, now + options_.leaseDurationMs};
   leases_[lease.id] = lease;
@@ -237,6 +237,7 @@ void Scheduler::expireLocked(int64_t now) {
 void Scheduler::expireLeases() {
   std::lock_guard lock(mutex_);
   expireLocked(clock_.nowMs());
+  if (store_) store_->flush();
 }
 
 HeartbeatResult Scheduler::heartbeat(const std::string& workerId,

@@ -84,7 +84,8 @@ class Scheduler {
   // retried, false when its attempts are exhausted and the job failed. Throws LeaseRefused.
   bool fail(const std::string& leaseId, const std::string& error);
 
-  // Returns expired leases' tasks to the queue (each expiry counts as a failed attempt).
+  // Returns expired leases' tasks to the queue (each expiry counts as a failed attempt), and
+  // commits lazily stored leases. The master calls it every 100 ms.
   void expireLeases();
 
   // Cancels a job: queued tasks are dropped, leased ones are told to stop. Throws JobNotFound.

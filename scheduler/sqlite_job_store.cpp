@@ -85,6 +85,11 @@ SqliteJobStore::SqliteJobStore(const std::filesystem::path& path) {
 }
 
 SqliteJobStore::~SqliteJobStore() {
+  try {
+    flush();
+  } catch (const StoreError&) {
+    // Nothing to do in a destructor; what was not committed is re-done after a restart.
+  }
   for (auto* statement :
        {insertJob_, updateJob_, insertTask_, updateTask_, insertLease_, deleteLease_})
     sqlite3_finalize(statement);
@@ -115,13 +120,26 @@ void SqliteJobStore::step(sqlite3_stmt* statement, const char* what) {
     throw StoreError(std::string("job store: cannot ") + what + ": " + sqlite3_errmsg(db_));
 }
 
-// Nested batches collapse into the outermost transaction.
+// Nested batches collapse into the outermost transaction; lazy ones may leave it open.
 void SqliteJobStore::beginBatch() {
-  if (batchDepth_++ == 0) exec("BEGIN");
+  if (batchDepth_++ == 0 && !transactionOpen_) {
+    exec("BEGIN");
+    transactionOpen_ = true;
+  }
 }
 
-void SqliteJobStore::commitBatch() {
-  if (--batchDepth_ == 0) exec("COMMIT");
+void SqliteJobStore::commitBatch(bool durable) {
+  if (--batchDepth_ > 0) return;
+  constexpr int kMaxLazyBatches = 256;
+  if (!durable && ++lazyBatches_ < kMaxLazyBatches) return;
+  flush();
+}
+
+void SqliteJobStore::flush() {
+  if (batchDepth_ > 0 || !transactionOpen_) return;
+  exec("COMMIT");
+  transactionOpen_ = false;
+  lazyBatches_ = 0;
 }
 
 void SqliteJobStore::insertJob(const JobRecord& job, const std::vector<Task>& tasks) {
@@ -196,6 +214,7 @@ void SqliteJobStore::deleteLease(const std::string& leaseId) {
 }
 
 StoredState SqliteJobStore::load() {
+  flush();
   StoredState state;
   sqlite3_stmt* jobs = prepare(
       "SELECT id, seq, spec, frame_start, frame_end, width, height, tile_size, spp, priority,"

@@ -23,7 +23,8 @@ class SqliteJobStore final : public JobStore {
   ~SqliteJobStore() override;
 
   void beginBatch() override;
-  void commitBatch() override;
+  void commitBatch(bool durable = true) override;
+  void flush() override;
   void insertJob(const JobRecord& job, const std::vector<Task>& tasks) override;
   void updateJobState(const std::string& jobId, v1::JobState state,
                       const std::string& error) override;
@@ -45,6 +46,8 @@ class SqliteJobStore final : public JobStore {
   sqlite3_stmt* insertLease_ = nullptr;
   sqlite3_stmt* deleteLease_ = nullptr;
   int batchDepth_ = 0;
+  bool transactionOpen_ = false;
+  int lazyBatches_ = 0;  // lazy batches in the open transaction
 };
 
 }  // namespace tessera::scheduler

@@ -149,3 +149,37 @@ TEST(SqliteJobStore, UnopenablePathIsAClearError) {
 
 }  // namespace
 }  // namespace tessera::scheduler
+
+namespace tessera::scheduler {
+namespace {
+
+// A lease is stored lazily: a crash before the next commit forgets it (the task is leased
+// again), while every accepted result is committed before complete() returns.
+TEST_F(RestartTest, LeasesRideOnTheNextCommitAndResultsAreCommittedAtOnce) {
+  SqliteJobStore store(database());
+  Scheduler scheduler(clock, &store);
+  scheduler.submit(testing::smallJob());
+  auto first = scheduler.lease("w");
+  auto second = scheduler.lease("w");
+  {
+    SqliteJobStore reader(database());  // what a restart after a crash right now would see
+    const StoredState seen = reader.load();
+    EXPECT_TRUE(seen.leases.empty());
+    ASSERT_EQ(seen.tasks.size(), 13u);
+  }
+  scheduler.complete(first->lease.id);
+  {
+    SqliteJobStore reader(database());
+    const StoredState seen = reader.load();
+    ASSERT_EQ(seen.leases.size(), 1u);  // the second lease rode on the completion's commit
+    EXPECT_EQ(seen.leases[0].id, second->lease.id);
+    EXPECT_EQ(seen.tasks[first->task.id - 1].state, TaskState::Done);
+  }
+  auto third = scheduler.lease("w");
+  scheduler.expireLeases();  // the master's periodic flush
+  SqliteJobStore reader(database());
+  EXPECT_EQ(reader.load().leases.size(), 2u);
+}
+
+}  // namespace
+}  // namespace tessera::scheduler

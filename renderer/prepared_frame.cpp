@@ -605,6 +605,18 @@ void PreparedFrame::decideIntegrator(const v1::Scene& scene) {
       fmt::format("lights: {} point/spot (one shadow ray each), {} area "
                   "(zone-stratified shadow rays)",
                   plan_.pointLights, plan_.areaLights));
+  const auto& env = scene.environment();
+  if (!env.map().empty())
+    plan_.notes.push_back(
+        fmt::format("environment: map '{}'{}{}", env.map(),
+                    environmentSampled_ ? ", importance-sampled as a light (MIS with BSDF rays)"
+                                        : ", background only (not sampled as a light)",
+                    reflectionMapping_ ? "; reflection mapping for mirror and glass" : ""));
+  if (!surfaceDetails_.empty())
+    plan_.notes.push_back(
+        fmt::format("surface detail: {} textured material(s); camera rays carry differentials for "
+                    "filtered lookups",
+                    surfaceDetails_.size()));
 }
 
 Imath::M44f PreparedFrame::objectToWorldAt(const ObjectRecord& o, float time) const {

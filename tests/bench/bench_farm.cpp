@@ -27,6 +27,9 @@ v1::Scene benchScene() {
   v1::Scene scene = loadSceneFile(kScene);
   scene.mutable_render()->set_samples_per_pixel(16);
   scene.mutable_render()->set_tile_size(64);
+  // 384 x 256: 24 tiles, so two workers are not left waiting on one slow last tile.
+  scene.mutable_camera()->set_width(384);
+  scene.mutable_camera()->set_height(256);
   return scene;
 }
 
@@ -77,17 +80,17 @@ BENCHMARK(BM_LocalFarmFrame)
 void BM_TileRender(benchmark::State& state) {
   const v1::Scene scene = benchScene();
   const auto frame = prepareFrame(scene, std::filesystem::path(kScene).parent_path(), 0);
-  for (auto _ : state) benchmark::DoNotOptimize(renderRect(*frame, PixelRect{64, 32, 128, 96}));
+  for (auto _ : state) benchmark::DoNotOptimize(renderRect(*frame, PixelRect{128, 64, 192, 128}));
 }
 BENCHMARK(BM_TileRender)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
 void BM_TileEncodeDecode(benchmark::State& state) {
   const v1::Scene scene = benchScene();
   const auto frame = prepareFrame(scene, std::filesystem::path(kScene).parent_path(), 0);
-  const ImageBuffer tile = renderRect(*frame, PixelRect{64, 32, 128, 96});
+  const ImageBuffer tile = renderRect(*frame, PixelRect{128, 64, 192, 128});
   size_t bytes = 0;
   for (auto _ : state) {
-    const EncodedExr encoded = encodeExr(tile, {64, 32});
+    const EncodedExr encoded = encodeExr(tile, {128, 64});
     bytes = encoded.bytes.size();
     benchmark::DoNotOptimize(decodeExr(encoded.bytes));
   }

@@ -70,16 +70,14 @@ RadiosityInput radiosityInput(const PreparedFrame& frame) {
   RadiosityInput in;
   const auto& objects = frame.objects();
   const auto& materials = frame.materials();
-  const v1::Scene& scene = frame.scene();
   in.refs.resize(objects.size());
   for (size_t oi = 0; oi < objects.size(); ++oi) {
     const auto& o = objects[oi];
     if (o.kind != PreparedFrame::ObjectRecord::Kind::kMesh || o.moving) continue;
     const auto& mesh = o.mesh;
     in.refs[oi].resize(mesh.triangleMaterial.size());
-    // Open shapes (quads, polygons) reflect on both sides; OBJ meshes and lights on the front.
-    bool open = oi < static_cast<size_t>(scene.objects_size()) &&
-                scene.objects(static_cast<int>(oi)).shape_case() != v1::Object::kMesh;
+    // Surfaces reflect on their front side (the side their normals or winding face), as in the
+    // radiosity literature; a material with two_sided set reflects on both.
     std::map<int, int> surfaceOfMaterial;
     for (size_t t = 0; t < mesh.triangleMaterial.size(); ++t) {
       int mi = mesh.triangleMaterial[t];
@@ -92,7 +90,7 @@ RadiosityInput radiosityInput(const PreparedFrame& frame) {
           s.reflectivity[c] = std::clamp(m.diffuse[c], 0.0f, 0.999f);
           s.emission[c] = kPi * m.emission[c];  // exitance of a diffuse emitter, E = pi L
         }
-        s.twoSided = open || m.twoSided;
+        s.twoSided = m.twoSided;
         if (m.isEmissive()) in.hasEmitters = true;
         in.surfaces.push_back(std::move(s));
         it = surfaceOfMaterial.emplace(mi, static_cast<int>(in.surfaces.size() - 1)).first;

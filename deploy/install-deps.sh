@@ -12,4 +12,4 @@ $SUDO apt-get install -y -q --no-install-recommends \
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc \
   libsqlite3-dev libcli11-dev libspdlog-dev libfmt-dev libtinyobjloader-dev libpng-dev \
   libopenimageio-dev openimageio-tools libgtest-dev libgmock-dev libbenchmark-dev \
-  gnuplot-nox openssl python3 procps
+  gnuplot-nox openssl libssl-dev python3 procps

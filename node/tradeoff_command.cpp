@@ -18,9 +18,11 @@ struct TradeoffArgs {
   TradeoffOptions options;
   std::vector<std::string> knobs;
   std::vector<double> targets;
+  std::string timeMeasure = "wall";
 };
 
 int runTradeoffCommand(TradeoffArgs& args) {
+  args.options.costIsCpu = args.timeMeasure == "cpu";
   for (const auto& text : args.knobs) args.options.knobs.push_back(parseKnob(text));
   ladderPoints(args.options.knobs);  // refuses duplicates and oversized ladders before rendering
   TradeoffResult result = runTradeoff(args.options);
@@ -68,6 +70,10 @@ void registerTradeoffCommand(CLI::App& app, int& exitCode) {
                   "Leave out pixels whose reference has a channel at or above this");
   cmd->add_option("--threads", o.threads, "Threads per render (default all cores)")
       ->check(CLI::Range(1, 4096));
+  auto* cost =
+      cmd->add_option("--time", args->timeMeasure,
+                      "Time the front and plot rank by: wall or cpu (for loaded machines)");
+  cost->check(CLI::IsMember({"wall", "cpu"}));
   cmd->add_flag("--quiet", o.quiet, "Print only warnings and errors");
   addRenderOverrideFlags(*cmd, o.overrides);
   cmd->callback([args, &exitCode]() {

@@ -61,10 +61,13 @@ std::vector<double> defaultErrorTargets() {
 
 std::string tradeoffSummary(const TradeoffResult& result, const std::vector<double>& targets) {
   std::vector<CostError> points;
-  for (const auto& r : result.rows) points.push_back({r.wallSeconds, r.error.relMse});
-  std::string text = fmt::format("scene: {}\nreference: {}\npoints: {}\n\n", result.scenePath,
-                                 result.referenceDescription, result.rows.size());
-  text += "fastest setting reaching each error target (relMSE, wall seconds):\n";
+  for (size_t i = 0; i < result.rows.size(); ++i)
+    points.push_back({result.cost(i), result.rows[i].error.relMse});
+  std::string text =
+      fmt::format("scene: {}\nreference: {}\npoints: {}\ntime measure: {}\n\n", result.scenePath,
+                  result.referenceDescription, result.rows.size(), result.costName());
+  text +=
+      fmt::format("fastest setting reaching each error target (relMSE, {}):\n", result.costName());
   for (double target : targets) {
     auto best = cheapestReaching(points, target);
     if (best)
@@ -88,14 +91,14 @@ std::string tradeoffGnuplotScript(const TradeoffResult& result, const std::strin
   // Log axes cannot show a zero or non-finite value; such points are left out of the plot.
   auto plottable = [&](size_t i) {
     const auto& r = result.rows[i];
-    return r.wallSeconds > 0 && r.error.relMse > 0 && std::isfinite(r.error.relMse);
+    return result.cost(i) > 0 && r.error.relMse > 0 && std::isfinite(r.error.relMse);
   };
   std::ostringstream gp;
   gp << "# Drawn by `tessera tradeoff`; run `gnuplot tradeoff.gp` in this directory.\n";
   gp << "set terminal pngcairo size 960,680 noenhanced font 'sans,10'\n";
   gp << "set output '" << pngName << "'\n";
   gp << "set logscale xy\nset grid xtics ytics mxtics mytics\n";
-  gp << "set xlabel 'wall seconds (prepare + render)'\nset ylabel 'relative MSE'\n";
+  gp << "set xlabel '" << result.costName() << " (prepare + render)'\nset ylabel 'relative MSE'\n";
   std::string title = result.scenePath;
   for (char& c : title)
     if (c == '\'') c = '"';
@@ -104,12 +107,12 @@ std::string tradeoffGnuplotScript(const TradeoffResult& result, const std::strin
   gp << "$points << EOD\n";
   for (size_t i = 0; i < result.rows.size(); ++i)
     if (plottable(i))
-      gp << fmt::format("{:.6g} {:.6g} \"{}\"\n", result.rows[i].wallSeconds,
-                        result.rows[i].error.relMse, label(result, i));
+      gp << fmt::format("{:.6g} {:.6g} \"{}\"\n", result.cost(i), result.rows[i].error.relMse,
+                        label(result, i));
   gp << "EOD\n$front << EOD\n";
   for (size_t f : result.front)
     if (plottable(f))
-      gp << fmt::format("{:.6g} {:.6g}\n", result.rows[f].wallSeconds, result.rows[f].error.relMse);
+      gp << fmt::format("{:.6g} {:.6g}\n", result.cost(f), result.rows[f].error.relMse);
   gp << "EOD\n";
   gp << "plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \\\n"
         "     $points using 1:2:3 with labels offset char 0.8,0.6 left font ',8' notitle, \\\n"

@@ -110,6 +110,8 @@ void renderTimed(const v1::Scene& scene, const std::filesystem::path& assetRoot,
   writeExrFile(output, image, options);
 }
 
+constexpr uint64_t kReferenceSeedOffset = 0x9e3779b97f4a7c15ull;
+
 std::string pointLabel(const std::vector<std::string>& names, const LadderPoint& values) {
   std::string label;
   for (size_t i = 0; i < names.size(); ++i)
@@ -126,6 +128,7 @@ std::vector<Knob> defaultTradeoffKnobs() {
 TradeoffResult runTradeoff(const TradeoffOptions& options) {
   TradeoffResult result;
   result.scenePath = options.scenePath;
+  result.costIsCpu = options.costIsCpu;
   std::vector<Knob> knobs = options.knobs.empty() ? defaultTradeoffKnobs() : options.knobs;
   for (const auto& k : knobs) result.knobNames.push_back(k.name);
   std::vector<LadderPoint> ladder = ladderPoints(knobs);
@@ -144,6 +147,9 @@ TradeoffResult runTradeoff(const TradeoffOptions& options) {
     r->set_samples_per_pixel(options.referenceSpp);
     r->set_adaptive_threshold(0);
     r->set_max_depth(std::max<uint32_t>(effectiveSettings(base).maxDepth, 64));
+    // Another seed: with the ladder's own seed a point at N spp would share its first N samples
+    // per pixel with the reference, and its error would read too low.
+    r->set_seed(effectiveSettings(base).seed + kReferenceSeedOffset);
     if (!options.quiet)
       spdlog::info("tradeoff: rendering the reference ({} spp, path integrator)",
                    options.referenceSpp);
@@ -152,9 +158,10 @@ TradeoffResult runTradeoff(const TradeoffOptions& options) {
       renderTimed(refScene, assetRoot, options.threads, reference, out, image);
     });
     if (!rep.ok) throw std::runtime_error(fmt::format("reference render: {}", rep.message));
-    result.referenceDescription =
-        fmt::format("{} (path integrator, {} spp, max depth {}, rendered in {:.2f} s wall)",
-                    reference.string(), options.referenceSpp, r->max_depth(), rep.wallSeconds);
+    result.referenceDescription = fmt::format(
+        "{} (path integrator, {} spp, max depth {}, its own seed, rendered in "
+        "{:.2f} s wall, {:.2f} s CPU)",
+        reference.string(), options.referenceSpp, r->max_depth(), rep.wallSeconds, rep.cpuSeconds);
   } else {
     if (!std::filesystem::is_regular_file(reference))
       throw std::invalid_argument(
@@ -209,7 +216,8 @@ TradeoffResult runTradeoff(const TradeoffOptions& options) {
   }
 
   std::vector<CostError> points;
-  for (const auto& row : result.rows) points.push_back({row.wallSeconds, row.error.relMse});
+  for (size_t i = 0; i < result.rows.size(); ++i)
+    points.push_back({result.cost(i), result.rows[i].error.relMse});
   result.front = paretoFront(points);
   return result;
 }

@@ -23,6 +23,7 @@ struct TradeoffOptions {
   int threads = 0;               // per render; 0: all cores
   double excludeAbove = 1e30;    // compareImages: leave out pixels whose reference is this bright
   bool quiet = false;
+  bool costIsCpu = false;  // rank by CPU seconds instead of wall seconds (shared machines)
 };
 
 struct TradeoffRow {
@@ -39,7 +40,10 @@ struct TradeoffResult {
   std::string referenceDescription;  // the file, and how it was made
   std::vector<std::string> knobNames;
   std::vector<TradeoffRow> rows;
-  std::vector<size_t> front;  // rows on the Pareto front of (wall seconds, relMSE), by time
+  bool costIsCpu = false;     // the time below is CPU seconds, not wall seconds
+  std::vector<size_t> front;  // rows on the Pareto front of (time, relMSE), fastest first
+  double cost(size_t row) const { return costIsCpu ? rows[row].cpuSeconds : rows[row].wallSeconds; }
+  const char* costName() const { return costIsCpu ? "CPU seconds" : "wall seconds"; }
 };
 
 // The default ladder when no knob is given.

@@ -29,9 +29,9 @@ TEST(ParetoFront, FrontPointsAreMutuallyUndominatedAndEveryOtherPointIsDominated
     bool inFront = std::find(front.begin(), front.end(), i) != front.end();
     bool dominated = false;
     for (size_t j = 0; j < points.size(); ++j) dominated |= dominates(points[j], points[i]);
-    if (inFront) EXPECT_FALSE(dominated) << i;
-    // A point off the front is dominated, or duplicates a front point.
-    if (!inFront) {
+    if (inFront) {
+      EXPECT_FALSE(dominated) << i;
+    } else {  // a point off the front is dominated, or duplicates a front point
       bool duplicate = false;
       for (size_t f : front)
         duplicate |= points[f].cost == points[i].cost && points[f].error == points[i].error;

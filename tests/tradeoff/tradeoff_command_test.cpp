@@ -30,14 +30,14 @@ lights { name: "panel" zones: 4
 render { integrator: INTEGRATOR_PATH samples_per_pixel: 4 max_depth: 3 }
 )";
 
-struct Run {
+struct CommandRun {
   int status = -1;
   std::string output;
 };
 
-Run runTessera(const std::string& args, const std::string& env = "") {
+CommandRun runTessera(const std::string& args, const std::string& env = "") {
   std::string command = env + " " + TESSERA_BINARY + " " + args + " 2>&1";
-  Run run;
+  CommandRun run;
   FILE* pipe = popen(command.c_str(), "r");
   char buffer[4096];
   while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) run.output.append(buffer, n);
@@ -85,10 +85,10 @@ class TradeoffCommand : public ::testing::Test {
     return s;
   }
   static fs::path dir_;
-  static Run run_;
+  static CommandRun run_;
 };
 fs::path TradeoffCommand::dir_;
-Run TradeoffCommand::run_;
+CommandRun TradeoffCommand::run_;
 
 TEST_F(TradeoffCommand, CsvHasTheColumnsAndOneRowPerLadderPoint) {
   ASSERT_EQ(run_.status, 0) << run_.output;
@@ -138,10 +138,11 @@ TEST_F(TradeoffCommand, SummaryNamesTheFrontAndPlotIsAPng) {
 TEST_F(TradeoffCommand, GivenReferenceAndMissingGnuplotStillWriteTheCsv) {
   ASSERT_EQ(run_.status, 0) << run_.output;
   auto out = dir_ / "given";
-  Run run = runTessera(fmt("tradeoff {} -o {} --res 32x32 --knob spp=2,8 --threads 1 --reference ",
-                           (dir_ / "tiny.txtpb").string(), out.string()) +
-                           (dir_ / "ladder" / "reference.exr").string(),
-                       "TESSERA_GNUPLOT=/nonexistent/gnuplot");
+  CommandRun run =
+      runTessera(fmt("tradeoff {} -o {} --res 32x32 --knob spp=2,8 --threads 1 --reference ",
+                     (dir_ / "tiny.txtpb").string(), out.string()) +
+                     (dir_ / "ladder" / "reference.exr").string(),
+                 "TESSERA_GNUPLOT=/nonexistent/gnuplot");
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("gnuplot was not found"), std::string::npos) << run.output;
   EXPECT_EQ(readCsv(out / "tradeoff.csv").size(), 3u);
@@ -151,19 +152,19 @@ TEST_F(TradeoffCommand, GivenReferenceAndMissingGnuplotStillWriteTheCsv) {
 
 TEST_F(TradeoffCommand, BadKnobIsAnErrorNamingIt) {
   std::string scene = (dir_ / "tiny.txtpb").string();
-  Run unknown =
+  CommandRun unknown =
       runTessera("tradeoff " + scene + " -o " + (dir_ / "bad").string() + " --knob samples=1,2");
   EXPECT_NE(unknown.status, 0);
   EXPECT_NE(unknown.output.find("samples: unknown knob"), std::string::npos) << unknown.output;
-  Run badValue = runTessera("tradeoff " + scene + " -o " + (dir_ / "bad").string() +
-                            " --knob hemicube-resolution=64,7");
+  CommandRun badValue = runTessera("tradeoff " + scene + " -o " + (dir_ / "bad").string() +
+                                   " --knob hemicube-resolution=64,7");
   EXPECT_NE(badValue.status, 0);
   EXPECT_NE(badValue.output.find("hemicube-resolution: bad value '7'"), std::string::npos)
       << badValue.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "tradeoff.csv"));  // refused before rendering
-  Run mismatched = runTessera(fmt("tradeoff {} -o {} --res 16x16 --knob spp=1 --reference ", scene,
-                                  (dir_ / "bad").string()) +
-                              (dir_ / "ladder" / "reference.exr").string());
+  CommandRun mismatched = runTessera(fmt("tradeoff {} -o {} --res 16x16 --knob spp=1 --reference ",
+                                         scene, (dir_ / "bad").string()) +
+                                     (dir_ / "ladder" / "reference.exr").string());
   EXPECT_NE(mismatched.status, 0);
   EXPECT_NE(mismatched.output.find("image sizes differ"), std::string::npos) << mismatched.output;
 }

@@ -3,6 +3,7 @@
 #include <Imath/ImathBox.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -124,6 +125,29 @@ PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double p
     return id;
   };
 
+  // The grid vertices along every input edge, per side of a surface, to find T-junctions where
+  // neighbouring triangles were cut into different numbers of divisions.
+  struct EdgeRun {
+    Imath::V3d normal;
+    std::vector<uint32_t> ids;  // from the edge's canonical first endpoint to its last
+  };
+  using EdgeKey = std::array<uint32_t, 8>;
+  std::map<EdgeKey, std::vector<EdgeRun>> edges;
+  auto recordEdge = [&](int s, bool back, const Imath::V3f& p, const Imath::V3f& q,
+                        std::vector<uint32_t> ids, const Imath::V3d& normal) {
+    EdgeKey key{static_cast<uint32_t>(s), back ? 1u : 0u};
+    std::array<uint32_t, 3> pb, qb;
+    std::memcpy(pb.data(), &p.x, sizeof(pb));
+    std::memcpy(qb.data(), &q.x, sizeof(qb));
+    if (qb < pb) {
+      std::swap(pb, qb);
+      std::reverse(ids.begin(), ids.end());
+    }
+    std::copy(pb.begin(), pb.end(), key.begin() + 2);
+    std::copy(qb.begin(), qb.end(), key.begin() + 5);
+    edges[key].push_back({normal, std::move(ids)});
+  };
+
   int64_t patchCount = 0;
   mesh.layout.resize(surfaces.size());
   for (size_t s = 0; s < surfaces.size(); ++s) {
@@ -144,8 +168,12 @@ PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double p
         ++mesh.degenerateTriangles;
         continue;
       }
-      const double cells = std::ceil(longest / patchSize - 1e-9);
-      const int n = static_cast<int>(std::max(1.0, std::min(cells, 1e6)));
+      // A power of two, so the divisions of any two neighbours divide each other: every vertex of
+      // the coarser side is also one of the finer, and the T-junction constraints below make
+      // Gouraud shading exactly continuous across the edge (quadtree-style subdivision).
+      const double cells = std::min(std::ceil(longest / patchSize - 1e-9), 1e6);
+      int n = 1;
+      while (n < cells) n *= 2;
       const int sides = surface.twoSided ? 2 : 1;
       patchCount += static_cast<int64_t>(gridPatchCount(n)) * sides;
       if (patchCount > maxPatches)
@@ -170,6 +198,18 @@ PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double p
                 vertexId(static_cast<int>(s), back, toV3f(gridPoint(a, b, c, n, i, j)), normal));
         }
         auto grid = [&](int i, int j) { return ids[rowStart[j] + i]; };
+        {
+          std::vector<uint32_t> ab, ac, bc;
+          for (int k = 0; k <= n; ++k) {
+            ab.push_back(grid(k, 0));
+            ac.push_back(grid(0, k));
+            bc.push_back(grid(n - k, k));
+          }
+          const auto& pos = surface.positions;
+          recordEdge(static_cast<int>(s), back, pos[tri[0]], pos[tri[1]], ab, normal);
+          recordEdge(static_cast<int>(s), back, pos[tri[0]], pos[tri[2]], ac, normal);
+          recordEdge(static_cast<int>(s), back, pos[tri[1]], pos[tri[2]], bc, normal);
+        }
         auto addPatch = [&](uint32_t v0, uint32_t v1, uint32_t v2) {
           Patch patch;
           patch.surface = static_cast<int>(s);
@@ -206,6 +246,25 @@ PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double p
             if (i + j < n - 1) addPatch(grid(i + 1, j), grid(i + 1, j + 1), grid(i, j + 1));
           }
         }
+      }
+    }
+  }
+  for (const auto& [key, runs] : edges) {
+    for (const EdgeRun& fine : runs) {
+      // The coarsest neighbour on this edge that shares the fine side's vertices (same crease).
+      const EdgeRun* coarse = nullptr;
+      for (const EdgeRun& other : runs)
+        if (other.ids.size() < fine.ids.size() && other.normal.dot(fine.normal) >= kCreaseCosine &&
+            (!coarse || other.ids.size() < coarse->ids.size()))
+          coarse = &other;
+      if (!coarse) continue;
+      const size_t nf = fine.ids.size() - 1, nc = coarse->ids.size() - 1;
+      for (size_t k = 1; k < nf; ++k) {
+        const size_t scaled = k * nc;  // position k / nf along the edge, in coarse cells * nf
+        const size_t cell = scaled / nf, rest = scaled % nf;
+        if (rest == 0) continue;  // on a coarse vertex: the same point, already shared
+        mesh.tJunctions.push_back({fine.ids[k], coarse->ids[cell], coarse->ids[cell + 1],
+                                   static_cast<float>(static_cast<double>(rest) / nf)});
       }
     }
   }

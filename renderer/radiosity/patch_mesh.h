@@ -1,6 +1,7 @@
 #pragma once
 // The surfaces of a scene cut into patches: every input triangle is split into an n x n grid of
-// similar sub-triangles (n from the target patch size), so a patch is a small triangle with one
+// similar sub-triangles (n the smallest power of two that makes every edge at most the target
+// patch size), so a patch is a small triangle with one
 // reflectivity, emission, area and normal. Vertices are shared between the patches of one side
 // of one surface whose normals differ by less than 30 degrees, so per-vertex radiosity can be the
 // area-weighted average of the adjacent patches (Gouraud display) while creases (a box's edges)
@@ -38,6 +39,16 @@ struct TriangleLayout {
   int firstBack = -1;
 };
 
+// A vertex inside an edge that a neighbouring triangle of the same smooth surface cut more
+// coarsely (a T-junction): its displayed value is (1 - t) * value[from] + t * value[to], the
+// coarse side's interpolation there, so Gouraud shading stays continuous across the edge.
+struct TJunction {
+  uint32_t vertex = 0;
+  uint32_t from = 0;
+  uint32_t to = 0;
+  float t = 0.0f;
+};
+
 struct PatchMesh {
   std::vector<Patch> patches;
   std::vector<Imath::V3f> vertexPositions;
@@ -46,6 +57,7 @@ struct PatchMesh {
   std::vector<std::array<uint32_t, 3>> geometry;
   std::vector<std::array<int, 2>> geometryPatches;
   std::vector<std::vector<TriangleLayout>> layout;  // [surface][triangle]
+  std::vector<TJunction> tJunctions;
   int degenerateTriangles = 0;
   double sceneDiagonal = 0.0;  // of the bounding box, the scale for epsilons
   double patchSize = 0.0;      // the target actually used

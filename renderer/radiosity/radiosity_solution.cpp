@@ -50,8 +50,18 @@ RadiositySolution makeSolution(const PatchMesh& mesh, const RadiosityState& stat
   }
   for (size_t v = 0; v < vertexB.size(); ++v) {
     const double w = vertexArea[v] > 0.0 ? 1.0 / vertexArea[v] : 0.0;
-    solution.vertexRadiosity.push_back(toC3f(vertexB[v] * w));
-    solution.vertexIndirect.push_back(toC3f(vertexIndirect[v] * w));
+    vertexB[v] *= w;
+    vertexIndirect[v] *= w;
+  }
+  // T-junction vertices take the coarse side's interpolated value: no seam across the edge.
+  for (const TJunction& j : mesh.tJunctions) {
+    vertexB[j.vertex] = vertexB[j.from] * (1.0 - j.t) + vertexB[j.to] * double(j.t);
+    vertexIndirect[j.vertex] =
+        vertexIndirect[j.from] * (1.0 - j.t) + vertexIndirect[j.to] * double(j.t);
+  }
+  for (size_t v = 0; v < vertexB.size(); ++v) {
+    solution.vertexRadiosity.push_back(toC3f(vertexB[v]));
+    solution.vertexIndirect.push_back(toC3f(vertexIndirect[v]));
   }
   return solution;
 }

@@ -172,16 +172,17 @@ TEST(CornellReference, RadiosityViewMatchesCycles) {
     s.shootingThreshold = 1e-2;
     const RadiositySolution solution = solveRadiosity(surfaces, s);
     const PatchMesh mesh = buildPatchMesh(surfaces, s.patchSize, s.maxPatches);
+    std::printf("patch size %g mm: %zu patches\n", patchSize, mesh.patches.size());
     return relativeMse(renderRadiosity(mesh, solution, ref.width), ref);
   };
-  // Measured: 0.0079 at 428 patches, 0.0025 at 1,444 (finer settings in docs/PERFORMANCE.md):
-  // the error is discretisation and falls to a third when the patch size halves; a systematic
-  // error would not fall.
+  // Measured: 0.0036 at patch size 160 mm, 0.0012 at 80 mm (more in docs/PERFORMANCE.md): the
+  // error is discretisation and falls to a third when the patch size halves; a systematic error
+  // would not fall.
   const double coarse = errorAt(box, 160.0), fine = errorAt(box, 80.0);
   std::printf("relative MSE against Cycles: %.3g (patch 160 mm), %.3g (patch 80 mm)\n", coarse,
               fine);
   EXPECT_LT(fine, 0.5 * coarse);
-  EXPECT_LT(fine, 0.004);
+  EXPECT_LT(fine, 0.002);
   // The measure sees a units mistake: emission as radiance instead of exitance (E = Ke).
   auto wrongUnits = box;
   for (auto& surface : wrongUnits) surface.emission /= std::numbers::pi_v<float>;

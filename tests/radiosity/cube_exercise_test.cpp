@@ -43,7 +43,7 @@ RadiositySettings exerciseSettings(RadiositySolver solver, FormFactorMethod meth
   RadiositySettings s;
   s.solver = solver;
   s.method = method;
-  s.patchSize = 0.25;
+  s.patchSize = 0.36;  // 4 x 4 cells per triangle, 192 patches
   s.hemicubeResolution = 64;
   s.shootingThreshold = 1e-4;
   s.tolerance = 1e-6;

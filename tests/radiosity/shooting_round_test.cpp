@@ -116,7 +116,7 @@ double maxRelativeDifference(const RadiositySolution& a, const RadiositySolution
 
 TEST(ShootingRound, SplittingRoundsGivesTheSameSolution) {
   RadiositySettings s = roomSettings();
-  s.patchSize = 0.3;
+  s.patchSize = 0.5;
   s.shootingThreshold = 1e-5;
   std::vector<RadiositySolution> solutions;
   for (int perRound : {1, 4, 16}) {
@@ -133,7 +133,7 @@ TEST(ShootingRound, SplittingRoundsGivesTheSameSolution) {
 
 TEST(ShootingRound, SameSplitGivesTheSameBytes) {
   RadiositySettings s = roomSettings();
-  s.patchSize = 0.3;
+  s.patchSize = 0.5;
   s.shootersPerRound = 4;
   const RadiositySolution first = solveRadiosity(cornellLikeRoom(), s);
   EXPECT_EQ(serializeSolution(first), serializeSolution(solveRadiosity(cornellLikeRoom(), s)));
@@ -168,7 +168,7 @@ TEST(SolverAgreement, GaussSeidelAndProgressiveAgree) {
   for (FormFactorMethod method : {FormFactorMethod::kHemicube, FormFactorMethod::kRayCast}) {
     RadiositySettings s = roomSettings();
     s.method = method;
-    s.patchSize = 0.25;
+    s.patchSize = 0.4;
     s.shootingThreshold = 1e-6;
     s.solver = RadiositySolver::kGaussSeidel;
     const RadiositySolution gs = solveRadiosity(cornellLikeRoom(), s);

@@ -178,6 +178,34 @@ TEST(RadiosityLookup, ByPointEqualsByBarycentrics) {
   }
 }
 
+TEST(RadiosityLookup, NoSeamAtATJunction) {
+  // One flat surface of a small and a large triangle sharing the edge (1,0)-(0,1): cut into 3 and
+  // 8 divisions, so the large one's 7 inner edge vertices sit between the small one's.
+  RadiositySurface floor;
+  floor.name = "floor";
+  floor.positions = {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {3, 0, 3}};
+  floor.triangles = {{0, 2, 1}, {1, 2, 3}};
+  floor.reflectivity = Imath::C3f(0.6f);
+  const std::vector<RadiositySurface> scene = {
+      floor, quad({0.2f, 1, 0.2f}, {0.3f, 0, 0}, {0, 0, 0.3f}, Imath::C3f(0.0f), Imath::C3f(5.0f))};
+  RadiositySettings s = quick();
+  s.patchSize = 0.5;
+  const PatchMesh mesh = buildPatchMesh(scene, s.patchSize, s.maxPatches);
+  ASSERT_EQ(mesh.layout[0][0].divisions, 4);
+  ASSERT_EQ(mesh.layout[0][1].divisions, 8);
+  EXPECT_EQ(mesh.tJunctions.size(), 4u);  // the odd ones of 8; the even ones coincide
+  const RadiositySolution solution = solveRadiosity(scene, s);
+  // Triangle 0 is (0,0,0), (0,0,1), (1,0,0): the edge is u + v = 1 from (0,0,1) to (1,0,0).
+  // Triangle 1 is (1,0,0), (0,0,1), (3,0,3): the same edge is u in [0, 1], v = 0.
+  for (float x : {0.05f, 0.2f, 0.31f, 0.5f, 0.77f, 0.93f}) {
+    // The point (x, 0, 1 - x) on the shared edge.
+    const RadiositySample small = lookupRadiosity(solution, 0, 0, 1.0f - x, x);
+    const RadiositySample large = lookupRadiosity(solution, 0, 1, 1.0f - x, 0.0f);
+    EXPECT_NEAR(small.radiosity.x, large.radiosity.x, 1e-5f * small.radiosity.x) << x;
+    EXPECT_GT(small.radiosity.x, 0.0f);
+  }
+}
+
 TEST(RadiosityLookup, FurnaceIsUniformEverywhere) {
   auto box = closedBox(1.0f, Imath::C3f(0.5f));
   for (auto& f : box) f.emission = Imath::C3f(1.0f);

@@ -113,6 +113,37 @@ RadiosityInput radiosityInput(const PreparedFrame& frame) {
       in.refs[oi][t] = {it->second, static_cast<int>(surface.triangles.size() - 1), swapped};
     }
   }
+  // Point and spot lights light the patches directly (the solver keeps that light in B_direct,
+  // so the hybrid integrator, which traces it, does not count it twice).
+  for (const auto& l : frame.scene().lights()) {
+    auto toV3f = [](const v1::Vec3& v) {
+      return Imath::V3f(static_cast<float>(v.x()), static_cast<float>(v.y()),
+                        static_cast<float>(v.z()));
+    };
+    auto toC3f = [](const v1::Rgb& c) {
+      return Imath::C3f(static_cast<float>(c.r()), static_cast<float>(c.g()),
+                        static_cast<float>(c.b()));
+    };
+    radiosity::RadiosityPointLight p;
+    if (l.has_point()) {
+      p.position = toV3f(l.point().position());
+      p.intensity = toC3f(l.point().intensity());
+    } else if (l.has_spot()) {
+      // The same smoothstep edge as SpotLight.
+      p.position = toV3f(l.spot().position());
+      p.intensity = toC3f(l.spot().intensity());
+      p.direction = normalizedSafe(toV3f(l.spot().direction()));
+      double inner = std::min(l.spot().cone_degrees(), 180.0) * M_PI / 180.0;
+      double outer =
+          std::min(l.spot().cone_degrees() + l.spot().falloff_degrees(), 180.0) * M_PI / 180.0;
+      p.cosCone = static_cast<float>(std::cos(inner));
+      p.cosEdge = static_cast<float>(std::cos(outer));
+    } else {
+      continue;
+    }
+    in.pointLights.push_back(p);
+    in.hasEmitters = true;
+  }
   return in;
 }
 
@@ -125,19 +156,20 @@ void prepareRadiosity(PreparedFrame& frame) {
   RadiosityInput input = radiosityInput(frame);
   if (!explicitRadiosity) {
     if (!plan.needsRadiosity || !input.hasEmitters) {
-      plan.notes.push_back(
-          input.hasEmitters ? "radiosity: not used (no diffuse surface to interreflect)"
-                            : "radiosity: not used (no emissive surfaces or area lights for it to "
-                              "shoot from; point lights are traced directly)");
+      plan.notes.push_back(input.hasEmitters
+                               ? "radiosity: not used (no diffuse surface to interreflect)"
+                               : "radiosity: not used (no light that radiosity can shoot from: "
+                                 "disk and sphere lights are traced directly)");
       return;
     }
     plan.integrator = IntegratorKind::kHybrid;
     plan.notes.push_back(
-        "integrator: hybrid (auto; diffuse interreflection from area emitters: radiosity for "
+        "integrator: hybrid (auto; diffuse interreflection: radiosity for "
         "diffuse indirect light, distributed ray tracing for direct light and specular paths)");
   }
   radiosity::RadiositySettings settings = radiosity::fromProto(frame.scene().render().radiosity());
-  auto solution = radiosity::solveRadiosityCached(input.surfaces, settings, processCache());
+  auto solution =
+      radiosity::solveRadiosityCached(input.surfaces, settings, processCache(), input.pointLights);
   const auto& r = solution->report;
   plan.notes.push_back(fmt::format("radiosity: {} patches, {}; {}", r.patches,
                                    r.converged ? "converged" : "NOT converged", r.message));

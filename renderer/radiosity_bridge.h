@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "renderer/prepared_frame.h"
+#include "renderer/radiosity/radiosity_point_light.h"
 #include "renderer/radiosity/radiosity_surface.h"
 
 namespace tessera {
@@ -20,8 +21,9 @@ struct RadiosityTriangleRef {
 
 struct RadiosityInput {
   std::vector<radiosity::RadiositySurface> surfaces;
-  std::vector<std::vector<RadiosityTriangleRef>> refs;  // [object][primitive]
-  bool hasEmitters = false;
+  std::vector<radiosity::RadiosityPointLight> pointLights;  // point and spot lights
+  std::vector<std::vector<RadiosityTriangleRef>> refs;      // [object][primitive]
+  bool hasEmitters = false;  // emissive surfaces or point lights to shoot from
 };
 
 RadiosityInput radiosityInput(const PreparedFrame& frame);

@@ -69,8 +69,23 @@ TEST(Plan, PointLightsTakeOneShadowRayPerHit) {
 TEST(Plan, RadiosityOnlyWhereDiffuseSurfacesAndAreaEmittersMeet) {
   v1::Scene s = baseScene();
   s.mutable_render()->set_integrator(v1::INTEGRATOR_AUTO);
+  s.mutable_render()->mutable_radiosity()->set_patch_size(1.0);
   {
-    auto f = prepareFrame(s, ".", 0);  // point light only: nothing for radiosity to shoot from
+    // A point light over diffuse surfaces: radiosity carries its indirect light.
+    auto f = prepareFrame(s, ".", 0);
+    EXPECT_EQ(f->plan().integrator, IntegratorKind::kHybrid);
+    EXPECT_NE(f->radiosity(), nullptr);
+  }
+  {
+    // Only a disk light, which radiosity does not mesh: nothing for it to shoot from.
+    v1::Scene d = s;
+    d.clear_lights();
+    auto* disk = d.add_lights()->mutable_disk();
+    *disk->mutable_center() = vec(0, 3, 0);
+    *disk->mutable_normal() = vec(0, -1, 0);
+    disk->set_radius(0.5);
+    *disk->mutable_radiance() = rgb(5, 5, 5);
+    auto f = prepareFrame(d, ".", 0);
     EXPECT_EQ(f->plan().integrator, IntegratorKind::kDistributed);
     EXPECT_EQ(f->radiosity(), nullptr);
   }
@@ -79,7 +94,6 @@ TEST(Plan, RadiosityOnlyWhereDiffuseSurfacesAndAreaEmittersMeet) {
   *r->mutable_edge1() = vec(1, 0, 0);
   *r->mutable_edge2() = vec(0, 0, 1);
   *r->mutable_radiance() = rgb(5, 5, 5);
-  s.mutable_render()->mutable_radiosity()->set_patch_size(1.0);
   {
     auto f = prepareFrame(s, ".", 0);
     EXPECT_EQ(f->plan().integrator, IntegratorKind::kHybrid);

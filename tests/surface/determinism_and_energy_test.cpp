@@ -127,7 +127,9 @@ TEST(AnisotropicFurnace, BrushedSphereUnderUnitEnvironmentRendersToTheLobesAlbed
   EXPECT_NEAR(centre.mean, albedo, 0.02 * albedo);
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x)
-      if (img.at(x, y, 3) == 1.0f) EXPECT_LE(img.at(x, y, 0), 1.02f) << x << "," << y;
+      if (img.at(x, y, 3) == 1.0f) {
+        EXPECT_LE(img.at(x, y, 0), 1.02f) << x << "," << y;
+      }
 }
 
 }  // namespace

@@ -76,7 +76,11 @@ std::optional<textures::RayDifferential> bounceDifferential(const PreparedFrame&
     // A sphere's normal turns with the point: dN = (dP - n (n.dP)) / r.
     dNdx = (surface->dPdx - n * n.dot(surface->dPdx)) / o.radius;
     dNdy = (surface->dPdy - n * n.dot(surface->dPdy)) / o.radius;
-    if (!hit.frontFace) dNdx = -dNdx, dNdy = -dNdy;
+    if (!hit.frontFace) {
+      // Seen from inside, the normal facing the ray is the inward one: it turns the other way.
+      dNdx = -dNdx;
+      dNdy = -dNdy;
+    }
   }
   if (!s.transmitted)
     return textures::reflectDifferential(diff, ray.direction, n, *surface, dNdx, dNdy);

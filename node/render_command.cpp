@@ -14,6 +14,7 @@
 #include "renderer/image_io/exr_file.h"
 #include "renderer/image_io/png_preview.h"
 #include "renderer/prepared_frame.h"
+#include "renderer/radiosity_bridge.h"
 #include "renderer/scene_error.h"
 #include "renderer/scene_loader.h"
 
@@ -28,6 +29,8 @@ struct RenderArgs {
   double gamma = 0;  // 0: sRGB
   double exposure = 0;
   int threads = 0;
+  std::string snapshotDir;
+  int64_t snapshotEvery = 100;
   bool quiet = false;
   bool inProcess = false;
   int workers = 0;
@@ -137,14 +140,34 @@ int runRender(const RenderArgs& args) {
   } else {
     frames.push_back(tl.frame_start());
   }
-  if (!args.inProcess) return runOnLocalFarm(args, scene, frames);
+  if (!args.inProcess && args.snapshotDir.empty()) return runOnLocalFarm(args, scene, frames);
   ExrWriteOptions options;
   options.pixelType = scene.render().output().pixel_type() == v1::PIXEL_FLOAT ? ExrPixelType::Float
                                                                               : ExrPixelType::Half;
   options.clampToHalf = scene.render().output().clamp_to_half();
   for (int f : frames) {
     auto start = std::chrono::steady_clock::now();
-    auto prepared = prepareFrame(scene, assetRoot, f);
+    std::shared_ptr<const PreparedFrame> prepared;
+    if (!args.snapshotDir.empty()) {
+      // Progressive radiosity shown after every few shots, as images in the snapshot folder.
+      std::filesystem::create_directories(args.snapshotDir);
+      auto mutableFrame = std::make_shared<PreparedFrame>(scene, assetRoot, f);
+      RadiositySnapshots snaps;
+      snaps.every = args.snapshotEvery;
+      snaps.show = [&](const PreparedFrame& partial, int64_t shots) {
+        ImageBuffer img = renderFrame(partial, static_cast<int>(partial.settings().tileSize));
+        auto base = std::filesystem::path(args.snapshotDir) /
+                    fmt::format("frame{:04d}_shots{:07d}", f, shots);
+        writeExrFile(base.string() + ".exr", img, options);
+        writePngPreview(base.string() + ".png", img, displayMapping(args));
+        if (!args.quiet)
+          spdlog::info("radiosity snapshot after {} shots: {}.png", shots, base.string());
+      };
+      prepareRadiosity(*mutableFrame, &snaps);
+      prepared = mutableFrame;
+    } else {
+      prepared = prepareFrame(scene, assetRoot, f);
+    }
     const PreparedFrame& frame = *prepared;
     for (const auto& w : frame.warnings()) spdlog::warn("{}", w);
     if (!args.quiet)
@@ -197,6 +220,11 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--frame", args->frame, "Render only this frame");
   cmd->add_flag("--quiet", args->quiet, "Print only warnings and errors");
+  cmd->add_option("--radiosity-snapshots", args->snapshotDir,
+                  "Write the progressive radiosity solution's view after every few shots here "
+                  "(renders in-process)");
+  cmd->add_option("--snapshot-every", args->snapshotEvery, "Shots between radiosity snapshots")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--in-process", args->inProcess,
                 "Render in this process without the local farm (same pixels)");
   cmd->add_option("--workers", args->workers, "Local farm workers (default: one per core)")

@@ -147,7 +147,7 @@ RadiosityInput radiosityInput(const PreparedFrame& frame) {
   return in;
 }
 
-void prepareRadiosity(PreparedFrame& frame) {
+void prepareRadiosity(PreparedFrame& frame, const RadiositySnapshots* snapshots) {
   RenderPlan& plan = frame.mutablePlan();
   const auto requested = frame.scene().render().integrator();
   bool explicitRadiosity =
@@ -168,8 +168,26 @@ void prepareRadiosity(PreparedFrame& frame) {
         "diffuse indirect light, distributed ray tracing for direct light and specular paths)");
   }
   radiosity::RadiositySettings settings = radiosity::fromProto(frame.scene().render().radiosity());
-  auto solution =
-      radiosity::solveRadiosityCached(input.surfaces, settings, processCache(), input.pointLights);
+  std::shared_ptr<const radiosity::RadiositySolution> solution;
+  if (snapshots && snapshots->every > 0 && snapshots->show) {
+    // Solved afresh (not from the cache) so that every step can be shown.
+    radiosity::SnapshotObserver observer;
+    observer.every = snapshots->every;
+    observer.onSnapshot = [&](const radiosity::RadiositySolution& partial) {
+      IntegratorKind kept = plan.integrator;
+      plan.integrator = IntegratorKind::kRadiosity;
+      frame.attachRadiosity(std::make_unique<SolutionView>(
+          std::make_shared<radiosity::RadiositySolution>(partial), input.refs));
+      snapshots->show(frame, partial.report.shots);
+      plan.integrator = kept;
+    };
+    solution = std::make_shared<radiosity::RadiositySolution>(
+        radiosity::solveRadiosity(input.surfaces, input.pointLights, settings, observer));
+    processCache().store(solution);
+  } else {
+    solution = radiosity::solveRadiosityCached(input.surfaces, settings, processCache(),
+                                               input.pointLights);
+  }
   const auto& r = solution->report;
   plan.notes.push_back(fmt::format("radiosity: {} patches, {}; {}", r.patches,
                                    r.converged ? "converged" : "NOT converged", r.message));

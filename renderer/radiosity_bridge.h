@@ -3,6 +3,7 @@
 // radiosity surfaces (one per object and material), the solution is computed once per distinct
 // scene (a process-wide cache keyed by the solution hash), and a view of it is attached for
 // the `radiosity` and `hybrid` integrators.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,14 @@ RadiosityInput radiosityInput(const PreparedFrame& frame);
 // Decides whether the frame uses radiosity (an explicit radiosity/hybrid integrator, or "auto"
 // with diffuse surfaces and area emitters), solves and attaches it, and notes the decision and
 // the solve's report in the frame's plan.
-void prepareRadiosity(PreparedFrame& frame);
+// Optional views of the progressive solve after every `every` shots, as the seed shows the
+// scene after each step: `show` is called with the frame temporarily set to display the
+// partial solution through the camera (the `radiosity` integrator), and the shot count.
+struct RadiositySnapshots {
+  int64_t every = 0;
+  std::function<void(const PreparedFrame& frame, int64_t shots)> show;
+};
+
+void prepareRadiosity(PreparedFrame& frame, const RadiositySnapshots* snapshots = nullptr);
 
 }  // namespace tessera

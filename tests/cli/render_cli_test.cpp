@@ -81,7 +81,8 @@ TEST_F(RenderCli, ValuesBeyondHalfRangeGiveAFloatFileWithoutInf) {
 }
 
 TEST_F(RenderCli, MissingSceneFileIsAClearError) {
-  auto r = runTessera("render " + (dir_ / "nope.txtpb").string() + " -o " + (dir_ / "o.exr").string());
+  auto r =
+      runTessera("render " + (dir_ / "nope.txtpb").string() + " -o " + (dir_ / "o.exr").string());
   EXPECT_NE(r.exitCode, 0);
   EXPECT_NE(r.output.find("nope.txtpb: no such file"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "o.exr"));
@@ -104,8 +105,8 @@ TEST_F(RenderCli, UnknownFieldIsNamed) {
 
 TEST_F(RenderCli, NegativeSampleCountIsRefused) {
   auto scene = write("s.txtpb", std::string(kSmallScene) + kRenderBlock);
-  auto r = runTessera("render " + scene.string() + " -o " + (dir_ / "o.exr").string() +
-                      " --spp -4");
+  auto r =
+      runTessera("render " + scene.string() + " -o " + (dir_ / "o.exr").string() + " --spp -4");
   EXPECT_NE(r.exitCode, 0);
   EXPECT_NE(r.output.find("--spp"), std::string::npos) << r.output;
   auto inFile = write("neg.txtpb", std::string(kSmallScene) + "render { samples_per_pixel: -4 }\n");
@@ -139,13 +140,29 @@ TEST_F(RenderCli, ObjRendersDirectlyWithCameraFlags) {
 
 TEST_F(RenderCli, NonFiniteCoordinatesAreRefusedNamingTheObject) {
   std::string text = std::string(kSmallScene) + kRenderBlock;
-  text += "objects { name: \"broken\" material: \"white\" sphere { center { x: nan y: 0 z: 0 } radius: 1 } }\n";
+  text +=
+      "objects { name: \"broken\" material: \"white\" sphere { center { x: nan y: 0 z: 0 } radius: "
+      "1 } }\n";
   auto scene = write("nan.txtpb", text);
   auto r = runTessera("render " + scene.string() + " -o " + (dir_ / "o.exr").string());
   EXPECT_NE(r.exitCode, 0);
   EXPECT_NE(r.output.find("objects[1] ('broken').sphere.center.x must be a finite number"),
             std::string::npos)
       << r.output;
+}
+
+TEST_F(RenderCli, RadiositySnapshotsShowTheProgressiveSolve) {
+  fs::path scene = fs::path(TESSERA_SOURCE_DIR) / "scenes/radiosity-cube.txtpb";
+  auto snaps = dir_ / "snaps";
+  auto r = runTessera("render " + scene.string() + " -o " + (dir_ / "cube.exr").string() +
+                      " --res 16x16 --radiosity-snapshots " + snaps.string() +
+                      " --snapshot-every 2000 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(snaps)) pngs += e.path().extension() == ".png";
+  EXPECT_GE(pngs, 2);
+  ExrImage final = readExrFile(dir_ / "cube.exr");
+  EXPECT_EQ(final.image.width, 16);
 }
 
 }  // namespace

@@ -138,10 +138,14 @@ void registerWorker(CLI::App& app, int& exitCode) {
     if (args->verbose) spdlog::set_level(spdlog::level::debug);
     const sigset_t signals = blockStopSignals();
     std::unique_ptr<grpc::Server> health;
+    // gRPC builds no server without one synchronous service to poll its queue; the worker API
+    // base class answers UNIMPLEMENTED to everything and serves only that purpose here.
+    v1::WorkerService::Service placeholder;
     if (!args->healthListen.empty()) {
       grpc::EnableDefaultHealthCheckService(true);
       grpc::ServerBuilder builder;
       builder.AddListeningPort(args->healthListen, grpc::InsecureServerCredentials());
+      builder.RegisterService(&placeholder);
       health = builder.BuildAndStart();
       if (!health) throw std::runtime_error("worker: cannot listen on " + args->healthListen);
       health->GetHealthCheckService()->SetServingStatus(true);

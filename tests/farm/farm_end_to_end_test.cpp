@@ -1,8 +1,11 @@
 // The farm with the real renderer: local farm and separate processes give the pixels of an
 // in-process render, whatever the worker count, tile size or faults.
+#include <arpa/inet.h>
 #include <fmt/format.h>
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 
 #include <fstream>
 
@@ -208,6 +211,51 @@ TEST_F(FarmProcesses, ProcessesRefuseAWrongToken) {
                       root / "bad-worker.log");
   EXPECT_EQ(worker.wait(), 2) << worker.output();
   EXPECT_NE(worker.output().find("refused the worker token"), std::string::npos);
+}
+
+// A port nobody listens on right now, for a child's --health-listen.
+int freePort() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address));
+  socklen_t length = sizeof(address);
+  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
+  close(fd);
+  return ntohs(address.sin_port);
+}
+
+TEST_F(FarmProcesses, ClientVerbsAndWorkerHealth) {
+  startMaster();
+  const int healthPort = freePort();
+  workers.push_back(std::make_unique<ChildProcess>(
+      std::vector<std::string>{"worker", "--master", "127.0.0.1:" + port, "--threads", "1",
+                               "--cache", (root / "cache-verbs").string(), "--health-listen",
+                               fmt::format("127.0.0.1:{}", healthPort)},
+      root / "worker-verbs.log", environment));
+  const std::string master = "127.0.0.1:" + port;
+  ChildProcess submit({"submit", sceneFile.string(), "--master", master, "-o", "verbs.####.exr",
+                       "--frames", "1", "--watch"},
+                      root / "submit.log", environment);
+  ASSERT_EQ(submit.wait(), 0) << submit.output();
+  EXPECT_NE(submit.output().find("j-1"), std::string::npos) << submit.output();
+  EXPECT_NE(submit.output().find("DONE"), std::string::npos) << submit.output();
+  EXPECT_TRUE(std::filesystem::exists(root / "out/verbs.0001.exr"));
+  EXPECT_TRUE(std::filesystem::exists(root / "out/verbs.0001.png"));
+  ChildProcess status({"status", "--all", "--master", master}, root / "status.log", environment);
+  ASSERT_EQ(status.wait(), 0) << status.output();
+  EXPECT_NE(status.output().find("j-1"), std::string::npos) << status.output();
+  ChildProcess cancel({"cancel", "j-404", "--master", master}, root / "cancel.log", environment);
+  EXPECT_NE(cancel.wait(), 0);
+  EXPECT_NE(cancel.output().find("no job j-404"), std::string::npos) << cancel.output();
+  ChildProcess escape({"submit", sceneFile.string(), "--master", master, "-o", "../up.exr"},
+                      root / "escape.log", environment);
+  EXPECT_NE(escape.wait(), 0);
+  EXPECT_NE(escape.output().find("spec.output_pattern"), std::string::npos) << escape.output();
+  // The worker serves grpc.health.v1 too: SERVING.
+  EXPECT_EQ(testing::healthCheck(fmt::format("127.0.0.1:{}", healthPort)),
+            std::string("\x08\x01", 2));
 }
 
 }  // namespace

@@ -1,6 +1,5 @@
 // The farm's plumbing over real gRPC on loopback, with the pattern renderer.
 #include <fmt/format.h>
-#include <grpcpp/generic/generic_stub.h>
 #include <gtest/gtest.h>
 
 #include <set>
@@ -170,34 +169,8 @@ TEST(FarmGrpc, LimitsAreRefusedNamingTheField) {
 TEST(FarmGrpc, HealthServiceReportsServing) {
   FarmHarness farm;
   farm.startMaster();
-  auto channel = grpc::CreateChannel(farm.address(), grpc::InsecureChannelCredentials());
-  grpc::GenericStub stub(channel);
-  // grpc.health.v1.HealthCheckRequest{service: ""} is the empty message.
-  grpc::ByteBuffer request, response;
-  grpc::Slice empty("");
-  request = grpc::ByteBuffer(&empty, 1);
-  grpc::ClientContext context;
-  std::mutex mutex;
-  std::condition_variable done;
-  bool finished = false;
-  grpc::Status status;
-  stub.UnaryCall(&context, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &response,
-                 [&](grpc::Status result) {
-                   std::lock_guard lock(mutex);
-                   status = result;
-                   finished = true;
-                   done.notify_all();
-                 });
-  std::unique_lock lock(mutex);
-  done.wait(lock, [&] { return finished; });
-  ASSERT_TRUE(status.ok()) << status.error_message();
-  std::vector<grpc::Slice> slices;
-  ASSERT_TRUE(response.Dump(&slices).ok());
-  std::string bytes;
-  for (const auto& slice : slices)
-    bytes.append(reinterpret_cast<const char*>(slice.begin()), slice.size());
   // Field 1 (status) = SERVING (1).
-  EXPECT_EQ(bytes, std::string("\x08\x01", 2));
+  EXPECT_EQ(testing::healthCheck(farm.address()), std::string("\x08\x01", 2));
 }
 
 TEST(FarmGrpc, CancelStopsARunningTaskAndTellsTheClient) {

@@ -1,7 +1,7 @@
 #pragma once
 // Builds a finished frame from its spooled tiles and moves it into place atomically (with a PNG
-// preview beside it when the job asks for one). Tiles are combined in the graph's fixed order, so the bytes of the frame
-// do not depend on which worker sent which tile first.
+// preview beside it when the job asks for one). Tiles are combined in the graph's fixed order, so
+// the bytes of the frame do not depend on which worker sent which tile first.
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -19,6 +19,10 @@ struct QualityPreset {
   // Radiosity (used only by the radiosity and hybrid integrators).
   uint32_t hemicubeResolution = 128;
   double shootingThreshold = 0.01;
+  // The most samples a pixel can get: adaptive subdivision goes up to 4 x samplesPerPixel.
+  uint32_t maxSamplesPerPixel() const {
+    return adaptiveThreshold > 0 ? 4 * samplesPerPixel : samplesPerPixel;
+  }
 };
 
 // draft, preview, final, reference: cheapest first.

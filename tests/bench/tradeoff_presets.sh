@@ -32,9 +32,16 @@ cycles=/work/shared/scenes/cornell-box/reference/cycles_ref_128.exr
 "$tessera" tradeoff scenes/distributed-effects.txtpb -o "$out/effects-spp-zones" --res 160x120 \
   --threads 2 --time cpu --reference-spp 1024 \
   --knob integrator=distributed,path --knob spp=4,16,64,256 --knob light-zones=1,16
+# 6. Adaptive subdivision on both scenes (the effects ladder reuses the reference of ladder 4).
+"$tessera" tradeoff "$cornell" -o "$out/cornell-adaptive" --res 128x128 --threads 2 \
+  --time cpu --reference "$cycles" --exclude-above 1.5 --integrator path \
+  --knob adaptive-threshold=0,0.05,0.2 --knob spp=4,16,64
+"$tessera" tradeoff scenes/distributed-effects.txtpb -o "$out/effects-adaptive" --res 160x120 \
+  --threads 2 --time cpu --reference "$out/effects-spp-zones/reference.exr" \
+  --knob adaptive-threshold=0,0.05,0.2 --knob spp=4,16,64
 
 for ladder in cornell-integrator-spp cornell-depth cornell-radiosity cornell-hybrid-cheap \
-  effects-spp-zones; do
+  effects-spp-zones cornell-adaptive effects-adaptive; do
   mkdir -p "docs/accuracy/$ladder"
   for f in tradeoff.csv tradeoff.png summary.txt tradeoff.gp; do
     if [ -f "$out/$ladder/$f" ]; then cp "$out/$ladder/$f" "docs/accuracy/$ladder/"; fi

@@ -17,6 +17,8 @@ TEST(QualityPresets, AllFourExistInOrderOfCost) {
     SCOPED_TRACE(p[i].name);
     // Every knob that costs time is at least as generous as in the cheaper preset.
     EXPECT_GT(p[i].samplesPerPixel, p[i - 1].samplesPerPixel);
+    // Even with adaptive subdivision at its cap, a preset traces no more than the next one.
+    EXPECT_LE(p[i - 1].maxSamplesPerPixel(), p[i].samplesPerPixel);
     EXPECT_GE(p[i].maxDepth, p[i - 1].maxDepth);
     EXPECT_GE(p[i].lightZones, p[i - 1].lightZones);
     EXPECT_GE(p[i].hemicubeResolution, p[i - 1].hemicubeResolution);
@@ -24,6 +26,7 @@ TEST(QualityPresets, AllFourExistInOrderOfCost) {
   }
   EXPECT_EQ(qualityPreset("draft").name, "draft");
   EXPECT_EQ(qualityPreset("reference").samplesPerPixel, p.back().samplesPerPixel);
+  EXPECT_EQ(qualityPreset("reference").adaptiveThreshold, 0.0);  // uniform: no adaptive bias
 }
 
 TEST(QualityPresets, UnknownNameIsAClearError) {
@@ -48,6 +51,8 @@ TEST(QualityPresets, PresetOverridesTheSceneAndFlagsOverrideThePreset) {
   auto s = effectiveSettings(scene);
   const auto& preview = qualityPreset("preview");
   EXPECT_EQ(s.samplesPerPixel, preview.samplesPerPixel);
+  EXPECT_EQ(s.adaptiveMaxSamples, preview.maxSamplesPerPixel());
+  EXPECT_DOUBLE_EQ(s.adaptiveThreshold, preview.adaptiveThreshold);
   EXPECT_EQ(s.lightZones, preview.lightZones);
   EXPECT_EQ(s.maxDepth, 11u);  // the explicit flag wins
   EXPECT_EQ(scene.render().radiosity().hemicube_resolution(), preview.hemicubeResolution);

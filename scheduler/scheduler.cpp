@@ -157,10 +157,12 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   std::lock_guard lock(mutex_);
   const int64_t now = clock_.nowMs();
   expireLocked(now);
+  lastSeen_[workerId] = now;
   JobEntry* best = nullptr;
   for (const auto& jobId : jobOrder_) {
     JobEntry& job = jobs_[jobId];
-    if (isFinal(job.record.state) || job.blocklist.count(workerId)) continue;
+    if (isFinal(job.record.state)) continue;
+    if (job.blocklist.count(workerId) && !liftBlocklistIfEveryWorkerIsOnIt(job, now)) continue;
     promoteDelayed(job, now);
     if (job.ready.empty()) continue;
     // Fair share: fewest running tasks per unit of priority; earlier jobs win ties.
@@ -191,6 +193,22 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   }
   notifyChange();
   return LeaseGrant{lease, task};
+}
+
+// A blocklist that holds every worker seen lately would stall the job for good; then the
+// failures were more likely the job's than the workers', and its attempt limit decides.
+bool Scheduler::liftBlocklistIfEveryWorkerIsOnIt(JobEntry& job, int64_t now) {
+  for (auto it = lastSeen_.begin(); it != lastSeen_.end();) {
+    if (it->second < now - options_.leaseDurationMs) {
+      it = lastSeen_.erase(it);
+      continue;
+    }
+    if (!job.blocklist.count(it->first)) return false;
+    ++it;
+  }
+  job.blocklist.clear();
+  job.failuresByWorker.clear();
+  return true;
 }
 
 const Lease& Scheduler::validLease(const std::string& leaseId, int64_t now) const {

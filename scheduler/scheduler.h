@@ -133,6 +133,7 @@ class Scheduler {
   void makeReady(Task& task, JobEntry& job);
   void promoteDelayed(JobEntry& job, int64_t now);
   void expireLocked(int64_t now);
+  bool liftBlocklistIfEveryWorkerIsOnIt(JobEntry& job, int64_t now);
   const Lease& validLease(const std::string& leaseId, int64_t now) const;
   void releaseLease(const std::string& leaseId, const std::string& reason);
   bool failLocked(Task& task, const std::string& workerId, const std::string& error,
@@ -155,6 +156,7 @@ class Scheduler {
   std::unordered_map<TaskId, std::vector<TaskId>> dependents_;
   std::unordered_map<TaskId, int> pendingDependencies_;
   std::unordered_map<std::string, Lease> leases_;
+  std::unordered_map<std::string, int64_t> lastSeen_;         // worker id -> last lease call
   std::unordered_map<std::string, std::string> endedLeases_;  // lease id -> why, for messages
   using Expiry = std::pair<int64_t, std::string>;
   std::priority_queue<Expiry, std::vector<Expiry>, std::greater<Expiry>> expiryQueue_;

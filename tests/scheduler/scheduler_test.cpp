@@ -157,14 +157,26 @@ TEST_F(SchedulerTest, WorkerFailingAJobRepeatedlyIsBlocklistedForThatJobOnly) {
   clock.advanceMs(5000);
   scheduler.fail(scheduler.lease("flaky")->lease.id, "gpu fell off");
   clock.advanceMs(5000);
-  EXPECT_FALSE(scheduler.lease("flaky").has_value());
-  auto healthy = scheduler.lease("healthy");
+  auto healthy = scheduler.lease("healthy");  // another live worker exists
   ASSERT_TRUE(healthy.has_value());
   EXPECT_EQ(healthy->task.jobId, bad);
+  EXPECT_FALSE(scheduler.lease("flaky").has_value());
   const std::string other = scheduler.submit(testing::smallJob());
   auto grant = scheduler.lease("flaky");
   ASSERT_TRUE(grant.has_value());
   EXPECT_EQ(grant->task.jobId, other);
+}
+
+TEST_F(SchedulerTest, BlocklistHoldingEveryLiveWorkerIsLiftedRatherThanStallingTheJob) {
+  const std::string id = scheduler.submit(testing::smallJob(1, 1, 10));
+  for (const char* worker : {"a", "a", "b", "b"}) {
+    scheduler.fail(scheduler.lease(worker)->lease.id, "flaky");
+    clock.advanceMs(5000);
+  }
+  // Both workers that are around are blocklisted: the job's attempt limit decides instead.
+  auto grant = scheduler.lease("a");
+  ASSERT_TRUE(grant.has_value());
+  EXPECT_EQ(grant->task.jobId, id);
 }
 
 TEST_F(SchedulerTest, CancelStopsLeasedTasksAndDropsQueuedOnes) {

@@ -86,8 +86,11 @@ RadiosityInput radiosityInput(const PreparedFrame& frame) {
       if (it == surfaceOfMaterial.end()) {
         radiosity::RadiositySurface s;
         s.name = fmt::format("{} / {}", o.name, m.name.empty() ? "material" : m.name);
+        // Patches take the mean albedo of a textured material; the pixel's own texture value
+        // multiplies the indirect light at shading time, so detail survives a coarse mesh.
+        const Color rho = frame.radiosityReflectivity(mi);
         for (int c = 0; c < 3; ++c) {
-          s.reflectivity[c] = std::clamp(m.diffuse[c], 0.0f, 0.999f);
+          s.reflectivity[c] = std::clamp(rho[c], 0.0f, 0.999f);
           s.emission[c] = kPi * m.emission[c];  // exitance of a diffuse emitter, E = pi L
         }
         s.twoSided = m.twoSided;

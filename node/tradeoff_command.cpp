@@ -59,9 +59,10 @@ void registerTradeoffCommand(CLI::App& app, int& exitCode) {
                   "Samples of the path-traced reference (written to DIR/reference.exr)")
       ->check(CLI::Range(1u, 1u << 20))
       ->excludes(ref);
-  cmd->add_option("--knob", args->knobs,
-                  "NAME=v1,v2,... (spp, adaptive-threshold, light-zones, max-depth, patch-size, "
-                  "shooting-threshold, hemicube-resolution, integrator); repeat for a grid")
+  cmd->add_option(
+         "--knob", args->knobs,
+         "NAME=v1,v2,... (spp, adaptive-threshold, light-zones, max-depth, patch-size, "
+         "shooting-threshold, hemicube-resolution, integrator, quality); repeat for a grid")
       ->allow_extra_args(false);
   cmd->add_option("--target", args->targets, "relMSE targets for the summary (repeatable)")
       ->check(CLI::PositiveNumber)

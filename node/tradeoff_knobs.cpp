@@ -10,6 +10,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "node/quality_presets.h"
+
 namespace tessera::node {
 namespace {
 
@@ -55,7 +57,8 @@ const std::map<std::string, v1::Integrator>& integratorsByName() {
 const std::vector<std::string>& tradeoffKnobNames() {
   static const std::vector<std::string> names = {
       "spp",        "adaptive-threshold", "light-zones",         "max-depth",
-      "patch-size", "shooting-threshold", "hemicube-resolution", "integrator"};
+      "patch-size", "shooting-threshold", "hemicube-resolution", "integrator",
+      "quality"};
   return names;
 }
 
@@ -86,6 +89,11 @@ void applyKnob(const std::string& name, const std::string& value, v1::Scene& sce
     if (it == integratorsByName().end())
       badValue(name, value, "distributed, path, radiosity, hybrid or auto");
     r->set_integrator(it->second);
+  } else if (name == "quality") {
+    const auto& names = qualityPresetNames();
+    if (std::find(names.begin(), names.end(), value) == names.end())
+      badValue(name, value, fmt::format("one of {}", fmt::join(names, ", ")));
+    applyQualityPreset(qualityPreset(value), scene);
   } else {
     throw std::invalid_argument(fmt::format("--knob {}: unknown knob (expected one of {})", name,
                                             fmt::join(tradeoffKnobNames(), ", ")));

@@ -14,7 +14,8 @@ struct Knob {
 };
 
 // spp, adaptive-threshold, light-zones, max-depth, patch-size, shooting-threshold,
-// hemicube-resolution, integrator.
+// hemicube-resolution, integrator, and quality (a whole preset: give it first so that the knobs
+// after it override its fields, as explicit flags do).
 const std::vector<std::string>& tradeoffKnobNames();
 
 // Parses "NAME=v1,v2,..."; throws std::invalid_argument naming the knob and the bad value.

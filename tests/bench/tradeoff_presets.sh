@@ -39,9 +39,16 @@ cycles=/work/shared/scenes/cornell-box/reference/cycles_ref_128.exr
 "$tessera" tradeoff scenes/distributed-effects.txtpb -o "$out/effects-adaptive" --res 160x120 \
   --threads 2 --time cpu --reference "$out/effects-spp-zones/reference.exr" \
   --knob adaptive-threshold=0,0.05,0.2 --knob spp=4,16,64
+# 7. The presets themselves, as a knob (Cornell: with either integrator).
+"$tessera" tradeoff "$cornell" -o "$out/cornell-presets" --res 128x128 --threads 2 \
+  --time cpu --reference "$cycles" --exclude-above 1.5 \
+  --knob quality=draft,preview,final --knob integrator=path,hybrid
+"$tessera" tradeoff scenes/distributed-effects.txtpb -o "$out/effects-presets" --res 160x120 \
+  --threads 2 --time cpu --reference "$out/effects-spp-zones/reference.exr" \
+  --knob quality=draft,preview,final
 
 for ladder in cornell-integrator-spp cornell-depth cornell-radiosity cornell-hybrid-cheap \
-  effects-spp-zones cornell-adaptive effects-adaptive; do
+  effects-spp-zones cornell-adaptive effects-adaptive cornell-presets effects-presets; do
   mkdir -p "docs/accuracy/$ladder"
   for f in tradeoff.csv tradeoff.png summary.txt tradeoff.gp; do
     if [ -f "$out/$ladder/$f" ]; then cp "$out/$ladder/$f" "docs/accuracy/$ladder/"; fi

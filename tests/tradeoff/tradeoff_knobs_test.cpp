@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 
+#include "node/quality_presets.h"
 #include "renderer/scene_loader.h"
 
 namespace tessera::node {
@@ -47,6 +48,8 @@ TEST(TradeoffKnobs, BadNamesAndValuesNameTheKnob) {
   EXPECT_NE(errorOf([] { parseKnob("adaptive-threshold=-1"); }).find("adaptive-threshold"),
             std::string::npos);
   EXPECT_NE(errorOf([] { parseKnob("integrator=whitted"); }).find("integrator: bad value"),
+            std::string::npos);
+  EXPECT_NE(errorOf([] { parseKnob("quality=ultra"); }).find("quality: bad value 'ultra'"),
             std::string::npos);
   EXPECT_NE(errorOf([] { parseKnob("light-zones=nan"); }).find("light-zones"), std::string::npos);
 }
@@ -96,6 +99,10 @@ TEST(TradeoffKnobs, ApplyingAKnobSetsTheSceneField) {
   EXPECT_DOUBLE_EQ(scene.render().radiosity().shooting_threshold(), 0.02);
   EXPECT_EQ(scene.render().radiosity().hemicube_resolution(), 64u);
   EXPECT_EQ(scene.render().integrator(), v1::INTEGRATOR_HYBRID);
+  applyKnob("quality", "final", scene);  // a whole preset
+  EXPECT_EQ(effectiveSettings(scene).samplesPerPixel, qualityPreset("final").samplesPerPixel);
+  EXPECT_EQ(scene.render().radiosity().hemicube_resolution(),
+            qualityPreset("final").hemicubeResolution);
 }
 
 }  // namespace

@@ -95,7 +95,9 @@ std::string tradeoffGnuplotScript(const TradeoffResult& result, const std::strin
   };
   std::ostringstream gp;
   gp << "# Drawn by `tessera tradeoff`; run `gnuplot tradeoff.gp` in this directory.\n";
-  gp << "set terminal pngcairo size 960,680 noenhanced font 'sans,10'\n";
+  // Points are numbered as in the CSV; the numbers are listed with their settings at the right
+  // (full labels beside the points overlap as soon as points cluster).
+  gp << "set terminal pngcairo size 1200,680 noenhanced font 'sans,10'\n";
   gp << "set output '" << pngName << "'\n";
   gp << "set logscale xy\nset grid xtics ytics mxtics mytics\n";
   gp << "set xlabel '" << result.costName() << " (prepare + render)'\nset ylabel 'relative MSE'\n";
@@ -103,19 +105,32 @@ std::string tradeoffGnuplotScript(const TradeoffResult& result, const std::strin
   for (char& c : title)
     if (c == '\'') c = '"';
   gp << "set title 'error against time: " << title << "'\n";
-  gp << "set key top right\n";
+  gp << "set key top right\nset rmargin at screen 0.66\n";
+  constexpr size_t kListed = 40;  // the list's room at font size 8
+  for (size_t i = 0; i < result.rows.size() && i < kListed; ++i)
+    gp << fmt::format("set label {} \"{}{}: {}\" at screen 0.68, screen {:.4f} font ',8'\n", i + 1,
+                      onFront(result, i) ? "* " : "  ", i, label(result, i),
+                      0.93 - 0.021 * static_cast<double>(i));
+  if (result.rows.size() > kListed)
+    gp << fmt::format(
+        "set label {} \"... (see tradeoff.csv)\" at screen 0.68, screen {:.4f} "
+        "font ',8'\n",
+        kListed + 1, 0.93 - 0.021 * static_cast<double>(kListed));
+  gp << fmt::format(
+      "set label {} \"* on the Pareto front\" at screen 0.68, screen 0.97 "
+      "font ',8'\n",
+      kListed + 2);
   gp << "$points << EOD\n";
   for (size_t i = 0; i < result.rows.size(); ++i)
     if (plottable(i))
-      gp << fmt::format("{:.6g} {:.6g} \"{}\"\n", result.cost(i), result.rows[i].error.relMse,
-                        label(result, i));
+      gp << fmt::format("{:.6g} {:.6g} {}\n", result.cost(i), result.rows[i].error.relMse, i);
   gp << "EOD\n$front << EOD\n";
   for (size_t f : result.front)
     if (plottable(f))
       gp << fmt::format("{:.6g} {:.6g}\n", result.cost(f), result.rows[f].error.relMse);
   gp << "EOD\n";
   gp << "plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \\\n"
-        "     $points using 1:2:3 with labels offset char 0.8,0.6 left font ',8' notitle, \\\n"
+        "     $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \\\n"
         "     $front using 1:2 with linespoints lw 2 pt 6 ps 2 lc rgb '#d62728' "
         "title 'Pareto front'\n";
   return gp.str();

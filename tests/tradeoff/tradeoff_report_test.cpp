@@ -72,7 +72,9 @@ TEST(TradeoffReport, GnuplotScriptHasLogAxesAllPointsAndTheFront) {
   std::string gp = tradeoffGnuplotScript(handMadeResult(), "out.png");
   EXPECT_NE(gp.find("set output 'out.png'"), std::string::npos);
   EXPECT_NE(gp.find("set logscale xy"), std::string::npos);
-  EXPECT_NE(gp.find("4 0.1 \"integrator=path spp=4\""), std::string::npos) << gp;
+  EXPECT_NE(gp.find("\n4 0.1 1\n"), std::string::npos) << gp;  // time, error, CSV point number
+  EXPECT_NE(gp.find("\"  1: integrator=path spp=4\""), std::string::npos) << gp;
+  EXPECT_NE(gp.find("\"* 2: integrator=hybrid spp=1\""), std::string::npos) << gp;  // on the front
   auto front = gp.find("$front << EOD\n");
   ASSERT_NE(front, std::string::npos);
   EXPECT_EQ(gp.substr(front + 14, 14), "1 0.5\n2 0.02\nE");

@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 
+#include "renderer/embree_ray.h"
 #include "renderer/obj_import.h"
 #include "renderer/radiosity_view.h"
 #include "renderer/scene_error.h"
@@ -634,22 +635,7 @@ Imath::M44f PreparedFrame::objectToWorldAt(const ObjectRecord& o, float time) co
 std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
-  rh.ray.org_x = ray.origin.x;
-  rh.ray.org_y = ray.origin.y;
-  rh.ray.org_z = ray.origin.z;
-  rh.ray.dir_x = ray.direction.x;
-  rh.ray.dir_y = ray.direction.y;
-  rh.ray.dir_z = ray.direction.z;
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = tMax;
-  rh.ray.time = ray.time;
-  rh.ray.mask = 0xFFFFFFFF;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = makeEmbreeRayHit(ray.origin, ray.direction, tMax, ray.time);
   rtcIntersect1(scene3_, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   unsigned objectId =
@@ -753,19 +739,7 @@ bool PreparedFrame::occluded(const Vec3& from, const Vec3& n, const Vec3& dir, f
   if (!(tfar > 0)) return false;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRay ray;
-  ray.org_x = org.x;
-  ray.org_y = org.y;
-  ray.org_z = org.z;
-  ray.dir_x = dir.x;
-  ray.dir_y = dir.y;
-  ray.dir_z = dir.z;
-  ray.tnear = 0.0f;
-  ray.tfar = tfar;
-  ray.time = time;
-  ray.mask = 0xFFFFFFFF;
-  ray.id = 0;
-  ray.flags = 0;
+  RTCRay ray = makeEmbreeRay(org, dir, tfar, time);
   rtcOccluded1(scene3_, &ctx, &ray);
   return ray.tfar < 0;  // Embree sets tfar to -inf on a hit
 }
@@ -779,19 +753,7 @@ bool PreparedFrame::escapes(const Vec3& from, const Vec3& n, const Vec3& dir, fl
   Vec3 org = from + n * (side * offsetFor(from));
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRay ray;
-  ray.org_x = org.x;
-  ray.org_y = org.y;
-  ray.org_z = org.z;
-  ray.dir_x = dir.x;
-  ray.dir_y = dir.y;
-  ray.dir_z = dir.z;
-  ray.tnear = 0.0f;
-  ray.tfar = std::numeric_limits<float>::infinity();
-  ray.time = time;
-  ray.mask = 0xFFFFFFFF;
-  ray.id = 0;
-  ray.flags = 0;
+  RTCRay ray = makeEmbreeRay(org, dir, std::numeric_limits<float>::infinity(), time);
   rtcOccluded1(scene3_, &ctx, &ray);
   return ray.tfar >= 0;
 }

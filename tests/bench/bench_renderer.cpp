@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
 
+#include "renderer/embree_ray.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/scene_loader.h"
@@ -54,21 +55,8 @@ void BM_PrimaryRaysBareEmbree(benchmark::State& state) {
     for (const Ray& r : rays) {
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
-      RTCRayHit rh;
-      rh.ray.org_x = r.origin.x;
-      rh.ray.org_y = r.origin.y;
-      rh.ray.org_z = r.origin.z;
-      rh.ray.dir_x = r.direction.x;
-      rh.ray.dir_y = r.direction.y;
-      rh.ray.dir_z = r.direction.z;
-      rh.ray.tnear = 0;
-      rh.ray.tfar = std::numeric_limits<float>::infinity();
-      rh.ray.time = 0;
-      rh.ray.mask = ~0u;
-      rh.ray.id = 0;
-      rh.ray.flags = 0;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      RTCRayHit rh =
+          makeEmbreeRayHit(r.origin, r.direction, std::numeric_limits<float>::infinity(), 0);
       rtcIntersect1(scene, &ctx, &rh);
       hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
     }

@@ -7,7 +7,7 @@
 set -eu
 build=${1:?usage: tradeoff_presets.sh BUILD_DIR [OUT_DIR]}
 out=${2:-/tmp/tessera-accuracy}
-tessera="$build/tessera"
+tessera="$build/node/tessera"
 cornell=scenes/cornell-box/cornell_box.txtpb
 cycles=/work/shared/scenes/cornell-box/reference/cycles_ref_128.exr
 

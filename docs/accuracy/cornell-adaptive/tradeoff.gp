@@ -1,5 +1,5 @@
 # Drawn by `tessera tradeoff`; run `gnuplot tradeoff.gp` in this directory.
-set terminal pngcairo size 960,680 noenhanced font 'sans,10'
+set terminal pngcairo size 1200,680 noenhanced font 'sans,10'
 set output 'tradeoff.png'
 set logscale xy
 set grid xtics ytics mxtics mytics
@@ -7,28 +7,39 @@ set xlabel 'CPU seconds (prepare + render)'
 set ylabel 'relative MSE'
 set title 'error against time: scenes/cornell-box/cornell_box.txtpb'
 set key top right
+set rmargin at screen 0.66
+set label 1 "* 0: adaptive-threshold=0 spp=4" at screen 0.68, screen 0.9300 font ',8'
+set label 2 "* 1: adaptive-threshold=0 spp=16" at screen 0.68, screen 0.9090 font ',8'
+set label 3 "* 2: adaptive-threshold=0 spp=64" at screen 0.68, screen 0.8880 font ',8'
+set label 4 "* 3: adaptive-threshold=0.05 spp=4" at screen 0.68, screen 0.8670 font ',8'
+set label 5 "* 4: adaptive-threshold=0.05 spp=16" at screen 0.68, screen 0.8460 font ',8'
+set label 6 "* 5: adaptive-threshold=0.05 spp=64" at screen 0.68, screen 0.8250 font ',8'
+set label 7 "* 6: adaptive-threshold=0.2 spp=4" at screen 0.68, screen 0.8040 font ',8'
+set label 8 "* 7: adaptive-threshold=0.2 spp=16" at screen 0.68, screen 0.7830 font ',8'
+set label 9 "* 8: adaptive-threshold=0.2 spp=64" at screen 0.68, screen 0.7620 font ',8'
+set label 42 "* on the Pareto front" at screen 0.68, screen 0.97 font ',8'
 $points << EOD
-0.21249 0.0374773 "adaptive-threshold=0 spp=4"
-0.89586 0.00800326 "adaptive-threshold=0 spp=16"
-3.3805 0.0020159 "adaptive-threshold=0 spp=64"
-0.717348 0.00991418 "adaptive-threshold=0.05 spp=4"
-2.81419 0.00210708 "adaptive-threshold=0.05 spp=16"
-9.02778 0.000631847 "adaptive-threshold=0.05 spp=64"
-0.458686 0.0119497 "adaptive-threshold=0.2 spp=4"
-1.86908 0.00357325 "adaptive-threshold=0.2 spp=16"
-4.05131 0.00168417 "adaptive-threshold=0.2 spp=64"
+0.177667 0.0374773 0
+0.765386 0.00800326 1
+3.0874 0.0020159 2
+0.743145 0.00991418 3
+2.83822 0.00210708 4
+9.10761 0.000631847 5
+0.474997 0.0119497 6
+1.55913 0.00357325 7
+3.57976 0.00168417 8
 EOD
 $front << EOD
-0.21249 0.0374773
-0.458686 0.0119497
-0.717348 0.00991418
-0.89586 0.00800326
-1.86908 0.00357325
-2.81419 0.00210708
-3.3805 0.0020159
-4.05131 0.00168417
-9.02778 0.000631847
+0.177667 0.0374773
+0.474997 0.0119497
+0.743145 0.00991418
+0.765386 0.00800326
+1.55913 0.00357325
+2.83822 0.00210708
+3.0874 0.0020159
+3.57976 0.00168417
+9.10761 0.000631847
 EOD
 plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \
-     $points using 1:2:3 with labels offset char 0.8,0.6 left font ',8' notitle, \
+     $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \
      $front using 1:2 with linespoints lw 2 pt 6 ps 2 lc rgb '#d62728' title 'Pareto front'

@@ -1,5 +1,5 @@
 # Drawn by `tessera tradeoff`; run `gnuplot tradeoff.gp` in this directory.
-set terminal pngcairo size 960,680 noenhanced font 'sans,10'
+set terminal pngcairo size 1200,680 noenhanced font 'sans,10'
 set output 'tradeoff.png'
 set logscale xy
 set grid xtics ytics mxtics mytics
@@ -7,21 +7,30 @@ set xlabel 'CPU seconds (prepare + render)'
 set ylabel 'relative MSE'
 set title 'error against time: scenes/cornell-box/cornell_box.txtpb'
 set key top right
+set rmargin at screen 0.66
+set label 1 "* 0: hemicube-resolution=16 spp=4" at screen 0.68, screen 0.9300 font ',8'
+set label 2 "* 1: hemicube-resolution=16 spp=16" at screen 0.68, screen 0.9090 font ',8'
+set label 3 "* 2: hemicube-resolution=16 spp=64" at screen 0.68, screen 0.8880 font ',8'
+set label 4 "* 3: hemicube-resolution=32 spp=4" at screen 0.68, screen 0.8670 font ',8'
+set label 5 "* 4: hemicube-resolution=32 spp=16" at screen 0.68, screen 0.8460 font ',8'
+set label 6 "* 5: hemicube-resolution=32 spp=64" at screen 0.68, screen 0.8250 font ',8'
+set label 42 "* on the Pareto front" at screen 0.68, screen 0.97 font ',8'
 $points << EOD
-1.39491 0.00208791 "hemicube-resolution=16 spp=4"
-1.55865 0.00144502 "hemicube-resolution=16 spp=16"
-2.18783 0.00135715 "hemicube-resolution=16 spp=64"
-3.16364 0.000983569 "hemicube-resolution=32 spp=4"
-2.97172 0.000351439 "hemicube-resolution=32 spp=16"
-3.56913 0.000265185 "hemicube-resolution=32 spp=64"
+1.35982 0.00208791 0
+1.51025 0.00144502 1
+2.21188 0.00135715 2
+2.88009 0.000983569 3
+2.95245 0.000351439 4
+3.76498 0.000265185 5
 EOD
 $front << EOD
-1.39491 0.00208791
-1.55865 0.00144502
-2.18783 0.00135715
-2.97172 0.000351439
-3.56913 0.000265185
+1.35982 0.00208791
+1.51025 0.00144502
+2.21188 0.00135715
+2.88009 0.000983569
+2.95245 0.000351439
+3.76498 0.000265185
 EOD
 plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \
-     $points using 1:2:3 with labels offset char 0.8,0.6 left font ',8' notitle, \
+     $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \
      $front using 1:2 with linespoints lw 2 pt 6 ps 2 lc rgb '#d62728' title 'Pareto front'

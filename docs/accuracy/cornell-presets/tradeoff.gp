@@ -1,5 +1,5 @@
 # Drawn by `tessera tradeoff`; run `gnuplot tradeoff.gp` in this directory.
-set terminal pngcairo size 960,680 noenhanced font 'sans,10'
+set terminal pngcairo size 1200,680 noenhanced font 'sans,10'
 set output 'tradeoff.png'
 set logscale xy
 set grid xtics ytics mxtics mytics
@@ -7,21 +7,28 @@ set xlabel 'CPU seconds (prepare + render)'
 set ylabel 'relative MSE'
 set title 'error against time: scenes/cornell-box/cornell_box.txtpb'
 set key top right
+set rmargin at screen 0.66
+set label 1 "* 0: quality=draft integrator=path" at screen 0.68, screen 0.9300 font ',8'
+set label 2 "* 1: quality=draft integrator=hybrid" at screen 0.68, screen 0.9090 font ',8'
+set label 3 "  2: quality=preview integrator=path" at screen 0.68, screen 0.8880 font ',8'
+set label 4 "* 3: quality=preview integrator=hybrid" at screen 0.68, screen 0.8670 font ',8'
+set label 5 "  4: quality=final integrator=path" at screen 0.68, screen 0.8460 font ',8'
+set label 6 "* 5: quality=final integrator=hybrid" at screen 0.68, screen 0.8250 font ',8'
+set label 42 "* on the Pareto front" at screen 0.68, screen 0.97 font ',8'
 $points << EOD
-0.307484 0.0122504 "quality=draft integrator=path"
-1.63342 0.00197944 "quality=draft integrator=hybrid"
-1.57114 0.00333031 "quality=preview integrator=path"
-3.77862 0.000311465 "quality=preview integrator=hybrid"
-9.33239 0.000603141 "quality=final integrator=path"
-9.70753 0.000135355 "quality=final integrator=hybrid"
+0.285267 0.0122504 0
+1.34016 0.00197944 1
+1.36718 0.00333031 2
+3.07013 0.000311465 3
+8.58684 0.000603141 4
+8.91363 0.000135355 5
 EOD
 $front << EOD
-0.307484 0.0122504
-1.57114 0.00333031
-1.63342 0.00197944
-3.77862 0.000311465
-9.70753 0.000135355
+0.285267 0.0122504
+1.34016 0.00197944
+3.07013 0.000311465
+8.91363 0.000135355
 EOD
 plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \
-     $points using 1:2:3 with labels offset char 0.8,0.6 left font ',8' notitle, \
+     $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \
      $front using 1:2 with linespoints lw 2 pt 6 ps 2 lc rgb '#d62728' title 'Pareto front'

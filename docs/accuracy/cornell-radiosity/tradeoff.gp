@@ -1,5 +1,5 @@
 # Drawn by `tessera tradeoff`; run `gnuplot tradeoff.gp` in this directory.
-set terminal pngcairo size 960,680 noenhanced font 'sans,10'
+set terminal pngcairo size 1200,680 noenhanced font 'sans,10'
 set output 'tradeoff.png'
 set logscale xy
 set grid xtics ytics mxtics mytics
@@ -7,25 +7,35 @@ set xlabel 'CPU seconds (prepare + render)'
 set ylabel 'relative MSE'
 set title 'error against time: scenes/cornell-box/cornell_box.txtpb'
 set key top right
+set rmargin at screen 0.66
+set label 1 "* 0: hemicube-resolution=32 shooting-threshold=0.05" at screen 0.68, screen 0.9300 font ',8'
+set label 2 "* 1: hemicube-resolution=32 shooting-threshold=0.01" at screen 0.68, screen 0.9090 font ',8'
+set label 3 "* 2: hemicube-resolution=32 shooting-threshold=0.002" at screen 0.68, screen 0.8880 font ',8'
+set label 4 "  3: hemicube-resolution=64 shooting-threshold=0.05" at screen 0.68, screen 0.8670 font ',8'
+set label 5 "  4: hemicube-resolution=64 shooting-threshold=0.01" at screen 0.68, screen 0.8460 font ',8'
+set label 6 "* 5: hemicube-resolution=64 shooting-threshold=0.002" at screen 0.68, screen 0.8250 font ',8'
+set label 7 "  6: hemicube-resolution=128 shooting-threshold=0.05" at screen 0.68, screen 0.8040 font ',8'
+set label 8 "  7: hemicube-resolution=128 shooting-threshold=0.01" at screen 0.68, screen 0.7830 font ',8'
+set label 9 "* 8: hemicube-resolution=128 shooting-threshold=0.002" at screen 0.68, screen 0.7620 font ',8'
+set label 42 "* on the Pareto front" at screen 0.68, screen 0.97 font ',8'
 $points << EOD
-2.62055 0.00132681 "hemicube-resolution=32 shooting-threshold=0.05"
-2.98823 0.000351439 "hemicube-resolution=32 shooting-threshold=0.01"
-3.39059 0.00033149 "hemicube-resolution=32 shooting-threshold=0.002"
-7.7317 0.0013119 "hemicube-resolution=64 shooting-threshold=0.05"
-8.20472 0.00029303 "hemicube-resolution=64 shooting-threshold=0.01"
-8.6199 0.000265433 "hemicube-resolution=64 shooting-threshold=0.002"
-20.1087 0.00129384 "hemicube-resolution=128 shooting-threshold=0.05"
-20.9438 0.000281868 "hemicube-resolution=128 shooting-threshold=0.01"
-21.1355 0.000252816 "hemicube-resolution=128 shooting-threshold=0.002"
+2.66618 0.00132681 0
+3.07163 0.000351439 1
+3.58788 0.00033149 2
+8.23315 0.0013119 3
+8.24524 0.00029303 4
+8.21536 0.000265433 5
+19.9126 0.00129384 6
+19.2411 0.000281868 7
+19.9506 0.000252816 8
 EOD
 $front << EOD
-2.62055 0.00132681
-2.98823 0.000351439
-3.39059 0.00033149
-8.20472 0.00029303
-8.6199 0.000265433
-21.1355 0.000252816
+2.66618 0.00132681
+3.07163 0.000351439
+3.58788 0.00033149
+8.21536 0.000265433
+19.9506 0.000252816
 EOD
 plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \
-     $points using 1:2:3 with labels offset char 0.8,0.6 left font ',8' notitle, \
+     $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \
      $front using 1:2 with linespoints lw 2 pt 6 ps 2 lc rgb '#d62728' title 'Pareto front'

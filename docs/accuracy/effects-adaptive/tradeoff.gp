@@ -1,5 +1,5 @@
 # Drawn by `tessera tradeoff`; run `gnuplot tradeoff.gp` in this directory.
-set terminal pngcairo size 960,680 noenhanced font 'sans,10'
+set terminal pngcairo size 1200,680 noenhanced font 'sans,10'
 set output 'tradeoff.png'
 set logscale xy
 set grid xtics ytics mxtics mytics
@@ -7,27 +7,38 @@ set xlabel 'CPU seconds (prepare + render)'
 set ylabel 'relative MSE'
 set title 'error against time: scenes/distributed-effects.txtpb'
 set key top right
+set rmargin at screen 0.66
+set label 1 "* 0: adaptive-threshold=0 spp=4" at screen 0.68, screen 0.9300 font ',8'
+set label 2 "* 1: adaptive-threshold=0 spp=16" at screen 0.68, screen 0.9090 font ',8'
+set label 3 "* 2: adaptive-threshold=0 spp=64" at screen 0.68, screen 0.8880 font ',8'
+set label 4 "  3: adaptive-threshold=0.05 spp=4" at screen 0.68, screen 0.8670 font ',8'
+set label 5 "* 4: adaptive-threshold=0.05 spp=16" at screen 0.68, screen 0.8460 font ',8'
+set label 6 "* 5: adaptive-threshold=0.05 spp=64" at screen 0.68, screen 0.8250 font ',8'
+set label 7 "* 6: adaptive-threshold=0.2 spp=4" at screen 0.68, screen 0.8040 font ',8'
+set label 8 "* 7: adaptive-threshold=0.2 spp=16" at screen 0.68, screen 0.7830 font ',8'
+set label 9 "* 8: adaptive-threshold=0.2 spp=64" at screen 0.68, screen 0.7620 font ',8'
+set label 42 "* on the Pareto front" at screen 0.68, screen 0.97 font ',8'
 $points << EOD
-0.061924 0.165758 "adaptive-threshold=0 spp=4"
-0.239633 0.0417773 "adaptive-threshold=0 spp=16"
-0.957101 0.0253676 "adaptive-threshold=0 spp=64"
-0.106981 0.0587762 "adaptive-threshold=0.05 spp=4"
-0.463341 0.0256154 "adaptive-threshold=0.05 spp=16"
-1.4527 0.0209393 "adaptive-threshold=0.05 spp=64"
-0.08386 0.054705 "adaptive-threshold=0.2 spp=4"
-0.294556 0.0264708 "adaptive-threshold=0.2 spp=16"
-1.06986 0.0225391 "adaptive-threshold=0.2 spp=64"
+0.067857 0.165758 0
+0.233518 0.0417773 1
+0.963123 0.0253676 2
+0.113325 0.0587762 3
+0.489953 0.0256154 4
+1.57165 0.0209393 5
+0.082226 0.054705 6
+0.293468 0.0264708 7
+1.02429 0.0225391 8
 EOD
 $front << EOD
-0.061924 0.165758
-0.08386 0.054705
-0.239633 0.0417773
-0.294556 0.0264708
-0.463341 0.0256154
-0.957101 0.0253676
-1.06986 0.0225391
-1.4527 0.0209393
+0.067857 0.165758
+0.082226 0.054705
+0.233518 0.0417773
+0.293468 0.0264708
+0.489953 0.0256154
+0.963123 0.0253676
+1.02429 0.0225391
+1.57165 0.0209393
 EOD
 plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \
-     $points using 1:2:3 with labels offset char 0.8,0.6 left font ',8' notitle, \
+     $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \
      $front using 1:2 with linespoints lw 2 pt 6 ps 2 lc rgb '#d62728' title 'Pareto front'

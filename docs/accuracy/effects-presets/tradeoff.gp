@@ -1,5 +1,5 @@
 # Drawn by `tessera tradeoff`; run `gnuplot tradeoff.gp` in this directory.
-set terminal pngcairo size 960,680 noenhanced font 'sans,10'
+set terminal pngcairo size 1200,680 noenhanced font 'sans,10'
 set output 'tradeoff.png'
 set logscale xy
 set grid xtics ytics mxtics mytics
@@ -7,16 +7,21 @@ set xlabel 'CPU seconds (prepare + render)'
 set ylabel 'relative MSE'
 set title 'error against time: scenes/distributed-effects.txtpb'
 set key top right
+set rmargin at screen 0.66
+set label 1 "* 0: quality=draft" at screen 0.68, screen 0.9300 font ',8'
+set label 2 "* 1: quality=preview" at screen 0.68, screen 0.9090 font ',8'
+set label 3 "* 2: quality=final" at screen 0.68, screen 0.8880 font ',8'
+set label 42 "* on the Pareto front" at screen 0.68, screen 0.97 font ',8'
 $points << EOD
-0.083054 0.0506493 "quality=draft"
-0.299738 0.0266485 "quality=preview"
-1.55826 0.0209393 "quality=final"
+0.087564 0.0506493 0
+0.323774 0.0266485 1
+1.58724 0.0209393 2
 EOD
 $front << EOD
-0.083054 0.0506493
-0.299738 0.0266485
-1.55826 0.0209393
+0.087564 0.0506493
+0.323774 0.0266485
+1.58724 0.0209393
 EOD
 plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \
-     $points using 1:2:3 with labels offset char 0.8,0.6 left font ',8' notitle, \
+     $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \
      $front using 1:2 with linespoints lw 2 pt 6 ps 2 lc rgb '#d62728' title 'Pareto front'

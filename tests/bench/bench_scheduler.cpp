@@ -1,6 +1,7 @@
 // Scheduler capacity: tasks leased and completed per second with many simulated workers that
 // render nothing (goal: > 10,000/s, enough for a 1,000-node farm at ~10 s per tile).
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -45,7 +46,7 @@ void BM_LeaseAndComplete(benchmark::State& state) {
   // Four jobs competing for the workers, so fair share is part of every lease.
   for (int j = 0; j < 4; ++j) scheduler.submit(bigJob(8));
   std::vector<std::string> workerIds;
-  for (int i = 0; i < workers; ++i) workerIds.push_back("w" + std::to_string(i));
+  for (int i = 0; i < workers; ++i) workerIds.push_back(fmt::format("w{}", i));
   // Every worker holds one lease; each iteration completes one and leases the next.
   std::vector<std::string> held(workers);
   for (int i = 0; i < workers; ++i) held[i] = scheduler.lease(workerIds[i])->lease.id;

@@ -1,5 +1,6 @@
 #include "scheduler/scheduler.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <map>
@@ -202,7 +203,7 @@ TEST_F(SchedulerTest, RunningTasksFollowPriorityWeights) {
   big.priority = 3;
   const std::string high = scheduler.submit(big);
   std::map<std::string, int> running;
-  for (int i = 0; i < 40; ++i) running[scheduler.lease("w" + std::to_string(i))->task.jobId]++;
+  for (int i = 0; i < 40; ++i) running[scheduler.lease(fmt::format("w{}", i))->task.jobId]++;
   EXPECT_EQ(running[low], 10);
   EXPECT_EQ(running[high], 30);
 }

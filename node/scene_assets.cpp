@@ -77,6 +77,20 @@ std::vector<SceneAsset> collectSceneAssets(const v1::Scene& scene,
     if (scene.objects(i).has_mesh())
       collector.add(scene.objects(i).mesh().path(),
                     fmt::format("spec.scene.objects[{}].mesh.path", i));
+  // Image maps named in the scene file itself, and the environment map.
+  for (int i = 0; i < scene.materials_size(); ++i) {
+    const auto& m = scene.materials(i);
+    const std::pair<const std::string*, const char*> maps[] = {{&m.map_kd(), "map_kd"},
+                                                               {&m.map_ks(), "map_ks"},
+                                                               {&m.map_ns(), "map_ns"},
+                                                               {&m.bump(), "bump"},
+                                                               {&m.normal_map(), "normal_map"}};
+    for (const auto& [path, field] : maps)
+      if (!path->empty())
+        collector.add(*path, fmt::format("spec.scene.materials[{}].{}", i, field));
+  }
+  if (!scene.environment().map().empty())
+    collector.add(scene.environment().map(), "spec.scene.environment.map");
   return collector.take();
 }
 

@@ -165,5 +165,21 @@ TEST_F(RenderCli, RadiositySnapshotsShowTheProgressiveSolve) {
   EXPECT_EQ(final.image.width, 16);
 }
 
+TEST_F(RenderCli, LocalFarmShipsEnvironmentMapsAndMatchesInProcess) {
+  // The local farm's workers get every asset by content hash, the environment map included,
+  // and render the same bytes as an in-process render.
+  fs::path scene = fs::path(TESSERA_SOURCE_DIR) / "scenes/env_wheel.txtpb";
+  auto farm = dir_ / "farm.exr", local = dir_ / "local.exr";
+  const std::string flags = " --res 24x16 --spp 4 --quiet";
+  auto a = runTessera("render " + scene.string() + " -o " + farm.string() + flags);
+  ASSERT_EQ(a.exitCode, 0) << a.output;
+  auto b =
+      runTessera("render " + scene.string() + " -o " + local.string() + flags + " --in-process");
+  ASSERT_EQ(b.exitCode, 0) << b.output;
+  ExrImage x = readExrFile(farm), y = readExrFile(local);
+  ASSERT_EQ(x.image.pixels.size(), y.image.pixels.size());
+  EXPECT_EQ(x.image.pixels, y.image.pixels);
+}
+
 }  // namespace
 }  // namespace tessera

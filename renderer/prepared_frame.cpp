@@ -7,13 +7,13 @@
 #include <map>
 #include <mutex>
 
-#include "renderer/embree_ray.h"
 #include "renderer/obj_import.h"
 #include "renderer/radiosity_view.h"
 #include "renderer/scene_error.h"
 #include "renderer/textures/lat_long_environment.h"
 #include "renderer/textures/texture_error.h"
 #include "renderer/transforms.h"
+#include "renderer/util/embree_ray.h"
 
 namespace tessera {
 namespace {

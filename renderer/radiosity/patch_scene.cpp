@@ -4,6 +4,7 @@
 #include <string>
 
 #include "renderer/radiosity/radiosity_error.h"
+#include "renderer/util/embree_ray.h"
 
 namespace tessera::radiosity {
 
@@ -131,19 +132,7 @@ bool PatchScene::occluded(const Imath::V3f& origin, const Imath::V3f& dir, float
   rays_.fetch_add(1, std::memory_order_relaxed);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRay ray;
-  ray.org_x = origin.x;
-  ray.org_y = origin.y;
-  ray.org_z = origin.z;
-  ray.dir_x = dir.x;
-  ray.dir_y = dir.y;
-  ray.dir_z = dir.z;
-  ray.tnear = tNear;
-  ray.tfar = tFar;
-  ray.time = 0.0f;
-  ray.mask = 0xFFFFFFFFu;
-  ray.id = 0;
-  ray.flags = 0;
+  RTCRay ray = makeEmbreeRay(origin, dir, tFar, 0.0f, tNear);
   rtcOccluded1(scene_, &context, &ray);
   return ray.tfar < 0.0f;
 }

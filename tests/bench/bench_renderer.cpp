@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
 
-#include "renderer/embree_ray.h"
+#include "renderer/util/embree_ray.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/scene_loader.h"

@@ -6,7 +6,8 @@
 
 namespace tessera {
 
-inline RTCRay makeEmbreeRay(const Vec3& origin, const Vec3& direction, float tfar, float time) {
+inline RTCRay makeEmbreeRay(const Vec3& origin, const Vec3& direction, float tfar, float time,
+                            float tnear = 0.0f) {
   RTCRay ray;
   ray.org_x = origin.x;
   ray.org_y = origin.y;
@@ -14,7 +15,7 @@ inline RTCRay makeEmbreeRay(const Vec3& origin, const Vec3& direction, float tfa
   ray.dir_x = direction.x;
   ray.dir_y = direction.y;
   ray.dir_z = direction.z;
-  ray.tnear = 0.0f;
+  ray.tnear = tnear;
   ray.tfar = tfar;
   ray.time = time;
   ray.mask = 0xFFFFFFFF;

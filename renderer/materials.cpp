@@ -2,15 +2,10 @@
 
 #include <fmt/format.h>
 
+#include "renderer/proto_conversions.h"
 #include "renderer/util/sampling.h"
 
 namespace tessera {
-namespace {
-Color toColor(const v1::Rgb& c) {
-  return Color(static_cast<float>(c.r()), static_cast<float>(c.g()), static_cast<float>(c.b()));
-}
-}  // namespace
-
 Material makeMaterial(const v1::Material& proto, std::string* warning) {
   Material m;
   m.name = proto.name();

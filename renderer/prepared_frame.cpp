@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "renderer/obj_import.h"
+#include "renderer/proto_conversions.h"
 #include "renderer/radiosity_view.h"
 #include "renderer/scene_error.h"
 #include "renderer/textures/lat_long_environment.h"
@@ -35,20 +36,14 @@ void throwOnEmbreeError(RTCDevice device, const char* what) {
   }
 }
 
-Vec3 toVec3(const v1::Vec3& v) {
-  return Vec3(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
-}
-Color toColor(const v1::Rgb& c) {
-  return Color(static_cast<float>(c.r()), static_cast<float>(c.g()), static_cast<float>(c.b()));
-}
 Vec3 transformPoint(const Imath::M44f& m, const Vec3& p) {
   Vec3 out;
   m.multVecMatrix(p, out);
   return out;
 }
-Vec3 transformNormal(const Imath::M44f& m, const Vec3& n) {
-  // Normals transform by the inverse transpose.
-  Imath::M44f inv = m.inverse();
+// Normals transform by the inverse transpose: callers pass the inverse (world-to-object), which
+// they compute once per object or per hit rather than once per normal.
+Vec3 transformNormal(const Imath::M44f& inv, const Vec3& n) {
   Vec3 out(inv[0][0] * n.x + inv[0][1] * n.y + inv[0][2] * n.z,
            inv[1][0] * n.x + inv[1][1] * n.y + inv[1][2] * n.z,
            inv[2][0] * n.x + inv[2][1] * n.y + inv[2][2] * n.z);
@@ -215,7 +210,7 @@ void PreparedFrame::buildObjects(const v1::Scene& scene, const std::filesystem::
         for (const auto& p : model->positions) rec.mesh.positions.push_back(place(p));
         if (!model->normals.empty()) {
           for (const auto& n : model->normals)
-            rec.mesh.normals.push_back(rec.moving ? n : transformNormal(m0, n));
+            rec.mesh.normals.push_back(rec.moving ? n : transformNormal(rec.worldToObject, n));
         }
         rec.mesh.uvs = model->uvs;
         rec.mesh.indices = model->indices;
@@ -466,7 +461,7 @@ void PreparedFrame::buildLights(const v1::Scene& scene) {
         Vec3 avg = rec.mesh.normals[rec.mesh.indices[3 * t]] +
                    rec.mesh.normals[rec.mesh.indices[3 * t + 1]] +
                    rec.mesh.normals[rec.mesh.indices[3 * t + 2]];
-        if (rec.moving) avg = transformNormal(rec.steps[0], avg);
+        if (rec.moving) avg = transformNormal(rec.worldToObject, avg);  // steps[0]
         if (avg.dot(s.normal) < 0) s.normal = -s.normal;  // the author's normals say the front
       }
       lights_.push_back(std::make_unique<AreaLight>(s, m.emission, m.twoSided, zonesPerTriangle));
@@ -645,8 +640,11 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
   hit.t = rh.ray.tfar;
   hit.object = static_cast<int>(objectId);
   hit.primitive = static_cast<int>(rh.hit.primID);
-  Imath::M44f toWorld;
-  if (o.moving) toWorld = objectToWorldAt(o, ray.time);
+  Imath::M44f toWorld, fromWorld;  // at the ray's time, for moving objects only
+  if (o.moving) {
+    toWorld = objectToWorldAt(o, ray.time);
+    fromWorld = toWorld.inverse();
+  }
   Vec3 pObj(0, 0, 0), ngObj(0, 0, 1), nsObj(0, 0, 1);
   switch (o.kind) {
     case ObjectRecord::Kind::kMesh: {
@@ -678,9 +676,8 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
     case ObjectRecord::Kind::kSphere: {
       Vec3 org = ray.origin, dir = ray.direction;
       if (o.moving) {
-        Imath::M44f inv = toWorld.inverse();
-        inv.multVecMatrix(ray.origin, org);
-        inv.multDirMatrix(ray.direction, dir);
+        fromWorld.multVecMatrix(ray.origin, org);
+        fromWorld.multDirMatrix(ray.direction, dir);
       }
       Vec3 local = org + dir * hit.t - o.centre;
       ngObj = normalizedSafe(local);
@@ -704,8 +701,8 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
   hit.emitterSampled = o.emittersSampled;
   if (o.moving) {
     hit.p = transformPoint(toWorld, pObj);
-    hit.ng = transformNormal(toWorld, ngObj);
-    hit.ns = transformNormal(toWorld, nsObj);
+    hit.ng = transformNormal(fromWorld, ngObj);
+    hit.ns = transformNormal(fromWorld, nsObj);
   } else {
     hit.p = pObj;
     hit.ng = ngObj;

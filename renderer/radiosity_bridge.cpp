@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "renderer/proto_conversions.h"
 #include "renderer/radiosity/radiosity_lookup.h"
 #include "renderer/radiosity/radiosity_settings_proto.h"
 #include "renderer/radiosity/radiosity_solve.h"
@@ -119,23 +120,15 @@ RadiosityInput radiosityInput(const PreparedFrame& frame) {
   // Point and spot lights light the patches directly (the solver keeps that light in B_direct,
   // so the hybrid integrator, which traces it, does not count it twice).
   for (const auto& l : frame.scene().lights()) {
-    auto toV3f = [](const v1::Vec3& v) {
-      return Imath::V3f(static_cast<float>(v.x()), static_cast<float>(v.y()),
-                        static_cast<float>(v.z()));
-    };
-    auto toC3f = [](const v1::Rgb& c) {
-      return Imath::C3f(static_cast<float>(c.r()), static_cast<float>(c.g()),
-                        static_cast<float>(c.b()));
-    };
     radiosity::RadiosityPointLight p;
     if (l.has_point()) {
-      p.position = toV3f(l.point().position());
-      p.intensity = toC3f(l.point().intensity());
+      p.position = toVec3(l.point().position());
+      p.intensity = toColor(l.point().intensity());
     } else if (l.has_spot()) {
       // The same smoothstep edge as SpotLight.
-      p.position = toV3f(l.spot().position());
-      p.intensity = toC3f(l.spot().intensity());
-      p.direction = normalizedSafe(toV3f(l.spot().direction()));
+      p.position = toVec3(l.spot().position());
+      p.intensity = toColor(l.spot().intensity());
+      p.direction = normalizedSafe(toVec3(l.spot().direction()));
       double inner = std::min(l.spot().cone_degrees(), 180.0) * M_PI / 180.0;
       double outer =
           std::min(l.spot().cone_degrees() + l.spot().falloff_degrees(), 180.0) * M_PI / 180.0;

@@ -2,20 +2,13 @@
 
 #include <fmt/format.h>
 
+#include "renderer/proto_conversions.h"
 #include "renderer/scene_error.h"
 #include "renderer/textures/texture_error.h"
 #include "renderer/textures/texture_mapping_factory.h"
 
 namespace tessera {
 namespace {
-
-Vec3 toVec3(const v1::Vec3& v) {
-  return Vec3(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
-}
-Imath::C3f toColor(const v1::Rgb& c) {
-  return Imath::C3f(static_cast<float>(c.r()), static_cast<float>(c.g()),
-                    static_cast<float>(c.b()));
-}
 
 textures::ProceduralParameters proceduralParameters(const v1::ProceduralTexture& p) {
   textures::ProceduralParameters out;

@@ -17,6 +17,7 @@
 #include "renderer/radiosity_bridge.h"
 #include "renderer/scene_error.h"
 #include "renderer/scene_loader.h"
+#include "scheduler/output_pattern.h"
 
 namespace tessera::node {
 namespace {
@@ -66,15 +67,9 @@ class ProgressReporter {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+// The farm's own naming, so in-process and farm renders put frames and previews in one place.
 std::string framePath(const std::string& pattern, int frame) {
-  auto first = pattern.find('#');
-  if (first == std::string::npos) return pattern;
-  auto last = pattern.find_first_not_of('#', first);
-  size_t width = (last == std::string::npos ? pattern.size() : last) - first;
-  std::string digits = std::to_string(frame);
-  if (digits.size() < width) digits = std::string(width - digits.size(), '0') + digits;
-  return pattern.substr(0, first) + digits +
-         (last == std::string::npos ? "" : pattern.substr(last));
+  return scheduler::framePath(pattern, frame, /*severalFrames=*/false);
 }
 
 DisplayMapping displayMapping(const RenderArgs& args) {

@@ -1,6 +1,8 @@
-# node: the process. CLI, gRPC services and clients, worker loop, local farm.
-file(GLOB _node_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER _node_srcs EXCLUDE REGEX ".*/main\\.cpp$")
+# node: the process, folder by role. cli/ (verbs and options, the client, the local farm),
+# master/ (services, core, job intake), worker/ (the worker loop and its backend), tradeoff/
+# (the speed/accuracy tooling and presets), common/ (auth, credentials, hashes, blobs, paths).
+file(GLOB_RECURSE _node_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER _node_srcs EXCLUDE REGEX ".*/cli/main\\.cpp$")
 add_library(tessera_node STATIC ${_node_srcs})
 target_include_directories(tessera_node PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tessera_node PUBLIC tessera_renderer tessera_scheduler CLI11::CLI11
@@ -8,5 +10,5 @@ target_link_libraries(tessera_node PUBLIC tessera_renderer tessera_scheduler CLI
 if(TARGET tessera_grpc)
   target_link_libraries(tessera_node PUBLIC tessera_grpc)
 endif()
-add_executable(tessera main.cpp)
+add_executable(tessera cli/main.cpp)
 target_link_libraries(tessera PRIVATE tessera_node)

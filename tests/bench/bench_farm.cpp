@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-#include "node/local_farm.h"
+#include "node/cli/local_farm.h"
 #include "renderer/image_io/exr_file.h"
 #include "renderer/image_io/exr_memory.h"
 #include "renderer/scene_loader.h"

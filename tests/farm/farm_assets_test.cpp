@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "farm_fixture.h"
-#include "node/invalid_job.h"
-#include "node/scene_assets.h"
+#include "node/common/invalid_job.h"
+#include "node/master/scene_assets.h"
 
 namespace tessera::node {
 namespace {

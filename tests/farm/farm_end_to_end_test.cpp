@@ -11,7 +11,7 @@
 
 #include "child_process.h"
 #include "farm_fixture.h"
-#include "node/local_farm.h"
+#include "node/cli/local_farm.h"
 #include "render_reference.h"
 #include "renderer/image_io/exr_file.h"
 

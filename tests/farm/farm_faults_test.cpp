@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "farm_fixture.h"
-#include "node/call_auth.h"
+#include "node/common/call_auth.h"
 #include "renderer/image_io/exr_memory.h"
 #include "tessera/v1/farm.grpc.pb.h"
 

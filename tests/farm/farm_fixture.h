@@ -16,10 +16,10 @@
 #include <thread>
 #include <vector>
 
-#include "node/farm_client.h"
-#include "node/farm_master.h"
-#include "node/farm_worker.h"
-#include "node/tile_backend.h"
+#include "node/cli/farm_client.h"
+#include "node/master/farm_master.h"
+#include "node/worker/farm_worker.h"
+#include "node/worker/tile_backend.h"
 #include "renderer/tile_renderer.h"
 
 namespace tessera::node::testing {

@@ -1,5 +1,5 @@
 // The Pareto front and the cheapest point reaching an error, on hand-made points.
-#include "node/pareto_front.h"
+#include "node/tradeoff/pareto_front.h"
 
 #include <gtest/gtest.h>
 

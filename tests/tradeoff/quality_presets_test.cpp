@@ -1,9 +1,9 @@
 // The presets exist, are ordered from cheap to accurate, and apply before explicit flags.
-#include "node/quality_presets.h"
+#include "node/tradeoff/quality_presets.h"
 
 #include <gtest/gtest.h>
 
-#include "node/render_options.h"
+#include "node/cli/render_options.h"
 #include "renderer/scene_loader.h"
 
 namespace tessera::node {

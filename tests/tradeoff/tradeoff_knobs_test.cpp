@@ -1,11 +1,11 @@
 // Knob parsing: every bad name or value is an error naming the knob; the ladder is the grid.
-#include "node/tradeoff_knobs.h"
+#include "node/tradeoff/tradeoff_knobs.h"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
-#include "node/quality_presets.h"
+#include "node/tradeoff/quality_presets.h"
 #include "renderer/scene_loader.h"
 
 namespace tessera::node {

@@ -1,5 +1,5 @@
 // The CSV, summary and gnuplot script of a hand-made result.
-#include "node/tradeoff_report.h"
+#include "node/tradeoff/tradeoff_report.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "node/pareto_front.h"
+#include "node/tradeoff/pareto_front.h"
 
 namespace tessera::node {
 namespace {

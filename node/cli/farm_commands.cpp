@@ -1,0 +1,330 @@
+// The cluster verbs: `tessera master`, `tessera worker`, `tessera submit|status|watch|cancel`.
+#include <fmt/format.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <pthread.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <thread>
+
+#include "node/cli/commands.h"
+#include "node/cli/farm_client.h"
+#include "node/master/farm_master.h"
+#include "node/worker/farm_worker.h"
+#include "renderer/scene_loader.h"
+
+namespace tessera::node {
+namespace {
+
+// SIGINT/SIGTERM are blocked in every thread and taken by sigwait, so a signal shuts a role
+// down in order instead of killing it mid-write.
+sigset_t blockStopSignals() {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  return signals;
+}
+
+int waitForStopSignal(sigset_t signals) {
+  int received = 0;
+  sigwait(&signals, &received);
+  spdlog::info("received signal {}, shutting down", received);
+  return received;
+}
+
+void writePortFile(const std::string& file, int port) {
+  if (file.empty()) return;
+  const std::string temporary = file + ".tmp";
+  {
+    std::ofstream stream(temporary);
+    stream << port << "\n";
+  }
+  std::filesystem::rename(temporary, file);  // readers never see a half-written port
+}
+
+struct MasterArgs {
+  std::string listen = "127.0.0.1:7070";
+  std::string data = "tessera-data";
+  std::string outputRoot = ".";
+  std::string assetRoot = ".";
+  std::string clientToken, workerToken;
+  std::string tlsCert, tlsKey;
+  std::string portFile;
+  double leaseSeconds = 15;
+  uint32_t heartbeatMs = 2000;
+};
+
+void registerMaster(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<MasterArgs>();
+  CLI::App* cmd = app.add_subcommand("master", "Run a farm master (job API and worker API)");
+  cmd->add_option("--listen", args->listen, "HOST:PORT to listen on (port 0: any free port)")
+      ->capture_default_str();
+  cmd->add_option("--data", args->data, "Directory of the job store and tile spool")
+      ->capture_default_str();
+  cmd->add_option("--output-root", args->outputRoot, "Every job output is confined to it")
+      ->capture_default_str();
+  cmd->add_option("--asset-root", args->assetRoot, "Every job's assets are confined to it")
+      ->capture_default_str();
+  cmd->add_option("--client-token", args->clientToken, "Token clients must send")
+      ->envname("TESSERA_CLIENT_TOKEN")
+      ->required();
+  cmd->add_option("--worker-token", args->workerToken, "Token workers must send")
+      ->envname("TESSERA_WORKER_TOKEN")
+      ->required();
+  cmd->add_option("--tls-cert", args->tlsCert, "PEM certificate: serve TLS")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--tls-key", args->tlsKey, "PEM private key for --tls-cert")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--port-file", args->portFile, "Write the port listened on to this file");
+  cmd->add_option("--lease-seconds", args->leaseSeconds, "Lease duration")->capture_default_str();
+  cmd->add_option("--heartbeat-ms", args->heartbeatMs, "Heartbeat interval asked of workers")
+      ->capture_default_str();
+  cmd->callback([args, &exitCode] {
+    if (args->tlsCert.empty() != args->tlsKey.empty())
+      throw CLI::ValidationError("--tls-cert/--tls-key", "give both or neither");
+    if (!(args->leaseSeconds > 0)) throw CLI::ValidationError("--lease-seconds", "must be > 0");
+    const sigset_t signals = blockStopSignals();
+    MasterOptions options;
+    options.listenAddress = args->listen;
+    options.dataDirectory = args->data;
+    options.outputRoot = std::filesystem::absolute(args->outputRoot);
+    options.assetRoot = std::filesystem::absolute(args->assetRoot);
+    options.clientToken = args->clientToken;
+    options.workerToken = args->workerToken;
+    if (!args->tlsCert.empty()) options.tls = TlsFiles{args->tlsCert, args->tlsKey};
+    options.scheduling.leaseDurationMs = static_cast<int64_t>(args->leaseSeconds * 1000);
+    options.heartbeatIntervalMs = args->heartbeatMs;
+    FarmMaster master(options);
+    writePortFile(args->portFile, master.port());
+    waitForStopSignal(signals);
+    master.shutdown();
+    exitCode = 0;
+  });
+}
+
+struct WorkerArgs {
+  std::string master;
+  std::string token;
+  std::string tlsCa;
+  std::string cache;
+  std::string healthListen;
+  int threads = 0;
+  bool verbose = false;
+};
+
+void registerWorker(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<WorkerArgs>();
+  CLI::App* cmd = app.add_subcommand("worker", "Run a farm worker that renders tiles for a master");
+  cmd->add_option("--master", args->master, "Master HOST:PORT")->required();
+  cmd->add_option("--token", args->token, "Worker token")
+      ->envname("TESSERA_WORKER_TOKEN")
+      ->required();
+  cmd->add_option("--tls-ca", args->tlsCa, "PEM root certificate: connect with TLS")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--threads", args->threads, "Render threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--cache", args->cache, "Scene and asset cache directory");
+  cmd->add_option("--health-listen", args->healthListen,
+                  "HOST:PORT for the grpc.health.v1 service (default: none)");
+  cmd->add_flag("--verbose", args->verbose, "Log every tile rendered");
+  cmd->callback([args, &exitCode] {
+    if (args->verbose) spdlog::set_level(spdlog::level::debug);
+    const sigset_t signals = blockStopSignals();
+    std::unique_ptr<grpc::Server> health;
+    // gRPC builds no server without one synchronous service to poll its queue; the worker API
+    // base class answers UNIMPLEMENTED to everything and serves only that purpose here.
+    v1::WorkerService::Service placeholder;
+    if (!args->healthListen.empty()) {
+      grpc::EnableDefaultHealthCheckService(true);
+      grpc::ServerBuilder builder;
+      builder.AddListeningPort(args->healthListen, grpc::InsecureServerCredentials());
+      builder.RegisterService(&placeholder);
+      health = builder.BuildAndStart();
+      if (!health) throw std::runtime_error("worker: cannot listen on " + args->healthListen);
+      health->GetHealthCheckService()->SetServingStatus(true);
+    }
+    WorkerOptions options;
+    options.masterAddress = args->master;
+    options.token = args->token;
+    options.rootCertificate = args->tlsCa;
+    options.threads = args->threads;
+    options.cacheDirectory = args->cache;
+    FarmWorker worker(options);
+    std::atomic<bool> stop{false};
+    std::thread stopper([&] {
+      waitForStopSignal(signals);
+      stop = true;
+    });
+    exitCode = worker.run(stop);
+    if (!stop) pthread_kill(stopper.native_handle(), SIGTERM);  // run() ended on its own
+    stopper.join();
+    if (health) health->Shutdown();
+  });
+}
+
+struct ClientArgs {
+  std::string master = "127.0.0.1:7070";
+  std::string token;
+  std::string tlsCa;
+};
+
+void addClientOptions(CLI::App* cmd, ClientArgs& args) {
+  cmd->add_option("--master", args.master, "Master HOST:PORT")->capture_default_str();
+  cmd->add_option("--token", args.token, "Client token")
+      ->envname("TESSERA_CLIENT_TOKEN")
+      ->required();
+  cmd->add_option("--tls-ca", args.tlsCa, "PEM root certificate: connect with TLS")
+      ->check(CLI::ExistingFile);
+}
+
+int exitCodeOf(const v1::JobStatus& status) {
+  return status.state() == v1::JOB_DONE ? 0 : 1;
+}
+
+v1::JobStatus watchAndPrint(FarmClient& client, const std::string& jobId) {
+  return client.watch(jobId, 1000, [](const v1::JobStatus& status) {
+    std::printf("%s\n", describeStatus(status).c_str());
+    std::fflush(stdout);
+  });
+}
+
+struct SubmitArgs {
+  ClientArgs client;
+  std::string scene;
+  std::string output;
+  std::string assetRoot;
+  std::string name;
+  std::string frames;
+  std::optional<uint32_t> spp, tileSize;
+  std::optional<double> fps, shutterOpen, shutterClose;
+  uint32_t priority = 1;
+  std::string compression = "zip";
+  bool watch = false;
+  bool noPreview = false;
+};
+
+void registerSubmit(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<SubmitArgs>();
+  CLI::App* cmd = app.add_subcommand("submit", "Submit a scene to a farm master as a job");
+  addClientOptions(cmd, args->client);
+  cmd->add_option("scene", args->scene, "Scene file (.txtpb, .json, .obj)")->required();
+  cmd->add_option("-o,--output", args->output,
+                  "Output pattern relative to the master's output root (shot.####.exr)")
+      ->required();
+  cmd->add_option("--asset-root", args->assetRoot,
+                  "The scene's asset directory, relative to the master's asset root");
+  cmd->add_option("--name", args->name, "Job name (default: the scene file name)");
+  cmd->add_option("--frames", args->frames, "Frame range A-B or a single frame");
+  cmd->add_option("--spp", args->spp, "Samples per pixel");
+  cmd->add_option("--tile-size", args->tileSize, "Tile side in pixels");
+  cmd->add_option("--fps", args->fps, "Frames per second");
+  cmd->add_option("--shutter-open", args->shutterOpen, "Shutter open, seconds after frame start");
+  cmd->add_option("--shutter-close", args->shutterClose, "Shutter close, seconds");
+  cmd->add_option("--priority", args->priority, "Fair-share weight 1..100")->capture_default_str();
+  cmd->add_option("--compression", args->compression, "Tile compression: zip, piz or none")
+      ->check(CLI::IsMember({"zip", "piz", "none"}))
+      ->capture_default_str();
+  cmd->add_flag("--watch", args->watch, "Follow the job until it ends");
+  cmd->add_flag("--no-preview", args->noPreview, "Do not write PNG previews");
+  cmd->callback([args, &exitCode] {
+    v1::JobSpec spec;
+    *spec.mutable_scene() = loadSceneFile(args->scene);
+    spec.set_name(args->name.empty() ? std::filesystem::path(args->scene).filename().string()
+                                     : args->name);
+    spec.set_output_pattern(args->output);
+    spec.set_asset_root(args->assetRoot);
+    if (!args->frames.empty()) {
+      int first = 0, last = 0;
+      char dash = 0;
+      if (std::sscanf(args->frames.c_str(), "%d%c%d", &first, &dash, &last) == 3 && dash == '-') {
+      } else if (std::sscanf(args->frames.c_str(), "%d", &first) == 1) {
+        last = first;
+      } else {
+        throw CLI::ValidationError("--frames",
+                                   "expected A-B or a frame number, got " + args->frames);
+      }
+      spec.set_frame_start(first);
+      spec.set_frame_end(last);
+    }
+    if (args->spp) spec.set_samples_per_pixel(*args->spp);
+    if (args->tileSize) spec.set_tile_size(*args->tileSize);
+    if (args->fps) spec.set_fps(*args->fps);
+    if (args->shutterOpen) spec.set_shutter_open(*args->shutterOpen);
+    if (args->shutterClose) spec.set_shutter_close(*args->shutterClose);
+    spec.set_priority(args->priority);
+    spec.set_compression(args->compression == "piz"    ? v1::TILE_COMPRESSION_PIZ
+                         : args->compression == "none" ? v1::TILE_COMPRESSION_NONE
+                                                       : v1::TILE_COMPRESSION_ZIP);
+    spec.set_write_preview(!args->noPreview);
+    FarmClient client(args->client.master, args->client.token, args->client.tlsCa);
+    const std::string id = client.submit(spec);
+    std::printf("%s\n", id.c_str());
+    std::fflush(stdout);
+    exitCode = args->watch ? exitCodeOf(watchAndPrint(client, id)) : 0;
+  });
+}
+
+void registerStatus(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<ClientArgs>();
+  auto jobId = std::make_shared<std::string>();
+  auto all = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand("status", "Show one job, or every unfinished job");
+  addClientOptions(cmd, *args);
+  cmd->add_option("job", *jobId, "Job id (default: list jobs)");
+  cmd->add_flag("--all", *all, "Also list finished jobs");
+  cmd->callback([args, jobId, all, &exitCode] {
+    FarmClient client(args->master, args->token, args->tlsCa);
+    if (!jobId->empty()) {
+      std::printf("%s\n", describeStatus(client.status(*jobId)).c_str());
+    } else {
+      for (const auto& status : client.list(*all))
+        std::printf("%s\n", describeStatus(status).c_str());
+    }
+    exitCode = 0;
+  });
+}
+
+void registerWatch(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<ClientArgs>();
+  auto jobId = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("watch", "Follow a job's progress until it ends");
+  addClientOptions(cmd, *args);
+  cmd->add_option("job", *jobId, "Job id")->required();
+  cmd->callback([args, jobId, &exitCode] {
+    FarmClient client(args->master, args->token, args->tlsCa);
+    exitCode = exitCodeOf(watchAndPrint(client, *jobId));
+  });
+}
+
+void registerCancel(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<ClientArgs>();
+  auto jobId = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("cancel", "Cancel a job");
+  addClientOptions(cmd, *args);
+  cmd->add_option("job", *jobId, "Job id")->required();
+  cmd->callback([args, jobId, &exitCode] {
+    FarmClient client(args->master, args->token, args->tlsCa);
+    std::printf("%s\n", describeStatus(client.cancel(*jobId)).c_str());
+    exitCode = 0;
+  });
+}
+
+}  // namespace
+
+void registerFarmCommands(CLI::App& app, int& exitCode) {
+  registerMaster(app, exitCode);
+  registerWorker(app, exitCode);
+  registerSubmit(app, exitCode);
+  registerStatus(app, exitCode);
+  registerWatch(app, exitCode);
+  registerCancel(app, exitCode);
+}
+
+}  // namespace tessera::node

@@ -1,0 +1,133 @@
+#include "node/cli/local_farm.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <random>
+#include <thread>
+
+#include "node/cli/farm_client.h"
+#include "node/master/farm_master.h"
+#include "node/worker/farm_worker.h"
+#include "node/common/invalid_job.h"
+#include "renderer/scene_loader.h"
+
+namespace tessera::node {
+namespace {
+
+std::string randomToken() {
+  std::random_device random;
+  return fmt::format("{:08x}{:08x}{:08x}{:08x}", random(), random(), random(), random());
+}
+
+// Removes the farm's private state (store, spool, worker caches) however the run ends.
+struct ScratchDirectory {
+  std::filesystem::path path;
+  ~ScratchDirectory() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+};
+
+}  // namespace
+
+int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
+  if (options.output.empty()) throw InvalidJob("output", "an output path is required");
+  const v1::Scene scene = options.scene ? *options.scene : loadSceneFile(options.scenePath);
+  const std::filesystem::path output = std::filesystem::absolute(options.output);
+  if (output.parent_path().string().find('#') != std::string::npos)
+    throw InvalidJob("output", "'#' frame numbers belong in the file name, not the directory");
+
+  // The farm's own lines (registrations, assembled frames) are noise for a quiet render.
+  struct ScopedLogLevel {
+    spdlog::level::level_enum saved = spdlog::get_level();
+    explicit ScopedLogLevel(bool quiet) {
+      if (quiet) spdlog::set_level(spdlog::level::warn);
+    }
+    ~ScopedLogLevel() { spdlog::set_level(saved); }
+  } logLevel(options.quiet);
+  ScratchDirectory scratch{std::filesystem::temp_directory_path() /
+                           fmt::format("tessera-local-farm-{}-{}", getpid(), randomToken())};
+  MasterOptions master;
+  master.listenAddress = "127.0.0.1:0";
+  master.dataDirectory = scratch.path / "master";
+  master.outputRoot = output.parent_path();
+  master.assetRoot = options.scenePath.empty()
+                         ? std::filesystem::current_path()
+                         : std::filesystem::absolute(options.scenePath).parent_path();
+  master.clientToken = randomToken();
+  master.workerToken = randomToken();
+  master.heartbeatIntervalMs = 1000;
+  FarmMaster farm(master);
+  const std::string address = fmt::format("127.0.0.1:{}", farm.port());
+
+  const int workers = options.workers > 0
+                          ? options.workers
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  std::atomic<bool> stop{false};
+  std::vector<std::unique_ptr<FarmWorker>> pool;
+  std::vector<std::thread> threads;
+  for (int i = 0; i < workers; ++i) {
+    WorkerOptions worker;
+    worker.masterAddress = address;
+    worker.token = master.workerToken;
+    worker.threads = std::max(1, options.threadsPerWorker);
+    worker.cacheDirectory = scratch.path / fmt::format("worker-{}", i);
+    worker.hostname = fmt::format("local-{}", i);
+    worker.backend = options.backend;
+    worker.leaseWaitMs = 200;
+    pool.push_back(std::make_unique<FarmWorker>(worker));
+  }
+  for (auto& worker : pool) threads.emplace_back([&stop, w = worker.get()] { w->run(stop); });
+  struct StopWorkers {
+    std::atomic<bool>& stop;
+    std::vector<std::thread>& threads;
+    ~StopWorkers() {
+      stop = true;
+      for (auto& thread : threads) thread.join();
+    }
+  } stopWorkers{stop, threads};
+
+  v1::JobSpec spec;
+  spec.set_name(options.scenePath.filename().string());
+  *spec.mutable_scene() = scene;
+  spec.set_output_pattern(output.filename().string());
+  if (options.frameStart || options.frameEnd) {
+    spec.set_frame_start(options.frameStart.value_or(*options.frameEnd));
+    spec.set_frame_end(options.frameEnd.value_or(*options.frameStart));
+  }
+  spec.set_write_preview(options.writePreview);
+  FarmClient client(address, master.clientToken);
+  std::string jobId;
+  try {
+    jobId = client.submit(spec);
+  } catch (const FarmCallError& error) {
+    if (error.code == grpc::StatusCode::INVALID_ARGUMENT) throw InvalidJob("job", error.what());
+    throw;
+  }
+  uint32_t framesReported = 0;
+  const v1::JobStatus done = client.watch(jobId, 500, [&](const v1::JobStatus& status) {
+    if (options.quiet) return;
+    if (status.frames_done() != framesReported || status.tiles_done() == status.tiles_total()) {
+      framesReported = status.frames_done();
+      spdlog::info("{}", describeStatus(status));
+    }
+  });
+  uint64_t rendered = 0;
+  for (const auto& worker : pool) rendered += worker->counters().tilesRendered.load();
+  if (report) {
+    report->tilesRendered = rendered;
+    report->error = done.error();
+  }
+  if (done.state() != v1::JOB_DONE) {
+    spdlog::error("local farm: {}", describeStatus(done));
+    return 1;
+  }
+  if (!options.quiet)
+    spdlog::info("local farm: {} frame(s) written with {} worker(s), {} tile renders",
+                 done.frames_done(), workers, rendered);
+  return 0;
+}
+
+}  // namespace tessera::node

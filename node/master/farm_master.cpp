@@ -1,0 +1,61 @@
+#include "node/master/farm_master.h"
+
+#include <grpcpp/health_check_service_interface.h>
+#include <spdlog/spdlog.h>
+
+#include <stdexcept>
+
+namespace tessera::node {
+
+FarmMaster::FarmMaster(MasterOptions options) {
+  if (options.clientToken.empty() || options.workerToken.empty())
+    throw std::runtime_error("master: both a client token and a worker token are required");
+  if (options.clientToken == options.workerToken)
+    throw std::runtime_error("master: the client and worker tokens must differ");
+  const std::string address = options.listenAddress;
+  const auto credentials = serverCredentials(options.tls ? &*options.tls : nullptr);
+  core_ = std::make_unique<MasterCore>(std::move(options), clock_);
+  jobService_ = std::make_unique<JobService>(*core_);
+  workerService_ = std::make_unique<WorkerService>(*core_);
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(address, credentials, &port_);
+  builder.RegisterService(jobService_.get());
+  builder.RegisterService(workerService_.get());
+  server_ = builder.BuildAndStart();
+  if (!server_ || port_ == 0) throw std::runtime_error("master: cannot listen on " + address);
+  server_->GetHealthCheckService()->SetServingStatus(true);
+  housekeeper_ = std::thread([this] { housekeeping(); });
+  spdlog::info("master listening on port {}", port_);
+}
+
+FarmMaster::~FarmMaster() {
+  shutdown();
+}
+
+void FarmMaster::housekeeping() {
+  auto& scheduler = core_->scheduler();
+  while (!stopping_) {
+    const uint64_t seen = scheduler.changeCount();
+    scheduler.expireLeases();
+    while (!stopping_ && core_->assembleNextFrame()) {
+    }
+    scheduler.waitForChange(seen, std::chrono::milliseconds(100));
+  }
+}
+
+void FarmMaster::shutdown() {
+  if (stopping_.exchange(true)) return;
+  if (server_) {
+    server_->GetHealthCheckService()->SetServingStatus(false);
+    // Long polls (LeaseTask, WatchJob) end at the deadline instead of holding shutdown up.
+    server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  }
+  if (housekeeper_.joinable()) housekeeper_.join();
+}
+
+void FarmMaster::wait() {
+  if (server_) server_->Wait();
+}
+
+}  // namespace tessera::node

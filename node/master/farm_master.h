@@ -1,0 +1,46 @@
+#pragma once
+// A running master: the gRPC server (JobService, WorkerService, grpc.health.v1) around a
+// MasterCore, plus the housekeeping thread that expires leases and assembles finished frames.
+#include <grpcpp/grpcpp.h>
+
+#include <atomic>
+#include <memory>
+#include <thread>
+
+#include "node/master/job_service.h"
+#include "node/master/master_core.h"
+#include "node/master/worker_service.h"
+#include "scheduler/clock.h"
+
+namespace tessera::node {
+
+class FarmMaster {
+ public:
+  // Starts listening; throws std::runtime_error when the address cannot be bound or the
+  // options are incomplete (both tokens are required).
+  explicit FarmMaster(MasterOptions options);
+  ~FarmMaster();
+  FarmMaster(const FarmMaster&) = delete;
+  FarmMaster& operator=(const FarmMaster&) = delete;
+
+  int port() const { return port_; }
+  MasterCore& core() { return *core_; }
+  // Stops accepting calls, finishes the ones in flight, stops housekeeping. Idempotent.
+  void shutdown();
+  // Blocks until shutdown() is called from another thread.
+  void wait();
+
+ private:
+  void housekeeping();
+
+  scheduler::SystemClock clock_;
+  std::unique_ptr<MasterCore> core_;
+  std::unique_ptr<JobService> jobService_;
+  std::unique_ptr<WorkerService> workerService_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  std::atomic<bool> stopping_{false};
+  std::thread housekeeper_;
+};
+
+}  // namespace tessera::node

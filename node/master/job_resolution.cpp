@@ -1,0 +1,108 @@
+#include "node/master/job_resolution.h"
+
+#include <fmt/format.h>
+
+#include "node/common/confined_path.h"
+#include "node/common/invalid_job.h"
+#include "renderer/scene_error.h"
+#include "renderer/scene_loader.h"
+#include "renderer/tile_renderer.h"
+#include "scheduler/task_graph.h"
+
+namespace tessera::node {
+namespace {
+
+bool endsWith(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limits) {
+  if (!spec.has_scene()) throw InvalidJob("spec.scene", "is required");
+  if (spec.scene().ByteSizeLong() > limits.maxSceneBytes)
+    throw InvalidJob("spec.scene", fmt::format("is {} bytes, the limit is {}",
+                                               spec.scene().ByteSizeLong(), limits.maxSceneBytes));
+  scheduler::JobRecord job;
+  job.spec = spec;
+  v1::Scene& scene = *job.spec.mutable_scene();
+
+  // Overrides first, so the scene checks see what will be rendered.
+  if (spec.has_fps()) {
+    if (!(spec.fps() > 0)) throw InvalidJob("spec.fps", "must be > 0");
+    scene.mutable_timeline()->set_fps(spec.fps());
+  }
+  if (spec.has_shutter_open()) scene.mutable_timeline()->set_shutter_open(spec.shutter_open());
+  if (spec.has_shutter_close()) scene.mutable_timeline()->set_shutter_close(spec.shutter_close());
+  if (scene.timeline().shutter_close() < scene.timeline().shutter_open())
+    throw InvalidJob("spec.shutter_close", "must not be before shutter_open");
+  if (spec.has_samples_per_pixel()) {
+    if (spec.samples_per_pixel() < 1 || spec.samples_per_pixel() > limits.maxSamplesPerPixel)
+      throw InvalidJob("spec.samples_per_pixel",
+                       fmt::format("must be in [1, {}]", limits.maxSamplesPerPixel));
+    scene.mutable_render()->set_samples_per_pixel(spec.samples_per_pixel());
+  }
+  if (spec.has_tile_size()) scene.mutable_render()->set_tile_size(spec.tile_size());
+
+  try {
+    validateScene(scene, "spec.scene");
+  } catch (const SceneError& error) {
+    throw InvalidJob("spec.scene", error.what());
+  }
+  const EffectiveSettings settings = effectiveSettings(scene);
+  const auto& camera = scene.camera();
+  if (camera.width() < 1 || camera.width() > limits.maxWidth)
+    throw InvalidJob("spec.scene.camera.width",
+                     fmt::format("{} is outside [1, {}]", camera.width(), limits.maxWidth));
+  if (camera.height() < 1 || camera.height() > limits.maxHeight)
+    throw InvalidJob("spec.scene.camera.height",
+                     fmt::format("{} is outside [1, {}]", camera.height(), limits.maxHeight));
+  if (settings.samplesPerPixel < 1 || settings.samplesPerPixel > limits.maxSamplesPerPixel)
+    throw InvalidJob(
+        "spec.scene.render.samples_per_pixel",
+        fmt::format("{} is outside [1, {}]", settings.samplesPerPixel, limits.maxSamplesPerPixel));
+  if (settings.tileSize < limits.minTileSize || settings.tileSize > limits.maxTileSize)
+    throw InvalidJob(spec.has_tile_size() ? "spec.tile_size" : "spec.scene.render.tile_size",
+                     fmt::format("{} is outside [{}, {}]", settings.tileSize, limits.minTileSize,
+                                 limits.maxTileSize));
+
+  if (spec.has_frame_start()) {
+    job.frameStart = spec.frame_start();
+    job.frameEnd = spec.has_frame_end() ? spec.frame_end() : job.frameStart;
+  } else if (spec.has_frame_end()) {
+    throw InvalidJob("spec.frame_start", "is required when frame_end is given");
+  } else {
+    job.frameStart = scene.timeline().frame_start();
+    job.frameEnd = std::max(scene.timeline().frame_end(), job.frameStart);
+  }
+  if (job.frameEnd < job.frameStart)
+    throw InvalidJob("spec.frame_end",
+                     fmt::format("{} is before frame_start {}", job.frameEnd, job.frameStart));
+  if (static_cast<int64_t>(job.frameEnd) - job.frameStart + 1 > limits.maxFrames)
+    throw InvalidJob("spec.frame_end", fmt::format("more than {} frames", limits.maxFrames));
+
+  job.width = static_cast<int>(camera.width());
+  job.height = static_cast<int>(camera.height());
+  job.tileSize = static_cast<int>(settings.tileSize);
+  job.samplesPerPixel = settings.samplesPerPixel;
+  const uint64_t tiles = static_cast<uint64_t>(job.frameCount()) *
+                         scheduler::tilesPerFrame(job.width, job.height, job.tileSize);
+  if (tiles > limits.maxTilesPerJob)
+    throw InvalidJob("spec.tile_size", fmt::format("the job would have {} tiles, the limit is {}",
+                                                   tiles, limits.maxTilesPerJob));
+
+  confinedPath("/", spec.output_pattern(), "spec.output_pattern");
+  if (!endsWith(spec.output_pattern(), ".exr"))
+    throw InvalidJob("spec.output_pattern", "'" + spec.output_pattern() + "' must end in .exr");
+  confinedPath("/", spec.asset_root(), "spec.asset_root", true);
+
+  job.priority = spec.priority() == 0 ? 1 : spec.priority();
+  if (job.priority > 100) throw InvalidJob("spec.priority", "must be in [1, 100]");
+  job.maxAttempts = spec.max_attempts() == 0 ? 4 : static_cast<int>(spec.max_attempts());
+  if (job.maxAttempts > 20) throw InvalidJob("spec.max_attempts", "must be in [1, 20]");
+  job.channels = outputChannels(scene);
+  return job;
+}
+
+}  // namespace tessera::node

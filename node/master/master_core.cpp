@@ -1,0 +1,129 @@
+#include "node/master/master_core.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "node/common/confined_path.h"
+#include "node/common/invalid_job.h"
+#include "node/master/job_resolution.h"
+
+namespace tessera::node {
+namespace {
+
+std::filesystem::path databasePath(const MasterOptions& options) {
+  if (options.dataDirectory.empty()) throw std::runtime_error("master: no data directory given");
+  std::filesystem::create_directories(options.dataDirectory);
+  return options.dataDirectory / "jobs.db";
+}
+
+v1::TileCompression compressionOf(const scheduler::JobRecord& job) {
+  return job.spec.compression();
+}
+
+}  // namespace
+
+MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
+    : options_(std::move(options)),
+      store_(databasePath(options_)),
+      scheduler_(clock, &store_, options_.scheduling),
+      spool_(options_.dataDirectory / "spool"),
+      intake_(scheduler_, spool_),
+      assembler_(options_.outputRoot, spool_) {
+  std::filesystem::create_directories(options_.outputRoot);
+  scheduler_.restore();
+  for (const auto& status : scheduler_.list(false)) {
+    const scheduler::JobRecord job = scheduler_.job(status.job_id());
+    try {
+      std::lock_guard lock(mutex_);
+      jobFiles_[job.id] = publishJobFiles(job);
+    } catch (const std::exception& error) {
+      // The job's assets changed or vanished while the master was down; its tiles will fail.
+      spdlog::error("resuming job {}: {}", job.id, error.what());
+    }
+    spdlog::info("resumed job {} ({} of {} tiles done)", job.id, status.tiles_done(),
+                 status.tiles_total());
+  }
+}
+
+MasterCore::JobFiles MasterCore::publishJobFiles(const scheduler::JobRecord& job) {
+  JobFiles files;
+  const auto assetRoot =
+      confinedPath(options_.assetRoot, job.spec.asset_root(), "spec.asset_root", true);
+  files.assets = collectSceneAssets(job.spec.scene(), assetRoot);
+  for (const auto& asset : files.assets) blobs_.addFile(asset.contentHash, asset.file);
+  files.sceneHash = blobs_.addBytes(job.spec.scene().SerializeAsString());
+  return files;
+}
+
+std::string MasterCore::submit(const v1::JobSpec& spec) {
+  scheduler::JobRecord job = resolveJob(spec, options_.limits);
+  // Output directories must be creatable inside the output root before the job is accepted.
+  confinedPath(options_.outputRoot, spec.output_pattern(), "spec.output_pattern");
+  std::lock_guard lock(mutex_);
+  JobFiles files = publishJobFiles(job);
+  const std::string id = scheduler_.submit(std::move(job));
+  jobFiles_[id] = std::move(files);
+  return id;
+}
+
+std::string MasterCore::registerWorker(const v1::RegisterWorkerRequest& request) {
+  // Ids stay unique across master restarts: the start time makes them so.
+  static const auto epoch = std::chrono::system_clock::now().time_since_epoch().count();
+  const std::string id = fmt::format("w-{:x}-{}", epoch & 0xffffff, nextWorker_++);
+  spdlog::info("worker {} registered: {} with {} threads, {} MiB", id, request.hostname(),
+               request.threads(), request.memory_bytes() >> 20);
+  return id;
+}
+
+v1::TaskAssignment MasterCore::assignment(const scheduler::LeaseGrant& grant) const {
+  const scheduler::JobRecord job = scheduler_.job(grant.task.jobId);
+  v1::TaskAssignment task;
+  task.set_lease_id(grant.lease.id);
+  task.set_job_id(grant.task.jobId);
+  task.set_task_id(grant.task.id);
+  task.set_frame(grant.task.frame);
+  task.set_x0(grant.task.x0);
+  task.set_y0(grant.task.y0);
+  task.set_x1(grant.task.x1);
+  task.set_y1(grant.task.y1);
+  task.set_sample_start(grant.task.sampleStart);
+  task.set_sample_end(grant.task.sampleEnd);
+  {
+    std::lock_guard lock(mutex_);
+    auto files = jobFiles_.find(job.id);
+    if (files != jobFiles_.end()) {
+      task.set_scene_hash(files->second.sceneHash);
+      for (const auto& asset : files->second.assets) {
+        auto* ref = task.add_assets();
+        ref->set_path(asset.path);
+        ref->set_content_hash(asset.contentHash);
+        ref->set_size(asset.size);
+      }
+    }
+  }
+  for (const auto& channel : job.channels) task.add_channels(channel);
+  task.set_pixel_type(job.spec.scene().render().output().pixel_type());
+  task.set_compression(compressionOf(job));
+  task.set_deadline_unix_ms(grant.lease.deadlineMs);
+  return task;
+}
+
+bool MasterCore::assembleNextFrame() {
+  auto assembly = scheduler_.takeAssembly();
+  if (!assembly) return false;
+  try {
+    const scheduler::JobRecord job = scheduler_.job(assembly->jobId);
+    const std::string output =
+        assembler_.assemble(job, *assembly, scheduler_.tilesOfFrame(job.id, assembly->frame));
+    scheduler_.finishAssembly(assembly->id, output);
+    spdlog::info("job {} frame {} assembled into {}", job.id, assembly->frame, output);
+    if (scheduler_.status(job.id).state() == v1::JOB_DONE) spool_.removeJob(job.id);
+  } catch (const std::exception& error) {
+    spdlog::error("assembling frame {} of job {}: {}", assembly->frame, assembly->jobId,
+                  error.what());
+    scheduler_.failAssembly(assembly->id, error.what());
+  }
+  return true;
+}
+
+}  // namespace tessera::node

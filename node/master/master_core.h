@@ -1,0 +1,63 @@
+#pragma once
+// The master's state behind both gRPC services: the scheduler and its store, the tile spool,
+// intake and assembly, and the blobs workers fetch. No gRPC types here, so it is testable alone.
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "node/common/blob_store.h"
+#include "node/master/master_options.h"
+#include "node/master/scene_assets.h"
+#include "scheduler/frame_assembler.h"
+#include "scheduler/manual_clock.h"
+#include "scheduler/scheduler.h"
+#include "scheduler/sqlite_job_store.h"
+#include "scheduler/tile_intake.h"
+#include "scheduler/tile_spool.h"
+#include "tessera/v1/farm.pb.h"
+
+namespace tessera::node {
+
+class MasterCore {
+ public:
+  // Opens (or creates) the data directory and resumes every stored job.
+  explicit MasterCore(MasterOptions options, const scheduler::Clock& clock);
+
+  // Validates, stores and schedules a job. Throws InvalidJob naming the field.
+  std::string submit(const v1::JobSpec& spec);
+
+  std::string registerWorker(const v1::RegisterWorkerRequest& request);
+  // What a worker needs to run the leased task.
+  v1::TaskAssignment assignment(const scheduler::LeaseGrant& grant) const;
+
+  // Assembles at most one finished frame; returns false when none was ready.
+  bool assembleNextFrame();
+
+  scheduler::Scheduler& scheduler() { return scheduler_; }
+  scheduler::TileIntake& intake() { return intake_; }
+  const BlobStore& blobs() const { return blobs_; }
+  const MasterOptions& options() const { return options_; }
+
+ private:
+  struct JobFiles {
+    std::string sceneHash;
+    std::vector<SceneAsset> assets;
+  };
+  JobFiles publishJobFiles(const scheduler::JobRecord& job);
+
+  MasterOptions options_;
+  scheduler::SqliteJobStore store_;
+  scheduler::Scheduler scheduler_;
+  scheduler::TileSpool spool_;
+  scheduler::TileIntake intake_;
+  scheduler::FrameAssembler assembler_;
+  BlobStore blobs_;
+  mutable std::mutex mutex_;
+  std::map<std::string, JobFiles> jobFiles_;
+  std::atomic<uint64_t> nextWorker_{1};
+};
+
+}  // namespace tessera::node

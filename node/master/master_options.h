@@ -1,0 +1,28 @@
+#pragma once
+// Everything a master needs to know: where it listens, keeps its state, reads assets and writes
+// frames; its tokens; its scheduling and limits.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "node/common/credentials.h"
+#include "node/common/farm_limits.h"
+#include "scheduler/scheduler.h"
+
+namespace tessera::node {
+
+struct MasterOptions {
+  std::string listenAddress = "127.0.0.1:0";  // port 0: an ephemeral port (see port())
+  std::filesystem::path dataDirectory;        // jobs.db (SQLite, WAL) and spool/
+  std::filesystem::path outputRoot;           // every output path is confined to it
+  std::filesystem::path assetRoot;            // every job's asset_root is confined to it
+  std::string clientToken;                    // JobService calls must carry it
+  std::string workerToken;                    // WorkerService calls must carry it
+  std::optional<TlsFiles> tls;
+  scheduler::SchedulerOptions scheduling;
+  uint32_t heartbeatIntervalMs = 2000;
+  FarmLimits limits;
+};
+
+}  // namespace tessera::node

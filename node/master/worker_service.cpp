@@ -1,0 +1,154 @@
+#include "node/master/worker_service.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "node/common/call_auth.h"
+
+namespace tessera::node {
+namespace {
+
+grpc::Status leaseStatus(const scheduler::LeaseRefused& refused) {
+  return {grpc::StatusCode::FAILED_PRECONDITION, refused.what()};
+}
+
+}  // namespace
+
+grpc::Status WorkerService::RegisterWorker(grpc::ServerContext* context,
+                                           const v1::RegisterWorkerRequest* request,
+                                           v1::RegisterWorkerResponse* response) {
+  if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
+    return status;
+  response->set_worker_id(core_.registerWorker(*request));
+  response->set_heartbeat_interval_ms(core_.options().heartbeatIntervalMs);
+  response->set_max_chunk_bytes(core_.options().limits.maxChunkBytes);
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerService::LeaseTask(grpc::ServerContext* context,
+                                      const v1::LeaseTaskRequest* request,
+                                      v1::LeaseTaskResponse* response) {
+  if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
+    return status;
+  if (request->worker_id().empty())
+    return {grpc::StatusCode::INVALID_ARGUMENT, "worker_id: required (call RegisterWorker)"};
+  if (request->wait_ms() > 10000)
+    return {grpc::StatusCode::INVALID_ARGUMENT, "wait_ms: at most 10000"};
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(request->wait_ms());
+  auto& scheduler = core_.scheduler();
+  while (true) {
+    if (auto grant = scheduler.lease(request->worker_id())) {
+      *response->mutable_task() = core_.assignment(*grant);
+      return grpc::Status::OK;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline || context->IsCancelled()) return grpc::Status::OK;
+    // Backoff delays end without any event, so the wait is capped.
+    scheduler.waitForWork(
+        std::min(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now),
+                 std::chrono::milliseconds(50)));
+  }
+}
+
+grpc::Status WorkerService::Heartbeat(grpc::ServerContext* context,
+                                      const v1::HeartbeatRequest* request,
+                                      v1::HeartbeatResponse* response) {
+  if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
+    return status;
+  const std::vector<std::string> leases(request->lease_ids().begin(), request->lease_ids().end());
+  const auto result = core_.scheduler().heartbeat(request->worker_id(), leases);
+  for (const auto& id : result.stopLeaseIds) response->add_stop_lease_ids(id);
+  response->set_deadline_unix_ms(result.deadlineMs);
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerService::UploadResult(grpc::ServerContext* context,
+                                         grpc::ServerReader<v1::UploadResultRequest>* reader,
+                                         v1::UploadResultResponse* response) {
+  if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
+    return status;
+  const FarmLimits& limits = core_.options().limits;
+  v1::UploadResultRequest message;
+  if (!reader->Read(&message)) return {grpc::StatusCode::INVALID_ARGUMENT, "upload: empty stream"};
+  const std::string leaseId = message.lease_id();
+  if (leaseId.empty())
+    return {grpc::StatusCode::INVALID_ARGUMENT, "lease_id: required in the first message"};
+  if (message.total_bytes() == 0 || message.total_bytes() > limits.maxUploadBytes)
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            fmt::format("total_bytes: {} is outside [1, {}]", message.total_bytes(),
+                        limits.maxUploadBytes)};
+  // Refuse a dead lease before reading megabytes for nothing.
+  try {
+    core_.scheduler().checkLease(leaseId);
+  } catch (const scheduler::LeaseRefused& refused) {
+    return leaseStatus(refused);
+  }
+  const uint64_t total = message.total_bytes();
+  std::string bytes;
+  bytes.reserve(total);
+  do {
+    if (message.chunk().size() > limits.maxChunkBytes)
+      return {grpc::StatusCode::INVALID_ARGUMENT,
+              fmt::format("chunk: {} bytes, the limit is {}", message.chunk().size(),
+                          limits.maxChunkBytes)};
+    if (bytes.size() + message.chunk().size() > total)
+      return {grpc::StatusCode::INVALID_ARGUMENT,
+              fmt::format("chunk: more than total_bytes {} sent", total)};
+    bytes += message.chunk();
+  } while (reader->Read(&message));
+  if (bytes.size() != total)
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            fmt::format("upload: stream ended after {} of total_bytes {}", bytes.size(), total)};
+  try {
+    core_.intake().accept(leaseId, bytes);
+  } catch (const scheduler::LeaseRefused& refused) {
+    return leaseStatus(refused);
+  } catch (const scheduler::TileRejected& rejected) {
+    spdlog::warn("refused a tile under lease {}: {}", leaseId, rejected.what());
+    return {grpc::StatusCode::INVALID_ARGUMENT, rejected.what()};
+  } catch (const std::exception& error) {
+    return {grpc::StatusCode::INTERNAL, error.what()};
+  }
+  response->set_accepted(true);
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerService::FailTask(grpc::ServerContext* context,
+                                     const v1::FailTaskRequest* request,
+                                     v1::FailTaskResponse* response) {
+  if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
+    return status;
+  try {
+    spdlog::warn("worker {} failed lease {}: {}", request->worker_id(), request->lease_id(),
+                 request->error());
+    response->set_will_retry(core_.scheduler().fail(request->lease_id(), request->error()));
+    return grpc::Status::OK;
+  } catch (const scheduler::LeaseRefused& refused) {
+    return leaseStatus(refused);
+  }
+}
+
+grpc::Status WorkerService::GetAsset(grpc::ServerContext* context,
+                                     const v1::GetAssetRequest* request,
+                                     grpc::ServerWriter<v1::GetAssetResponse>* writer) {
+  if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
+    return status;
+  const auto blob = core_.blobs().read(request->content_hash());
+  if (!blob)
+    return {grpc::StatusCode::NOT_FOUND,
+            fmt::format("content_hash: no blob {}", request->content_hash())};
+  const size_t chunk = core_.options().limits.maxChunkBytes;
+  v1::GetAssetResponse message;
+  message.set_total_bytes(blob->size());
+  size_t offset = 0;
+  do {
+    message.set_chunk(blob->substr(offset, chunk));
+    offset += chunk;
+    if (!writer->Write(message)) return grpc::Status::OK;
+    message.clear_total_bytes();
+  } while (offset < blob->size());
+  return grpc::Status::OK;
+}
+
+}  // namespace tessera::node

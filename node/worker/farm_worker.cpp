@@ -1,0 +1,331 @@
+#include "node/worker/farm_worker.h"
+
+#include <fmt/format.h>
+#include <grpcpp/grpcpp.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <future>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "node/worker/asset_cache.h"
+#include "node/common/call_auth.h"
+#include "node/common/credentials.h"
+#include "node/common/farm_limits.h"
+#include "renderer/image_io/exr_memory.h"
+#include "tessera/v1/farm.grpc.pb.h"
+
+namespace tessera::node {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Unauthenticated : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string hostName() {
+  char name[256] = {};
+  gethostname(name, sizeof(name) - 1);
+  return name;
+}
+
+uint64_t physicalMemory() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long pageSize = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && pageSize > 0 ? static_cast<uint64_t>(pages) * pageSize : 0;
+}
+
+ExrWriteOptions tileWriteOptions(const v1::TaskAssignment& task, const v1::Scene& scene) {
+  ExrWriteOptions options;
+  options.pixelType =
+      task.pixel_type() == v1::PIXEL_FLOAT ? ExrPixelType::Float : ExrPixelType::Half;
+  options.clampToHalf = scene.render().output().clamp_to_half();
+  switch (task.compression()) {
+    case v1::TILE_COMPRESSION_PIZ:
+      options.compression = ExrCompression::Piz;
+      break;
+    case v1::TILE_COMPRESSION_NONE:
+      options.compression = ExrCompression::None;
+      break;
+    default:
+      options.compression = ExrCompression::Zip;
+      break;
+  }
+  return options;
+}
+
+}  // namespace
+
+struct FarmWorker::Impl {
+  WorkerOptions options;
+  WorkerCounters& counters;
+  std::unique_ptr<v1::WorkerService::Stub> stub;
+  std::unique_ptr<AssetCache> cache;
+  std::string workerId;
+  uint32_t heartbeatMs = 2000;
+  uint32_t chunkBytes = kChunkBytes;
+
+  // Leases this worker holds (prefetched, rendering or uploading) and their stop flags.
+  std::mutex leasesMutex;
+  std::map<std::string, std::shared_ptr<std::atomic<bool>>> held;
+
+  Impl(WorkerOptions workerOptions, WorkerCounters& workerCounters)
+      : options(std::move(workerOptions)), counters(workerCounters) {
+    auto channel =
+        grpc::CreateChannel(options.masterAddress, channelCredentials(options.rootCertificate));
+    stub = v1::WorkerService::NewStub(channel);
+    if (options.cacheDirectory.empty())
+      options.cacheDirectory =
+          std::filesystem::temp_directory_path() / fmt::format("tessera-worker-cache-{}", getuid());
+    cache = std::make_unique<AssetCache>(options.cacheDirectory,
+                                         [this](const std::string& hash) { return fetch(hash); });
+    if (!options.backend) options.backend = makeRendererBackend(options.threads);
+    if (options.hostname.empty()) options.hostname = hostName();
+  }
+
+  void check(const grpc::Status& status, const char* call) {
+    if (status.error_code() == grpc::StatusCode::UNAUTHENTICATED)
+      throw Unauthenticated(fmt::format("{}: {}", call, status.error_message()));
+    if (!status.ok())
+      throw std::runtime_error(fmt::format("{}: {} ({})", call, status.error_message(),
+                                           static_cast<int>(status.error_code())));
+  }
+
+  std::unique_ptr<grpc::ClientContext> context(std::chrono::milliseconds timeout) {
+    auto context = std::make_unique<grpc::ClientContext>();
+    addCallToken(*context, options.token);
+    context->set_deadline(std::chrono::system_clock::now() + timeout);
+    return context;
+  }
+
+  void registerWorker() {
+    v1::RegisterWorkerRequest request;
+    request.set_hostname(options.hostname);
+    request.set_threads(options.threads > 0 ? options.threads
+                                            : std::thread::hardware_concurrency());
+    request.set_memory_bytes(physicalMemory());
+    v1::RegisterWorkerResponse response;
+    auto call = context(std::chrono::seconds(10));
+    check(stub->RegisterWorker(call.get(), request, &response), "RegisterWorker");
+    workerId = response.worker_id();
+    heartbeatMs = std::max(100u, response.heartbeat_interval_ms());
+    chunkBytes = std::clamp(response.max_chunk_bytes(), 1024u, kChunkBytes);
+    spdlog::info("worker {} registered with {}", workerId, options.masterAddress);
+  }
+
+  std::string fetch(const std::string& hash) {
+    v1::GetAssetRequest request;
+    request.set_content_hash(hash);
+    request.set_worker_id(workerId);
+    auto call = context(std::chrono::minutes(5));
+    auto reader = stub->GetAsset(call.get(), request);
+    std::string bytes;
+    v1::GetAssetResponse message;
+    while (reader->Read(&message)) {
+      if (message.total_bytes() > 0) bytes.reserve(message.total_bytes());
+      bytes += message.chunk();
+    }
+    check(reader->Finish(), "GetAsset");
+    counters.blobsFetched++;
+    return bytes;
+  }
+
+  // One LeaseTask long poll; the lease is held (and heartbeated) from the moment it arrives.
+  std::optional<v1::TaskAssignment> leaseOne() {
+    v1::LeaseTaskRequest request;
+    request.set_worker_id(workerId);
+    request.set_wait_ms(options.leaseWaitMs);
+    v1::LeaseTaskResponse response;
+    auto call = context(std::chrono::milliseconds(options.leaseWaitMs + 10000));
+    check(stub->LeaseTask(call.get(), request, &response), "LeaseTask");
+    if (!response.has_task()) return std::nullopt;
+    std::lock_guard lock(leasesMutex);
+    held[response.task().lease_id()] = std::make_shared<std::atomic<bool>>(false);
+    return response.task();
+  }
+
+  void release(const std::string& leaseId) {
+    std::lock_guard lock(leasesMutex);
+    held.erase(leaseId);
+  }
+
+  std::shared_ptr<std::atomic<bool>> stopFlag(const std::string& leaseId) {
+    std::lock_guard lock(leasesMutex);
+    auto it = held.find(leaseId);
+    return it == held.end() ? std::make_shared<std::atomic<bool>>(true) : it->second;
+  }
+
+  void heartbeatLoop(const std::atomic<bool>& stop, std::atomic<bool>& done) {
+    auto next = Clock::now();
+    while (!stop && !done) {
+      next += std::chrono::milliseconds(heartbeatMs);
+      while (!stop && !done && Clock::now() < next)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      v1::HeartbeatRequest request;
+      request.set_worker_id(workerId);
+      {
+        std::lock_guard lock(leasesMutex);
+        for (const auto& [id, flag] : held) request.add_lease_ids(id);
+      }
+      if (request.lease_ids_size() == 0) continue;
+      v1::HeartbeatResponse response;
+      auto call = context(std::chrono::seconds(5));
+      if (!stub->Heartbeat(call.get(), request, &response).ok()) continue;  // retried next beat
+      std::lock_guard lock(leasesMutex);
+      for (const auto& id : response.stop_lease_ids()) {
+        auto it = held.find(id);
+        if (it == held.end()) continue;
+        it->second->store(true);
+        spdlog::info("worker {}: master called off lease {}", workerId, id);
+      }
+    }
+  }
+
+  void failTask(const v1::TaskAssignment& task, const std::string& error) {
+    v1::FailTaskRequest request;
+    request.set_worker_id(workerId);
+    request.set_lease_id(task.lease_id());
+    request.set_error(error);
+    v1::FailTaskResponse response;
+    auto call = context(std::chrono::seconds(10));
+    const auto status = stub->FailTask(call.get(), request, &response);
+    if (!status.ok()) spdlog::warn("FailTask for {}: {}", task.lease_id(), status.error_message());
+  }
+
+  void upload(const v1::TaskAssignment& task, const std::string& bytes, uint64_t cameraRays,
+              uint64_t renderMicros) {
+    auto call = context(std::chrono::minutes(2));
+    v1::UploadResultResponse response;
+    auto writer = stub->UploadResult(call.get(), &response);
+    v1::UploadResultRequest message;
+    message.set_lease_id(task.lease_id());
+    message.set_total_bytes(bytes.size());
+    message.set_camera_rays(cameraRays);
+    message.set_render_micros(renderMicros);
+    for (size_t offset = 0; offset < bytes.size(); offset += chunkBytes) {
+      message.set_chunk(bytes.substr(offset, chunkBytes));
+      if (!writer->Write(message)) break;  // the master answered early; Finish says why
+      message.Clear();
+    }
+    writer->WritesDone();
+    const auto status = writer->Finish();
+    if (status.error_code() == grpc::StatusCode::UNAUTHENTICATED)
+      throw Unauthenticated("UploadResult: " + status.error_message());
+    if (status.ok()) {
+      counters.tilesAccepted++;
+    } else {
+      counters.tilesRefused++;
+      spdlog::warn("worker {}: tile of lease {} refused: {}", workerId, task.lease_id(),
+                   status.error_message());
+    }
+  }
+
+  void runTask(const v1::TaskAssignment& task) {
+    const auto stop = stopFlag(task.lease_id());
+    if (*stop) {  // called off while it waited behind the previous task
+      counters.tilesCancelled++;
+      release(task.lease_id());
+      return;
+    }
+    try {
+      const auto scene = cache->scene(task.scene_hash());
+      const auto assetRoot = cache->assetRoot(task);
+      RenderStats stats;
+      const auto started = Clock::now();
+      ImageBuffer tile = options.backend->render(
+          task.scene_hash(), *scene, assetRoot, task.frame(),
+          PixelRect{task.x0(), task.y0(), task.x1(), task.y1()}, *stop, stats);
+      const auto micros =
+          std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - started).count();
+      if (*stop) {
+        counters.tilesCancelled++;
+        spdlog::info("worker {}: stopped {} (job {} frame {}) as the master asked", workerId,
+                     task.lease_id(), task.job_id(), task.frame());
+        release(task.lease_id());
+        return;
+      }
+      counters.tilesRendered++;
+      spdlog::debug("worker {}: rendered job {} frame {} tile {},{} in {} ms", workerId,
+                    task.job_id(), task.frame(), task.x0(), task.y0(), micros / 1000);
+      const EncodedExr encoded =
+          encodeExr(tile, {task.x0(), task.y0()}, tileWriteOptions(task, *scene));
+      upload(task, encoded.bytes, stats.cameraRays.load(), static_cast<uint64_t>(micros));
+    } catch (const Unauthenticated&) {
+      release(task.lease_id());
+      throw;
+    } catch (const std::exception& error) {
+      spdlog::error("worker {}: task {} of job {} failed: {}", workerId, task.task_id(),
+                    task.job_id(), error.what());
+      failTask(task, error.what());
+    }
+    release(task.lease_id());
+  }
+
+  int run(const std::atomic<bool>& stop) {
+    auto pause = std::chrono::milliseconds(100);
+    while (!stop) {
+      try {
+        registerWorker();
+        work(stop);
+        return 0;
+      } catch (const Unauthenticated& refused) {
+        spdlog::error("worker: the master refused the worker token: {}", refused.what());
+        return 2;
+      } catch (const std::exception& error) {
+        // The master is down or restarting: try again, a little later each time.
+        spdlog::warn("worker: {}; retrying in {} ms", error.what(), pause.count());
+        std::this_thread::sleep_for(pause);
+        pause = std::min(pause * 2, std::chrono::milliseconds(2000));
+      }
+    }
+    return 0;
+  }
+
+  void work(const std::atomic<bool>& stop) {
+    std::atomic<bool> done{false};
+    std::thread heartbeats([&] { heartbeatLoop(stop, done); });
+    struct JoinOnExit {
+      std::atomic<bool>& done;
+      std::thread& thread;
+      ~JoinOnExit() {
+        done = true;
+        thread.join();
+      }
+    } joinOnExit{done, heartbeats};
+    std::future<std::optional<v1::TaskAssignment>> next;
+    while (!stop) {
+      std::optional<v1::TaskAssignment> task = next.valid() ? next.get() : leaseOne();
+      if (!task) continue;
+      // Overlap: the next lease is requested while this task renders and uploads.
+      if (options.prefetch) next = std::async(std::launch::async, [this] { return leaseOne(); });
+      runTask(*task);
+    }
+    if (next.valid()) {
+      // A task leased after stop was asked is handed back by letting its lease lapse early.
+      try {
+        if (auto pending = next.get()) {
+          failTask(*pending, "worker stopping");
+          release(pending->lease_id());
+        }
+      } catch (const std::exception&) {
+      }
+    }
+  }
+};
+
+FarmWorker::FarmWorker(WorkerOptions options)
+    : impl_(std::make_unique<Impl>(std::move(options), counters_)) {}
+
+FarmWorker::~FarmWorker() = default;
+
+int FarmWorker::run(const std::atomic<bool>& stop) {
+  return impl_->run(stop);
+}
+
+}  // namespace tessera::node

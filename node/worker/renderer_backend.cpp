@@ -1,0 +1,64 @@
+// The production TileBackend: prepares each (scene, frame) once and renders rects with oneTBB.
+#include <tbb/task_arena.h>
+
+#include <list>
+#include <mutex>
+#include <utility>
+
+#include "node/worker/tile_backend.h"
+
+namespace tessera::node {
+namespace {
+
+class RendererBackend final : public TileBackend {
+ public:
+  explicit RendererBackend(int threads)
+      : arena_(threads > 0 ? threads : tbb::task_arena::automatic) {}
+
+  ImageBuffer render(const std::string& sceneHash, const v1::Scene& scene,
+                     const std::filesystem::path& assetRoot, int frame, PixelRect rect,
+                     const std::atomic<bool>& cancel, RenderStats& stats) override {
+    const auto prepared = preparedFrame(sceneHash, scene, assetRoot, frame);
+    ImageBuffer tile;
+    arena_.execute([&] { tile = renderRect(*prepared, rect, &stats, &cancel); });
+    return tile;
+  }
+
+ private:
+  // Consecutive tiles mostly share a frame; a few prepared frames cover prefetching and
+  // interleaved jobs without holding every frame's geometry.
+  static constexpr size_t kPreparedFramesKept = 3;
+
+  std::shared_ptr<const PreparedFrame> preparedFrame(const std::string& sceneHash,
+                                                     const v1::Scene& scene,
+                                                     const std::filesystem::path& assetRoot,
+                                                     int frame) {
+    const auto key = std::make_pair(sceneHash, frame);
+    {
+      std::lock_guard lock(mutex_);
+      for (auto it = prepared_.begin(); it != prepared_.end(); ++it)
+        if (it->first == key) {
+          prepared_.splice(prepared_.begin(), prepared_, it);
+          return it->second;
+        }
+    }
+    std::shared_ptr<const PreparedFrame> prepared;
+    arena_.execute([&] { prepared = prepareFrame(scene, assetRoot, frame); });
+    std::lock_guard lock(mutex_);
+    prepared_.emplace_front(key, prepared);
+    if (prepared_.size() > kPreparedFramesKept) prepared_.pop_back();
+    return prepared;
+  }
+
+  tbb::task_arena arena_;
+  std::mutex mutex_;
+  std::list<std::pair<std::pair<std::string, int>, std::shared_ptr<const PreparedFrame>>> prepared_;
+};
+
+}  // namespace
+
+std::shared_ptr<TileBackend> makeRendererBackend(int threads) {
+  return std::make_shared<RendererBackend>(threads);
+}
+
+}  // namespace tessera::node

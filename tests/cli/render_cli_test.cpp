@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "renderer/image_io/exr_file.h"
-#include "run_command.h"
+#include "tests/support/run_command.h"
 
 namespace tessera {
 namespace {

@@ -14,6 +14,7 @@ struct Lease {
   std::string jobId;
   std::string workerId;
   int64_t deadlineMs = 0;
+  int64_t grantedMs = 0;  // in memory only: how long the task has run, for backup leases
 };
 
 }  // namespace tessera::scheduler

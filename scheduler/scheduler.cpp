@@ -78,11 +78,15 @@ void Scheduler::restore() {
     }
     // Give live workers a full lease period to reach the restarted master.
     lease.deadlineMs = std::max(lease.deadlineMs, now + options_.leaseDurationMs);
+    lease.grantedMs = now;
     heldByLease.insert(lease.taskId);
     job->second.running++;
     expiryQueue_.push({lease.deadlineMs, lease.id});
+    leasesOfTask_.emplace(lease.taskId, lease.id);
     leases_[lease.id] = lease;
   }
+  for (const auto& [id, lease] : leases_)
+    if (leasesOfTask_.count(lease.taskId) == 1) backupCandidates_.insert({lease.grantedMs, id});
   for (const Task& storedTask : stored.tasks) {
     auto jobIt = jobs_.find(storedTask.jobId);
     if (jobIt == jobs_.end()) continue;
@@ -170,29 +174,67 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
                      static_cast<uint64_t>(best->running) * job.record.priority)
       best = &job;
   }
-  if (!best) return std::nullopt;
+  if (!best) return backupLease(workerId, now);
   Task& task = tasks_.at(best->ready.front());
   best->ready.pop_front();
   StoreBatch batch(store_, StoreBatch::Lazy);
   task.state = TaskState::Leased;
-  Lease lease{newLeaseId(task.id), task.id, task.jobId, workerId, now + options_.leaseDurationMs};
-  leases_[lease.id] = lease;
-  expiryQueue_.push({lease.deadlineMs, lease.id});
-  best->running++;
-  if (best->firstLeaseMs < 0) {
-    best->firstLeaseMs = now;
-    best->tilesDoneAtFirstLease = best->tilesDone;
-  }
-  if (store_) {
-    store_->updateTask(task);
-    store_->insertLease(lease);
-  }
+  if (store_) store_->updateTask(task);
+  const Lease lease = grantLease(task, *best, workerId, now);
   if (best->record.state == v1::JOB_QUEUED) {
     best->record.state = v1::JOB_RUNNING;
     if (store_) store_->updateJobState(best->record.id, v1::JOB_RUNNING, "");
   }
   notifyChange();
   return LeaseGrant{lease, task};
+}
+
+Lease Scheduler::grantLease(Task& task, JobEntry& job, const std::string& workerId, int64_t now) {
+  Lease lease{
+      newLeaseId(task.id), task.id, task.jobId, workerId, now + options_.leaseDurationMs, now};
+  leases_[lease.id] = lease;
+  expiryQueue_.push({lease.deadlineMs, lease.id});
+  // A task with a backup is no candidate for another one.
+  auto held = leasesOfTask_.find(task.id);
+  if (held == leasesOfTask_.end())
+    backupCandidates_.insert({now, lease.id});
+  else
+    backupCandidates_.erase({leases_.at(held->second).grantedMs, held->second});
+  leasesOfTask_.emplace(task.id, lease.id);
+  job.running++;
+  if (job.firstLeaseMs < 0) {
+    job.firstLeaseMs = now;
+    job.tilesDoneAtFirstLease = job.tilesDone;
+  }
+  if (store_) store_->insertLease(lease);
+  return lease;
+}
+
+// Only the oldest few candidates are looked at: the rest ran for less time.
+std::optional<LeaseGrant> Scheduler::backupLease(const std::string& workerId, int64_t now) {
+  if (options_.backupMinAgeMs <= 0) return std::nullopt;
+  constexpr int kMaxLooks = 64;
+  int looks = 0;
+  for (auto it = backupCandidates_.begin(); it != backupCandidates_.end() && looks < kMaxLooks;
+       ++it, ++looks) {
+    const auto [grantedMs, leaseId] = *it;
+    if (now - grantedMs < options_.backupMinAgeMs) return std::nullopt;
+    const Lease& held = leases_.at(leaseId);
+    JobEntry& job = jobs_.at(held.jobId);
+    if (held.workerId == workerId || job.blocklist.count(workerId) ||
+        static_cast<double>(now - grantedMs) < job.meanTaskMs)
+      continue;
+    Task& task = tasks_.at(held.taskId);
+    StoreBatch batch(store_, StoreBatch::Lazy);
+    const Lease lease = grantLease(task, job, workerId, now);
+    notifyChange();
+    return LeaseGrant{lease, task};
+  }
+  return std::nullopt;
+}
+
+bool Scheduler::otherLeaseHolds(TaskId taskId) const {
+  return leasesOfTask_.count(taskId) > 0;
 }
 
 // A blocklist that holds every worker seen lately would stall the job for good; then the
@@ -233,7 +275,20 @@ void Scheduler::releaseLease(const std::string& leaseId, const std::string& reas
   if (job != jobs_.end()) job->second.running--;
   if (endedLeases_.size() >= kMaxEndedLeases) endedLeases_.clear();
   endedLeases_[leaseId] = reason;
+  const TaskId taskId = it->second.taskId;
+  backupCandidates_.erase({it->second.grantedMs, leaseId});
   leases_.erase(it);
+  auto [first, last] = leasesOfTask_.equal_range(taskId);
+  for (auto held = first; held != last; ++held)
+    if (held->second == leaseId) {
+      leasesOfTask_.erase(held);
+      break;
+    }
+  // The remaining lease of a backed-up task may be backed up again.
+  if (leasesOfTask_.count(taskId) == 1) {
+    const Lease& remaining = leases_.at(leasesOfTask_.find(taskId)->second);
+    backupCandidates_.insert({remaining.grantedMs, remaining.id});
+  }
   if (store_) store_->deleteLease(leaseId);
 }
 
@@ -247,6 +302,7 @@ void Scheduler::expireLocked(int64_t now) {
     if (it == leases_.end() || it->second.deadlineMs != deadline) continue;
     const Lease lease = it->second;
     releaseLease(leaseId, "expired");
+    if (otherLeaseHolds(lease.taskId)) continue;  // its backup carries on
     failLocked(tasks_.at(lease.taskId), lease.workerId,
                fmt::format("lease {} of worker {} expired", leaseId, lease.workerId), false);
   }
@@ -317,7 +373,12 @@ void Scheduler::complete(const std::string& leaseId) {
   const Lease lease = validLease(leaseId, now);
   StoreBatch batch(store_);
   releaseLease(leaseId, "already completed");
+  // The other copy of a backed-up task stops; its result will be refused.
+  while (otherLeaseHolds(lease.taskId))
+    releaseLease(leasesOfTask_.find(lease.taskId)->second, "another worker's result was accepted");
   JobEntry& job = entry(lease.jobId);
+  const double took = static_cast<double>(now - lease.grantedMs);
+  job.meanTaskMs = job.meanTaskMs == 0 ? took : 0.95 * job.meanTaskMs + 0.05 * took;
   markDone(tasks_.at(lease.taskId), job);
   notifyChange();
 }
@@ -361,6 +422,7 @@ bool Scheduler::fail(const std::string& leaseId, const std::string& error) {
   const Lease lease = validLease(leaseId, now);
   StoreBatch batch(store_);
   releaseLease(leaseId, "failed");
+  if (otherLeaseHolds(lease.taskId)) return true;  // its backup carries on
   return failLocked(tasks_.at(lease.taskId), lease.workerId, error, true);
 }
 

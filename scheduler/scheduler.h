@@ -30,6 +30,10 @@ struct SchedulerOptions {
   int64_t backoffBaseMs = 500;      // first retry waits this long, then doubling...
   int64_t backoffMaxMs = 30000;     // ...up to this
   int blocklistAfterFailures = 3;   // failures of one worker on one job before it is kept off it
+  // When no task is ready, an idle worker gets a backup lease on the task that has run longest
+  // (once it has run this long and longer than the job's mean task): the first result wins. This
+  // cuts the end-of-job tail left by slow or silently dead workers. 0 disables backups.
+  int64_t backupMinAgeMs = 5000;
 };
 
 // Why a result or heartbeat for a lease is refused.
@@ -68,7 +72,8 @@ class Scheduler {
   std::string submit(JobRecord job);
 
   // Leases the next ready tile task for `workerId`, choosing the job with the least running
-  // tasks per unit of priority. Expired leases are reclaimed first.
+  // tasks per unit of priority. Expired leases are reclaimed first. With nothing ready, it may
+  // grant a backup lease on a long-running task (see SchedulerOptions::backupMinAgeMs).
   std::optional<LeaseGrant> lease(const std::string& workerId);
 
   HeartbeatResult heartbeat(const std::string& workerId, const std::vector<std::string>& leaseIds);
@@ -125,6 +130,7 @@ class Scheduler {
     std::set<std::string> blocklist;
     int64_t firstLeaseMs = -1;
     uint64_t tilesDoneAtFirstLease = 0;
+    double meanTaskMs = 0;  // moving mean of lease-to-result times
   };
 
   JobEntry& entry(const std::string& jobId);
@@ -134,6 +140,9 @@ class Scheduler {
   void promoteDelayed(JobEntry& job, int64_t now);
   void expireLocked(int64_t now);
   bool liftBlocklistIfEveryWorkerIsOnIt(JobEntry& job, int64_t now);
+  Lease grantLease(Task& task, JobEntry& job, const std::string& workerId, int64_t now);
+  std::optional<LeaseGrant> backupLease(const std::string& workerId, int64_t now);
+  bool otherLeaseHolds(TaskId taskId) const;
   const Lease& validLease(const std::string& leaseId, int64_t now) const;
   void releaseLease(const std::string& leaseId, const std::string& reason);
   bool failLocked(Task& task, const std::string& workerId, const std::string& error,
@@ -156,6 +165,9 @@ class Scheduler {
   std::unordered_map<TaskId, std::vector<TaskId>> dependents_;
   std::unordered_map<TaskId, int> pendingDependencies_;
   std::unordered_map<std::string, Lease> leases_;
+  std::unordered_multimap<TaskId, std::string> leasesOfTask_;
+  // Leases that are their task's only one, oldest first: the candidates for a backup.
+  std::set<std::pair<int64_t, std::string>> backupCandidates_;
   std::unordered_map<std::string, int64_t> lastSeen_;         // worker id -> last lease call
   std::unordered_map<std::string, std::string> endedLeases_;  // lease id -> why, for messages
   using Expiry = std::pair<int64_t, std::string>;

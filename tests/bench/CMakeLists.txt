@@ -6,6 +6,9 @@ foreach(_src ${_bench_srcs})
   if(_name MATCHES "^bench_textures")
     # Texture benchmarks need only their library (no node, no gRPC build).
     target_link_libraries(${_name} PRIVATE tessera_textures benchmark::benchmark)
+  elseif(_name MATCHES "^farm_sim")
+    # The farm simulation drives the scheduler alone (no node, no gRPC build).
+    target_link_libraries(${_name} PRIVATE tessera_scheduler)
   elseif(_name MATCHES "^bench_radiosity")
     # Radiosity benchmarks need only their library and the OBJ reader for the Cornell box.
     target_link_libraries(${_name} PRIVATE tessera_radiosity tinyobjloader::tinyobjloader

@@ -104,6 +104,48 @@ TEST_F(SchedulerTest, ExpiredLeaseReturnsTaskToQueueAndItsResultIsRefused) {
   EXPECT_NE(retry->lease.id, first->lease.id);
 }
 
+TEST_F(SchedulerTest, IdleWorkerBacksUpTheOldestTaskAndTheFirstResultWins) {
+  const std::string id = scheduler.submit(testing::smallJob());
+  // A fast worker does 11 tiles in 1 s each; the slow one holds the twelfth.
+  auto slow = scheduler.lease("slow");
+  for (int i = 0; i < 11; ++i) {
+    auto grant = scheduler.lease("fast");
+    clock.advanceMs(1000);
+    scheduler.complete(grant->lease.id);
+    scheduler.heartbeat("slow", {slow->lease.id});
+  }
+  // Nothing is ready, and the slow task has run for 11 s (> 5 s and > the 1 s mean).
+  auto backup = scheduler.lease("fast");
+  ASSERT_TRUE(backup.has_value());
+  EXPECT_EQ(backup->task.id, slow->task.id);
+  EXPECT_NE(backup->lease.id, slow->lease.id);
+  // No third copy.
+  EXPECT_FALSE(scheduler.lease("idle").has_value());
+  clock.advanceMs(1000);
+  scheduler.complete(backup->lease.id);
+  // The slow copy is told to stop, and its result is refused: the tile is accepted once.
+  EXPECT_EQ(scheduler.heartbeat("slow", {slow->lease.id}).stopLeaseIds.size(), 1u);
+  EXPECT_THROW(scheduler.complete(slow->lease.id), LeaseRefused);
+  EXPECT_EQ(scheduler.tilesAccepted(), 12u);
+  EXPECT_EQ(scheduler.status(id).tasks_running(), 0u);
+}
+
+TEST_F(SchedulerTest, ABackedUpTaskSurvivesTheLossOfOneCopy) {
+  scheduler.submit(testing::smallJob());
+  std::vector<LeaseGrant> held;
+  while (auto grant = scheduler.lease("w1")) held.push_back(*grant);
+  ASSERT_EQ(held.size(), 12u);
+  clock.advanceMs(6000);
+  auto backup = scheduler.lease("w2");
+  ASSERT_TRUE(backup.has_value());
+  EXPECT_EQ(backup->task.id, held[0].task.id);
+  // The first copy fails: the task is neither charged nor queued again, its backup carries on.
+  EXPECT_TRUE(scheduler.fail(held[0].lease.id, "boom"));
+  EXPECT_EQ(scheduler.task(backup->task.id).attempts, 0);
+  EXPECT_EQ(scheduler.task(backup->task.id).state, TaskState::Leased);
+  EXPECT_NO_THROW(scheduler.complete(backup->lease.id));
+}
+
 TEST_F(SchedulerTest, HeartbeatsKeepALeaseAliveBeyondItsFirstDeadline) {
   scheduler.submit(testing::smallJob());
   auto grant = scheduler.lease("w1");

@@ -11,5 +11,6 @@ void registerPlanCommand(CLI::App& app, int& exitCode);     // plan_command.cpp
 void registerFarmCommands(CLI::App& app, int& exitCode);    // farm_commands.cpp
 // tradeoff_command.cpp
 void registerTradeoffCommand(CLI::App& app, int& exitCode);
+void registerHealthCommand(CLI::App& app, int& exitCode);  // health_command.cpp
 
 }  // namespace tessera::node

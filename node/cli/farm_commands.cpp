@@ -1,7 +1,6 @@
 // The cluster verbs: `tessera master`, `tessera worker`, `tessera submit|status|watch|cancel`.
 #include <fmt/format.h>
 #include <grpcpp/grpcpp.h>
-#include <grpcpp/health_check_service_interface.h>
 #include <pthread.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
@@ -16,6 +15,7 @@
 #include "node/cli/farm_client.h"
 #include "node/master/farm_master.h"
 #include "node/worker/farm_worker.h"
+#include "node/worker/worker_health.h"
 #include "renderer/scene_loader.h"
 
 namespace tessera::node {
@@ -132,30 +132,21 @@ void registerWorker(CLI::App& app, int& exitCode) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--cache", args->cache, "Scene and asset cache directory");
   cmd->add_option("--health-listen", args->healthListen,
-                  "HOST:PORT for the grpc.health.v1 service (default: none)");
+                  "HOST:PORT for the grpc.health.v1 service: \"\" and \"readiness\" SERVING while "
+                  "registered with the master, \"liveness\" while running (default: none)");
   cmd->add_flag("--verbose", args->verbose, "Log every tile rendered");
   cmd->callback([args, &exitCode] {
     if (args->verbose) spdlog::set_level(spdlog::level::debug);
     const sigset_t signals = blockStopSignals();
-    std::unique_ptr<grpc::Server> health;
-    // gRPC builds no server without one synchronous service to poll its queue; the worker API
-    // base class answers UNIMPLEMENTED to everything and serves only that purpose here.
-    v1::WorkerService::Service placeholder;
-    if (!args->healthListen.empty()) {
-      grpc::EnableDefaultHealthCheckService(true);
-      grpc::ServerBuilder builder;
-      builder.AddListeningPort(args->healthListen, grpc::InsecureServerCredentials());
-      builder.RegisterService(&placeholder);
-      health = builder.BuildAndStart();
-      if (!health) throw std::runtime_error("worker: cannot listen on " + args->healthListen);
-      health->GetHealthCheckService()->SetServingStatus(true);
-    }
+    std::unique_ptr<WorkerHealth> health;
+    if (!args->healthListen.empty()) health = std::make_unique<WorkerHealth>(args->healthListen);
     WorkerOptions options;
     options.masterAddress = args->master;
     options.token = args->token;
     options.rootCertificate = args->tlsCa;
     options.threads = args->threads;
     options.cacheDirectory = args->cache;
+    if (health) options.onMasterReachable = [&health](bool up) { health->setMasterReachable(up); };
     FarmWorker worker(options);
     std::atomic<bool> stop{false};
     std::thread stopper([&] {
@@ -165,7 +156,6 @@ void registerWorker(CLI::App& app, int& exitCode) {
     exitCode = worker.run(stop);
     if (!stop) pthread_kill(stopper.native_handle(), SIGTERM);  // run() ended on its own
     stopper.join();
-    if (health) health->Shutdown();
   });
 }
 

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   tessera::node::registerPlanCommand(app, exitCode);
   tessera::node::registerFarmCommands(app, exitCode);
   tessera::node::registerTradeoffCommand(app, exitCode);
+  tessera::node::registerHealthCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

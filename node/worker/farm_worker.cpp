@@ -176,7 +176,9 @@ struct FarmWorker::Impl {
       if (request.lease_ids_size() == 0) continue;
       v1::HeartbeatResponse response;
       auto call = context(std::chrono::seconds(5));
-      if (!stub->Heartbeat(call.get(), request, &response).ok()) continue;  // retried next beat
+      const bool answered = stub->Heartbeat(call.get(), request, &response).ok();
+      reachable(answered);  // a long render must not hide a master that went away
+      if (!answered) continue;  // retried next beat
       std::lock_guard lock(leasesMutex);
       for (const auto& id : response.stop_lease_ids()) {
         auto it = held.find(id);
@@ -267,17 +269,24 @@ struct FarmWorker::Impl {
     release(task.lease_id());
   }
 
+  void reachable(bool state) {
+    if (options.onMasterReachable) options.onMasterReachable(state);
+  }
+
   int run(const std::atomic<bool>& stop) {
     auto pause = std::chrono::milliseconds(100);
     while (!stop) {
       try {
         registerWorker();
+        reachable(true);
         work(stop);
         return 0;
       } catch (const Unauthenticated& refused) {
+        reachable(false);
         spdlog::error("worker: the master refused the worker token: {}", refused.what());
         return 2;
       } catch (const std::exception& error) {
+        reachable(false);
         // The master is down or restarting: try again, a little later each time.
         spdlog::warn("worker: {}; retrying in {} ms", error.what(), pause.count());
         std::this_thread::sleep_for(pause);

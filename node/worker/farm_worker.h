@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -23,6 +24,8 @@ struct WorkerOptions {
   std::shared_ptr<TileBackend> backend;   // null: the renderer library
   uint32_t leaseWaitMs = 1000;            // long-poll time of one LeaseTask call
   bool prefetch = true;                   // lease the next task while rendering
+  // Told true once registered with the master, false whenever the master cannot be reached.
+  std::function<void(bool)> onMasterReachable;
 };
 
 struct WorkerCounters {

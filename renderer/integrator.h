@@ -10,7 +10,7 @@
 // escapes are weighted p_a^2 / (p_env^2 + p_bsdf^2). The distributed and hybrid integrators
 // never sample the diffuse lobe, so its env light comes from the env samples alone (weight 1);
 // delta lobes (mirror, glass) see the environment along their one direction (weight 1).
-// A constant environment colour is not sampled: BSDF rays that escape see it, as before.
+// A constant environment colour is not sampled: BSDF rays that escape see it.
 #include <optional>
 
 #include "renderer/prepared_frame.h"

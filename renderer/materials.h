@@ -30,7 +30,7 @@ struct Material {
   // that replaces `diffuse` is scaled the same way.
   float diffuseScale = 1;
   // Index of the material's surface detail (textures, bumps, anisotropic gloss) in its
-  // PreparedFrame, or -1: untextured materials shade exactly as before, at no extra cost.
+  // PreparedFrame, or -1: untextured materials shade with their constants, at no extra cost.
   int surfaceDetail = -1;
 
   bool isEmissive() const { return !isBlack(emission); }

@@ -1,5 +1,5 @@
 #pragma once
-// A material's surface detail (issue 5), built once per PreparedFrame from the scene's or the
+// A material's surface detail, built once per PreparedFrame from the scene's or the
 // MTL's texture fields: image maps (map_Kd, map_Ks, map_Ns, bump, normal map) opened in the
 // frame's one textures::ImageTextures, the projection mapping and linear (s, t) map, solid
 // textures, a procedural bump field and the anisotropic lobe's grain. Immutable afterwards.

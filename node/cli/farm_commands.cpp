@@ -13,7 +13,7 @@
 
 #include "node/cli/commands.h"
 #include "node/cli/farm_client.h"
-#include "node/master/farm_master.h"
+#include "node/master/master_server.h"
 #include "node/worker/farm_worker.h"
 #include "node/worker/worker_health.h"
 #include "renderer/scene_loader.h"
@@ -101,7 +101,7 @@ void registerMaster(CLI::App& app, int& exitCode) {
     if (!args->tlsCert.empty()) options.tls = TlsFiles{args->tlsCert, args->tlsKey};
     options.scheduling.leaseDurationMs = static_cast<int64_t>(args->leaseSeconds * 1000);
     options.heartbeatIntervalMs = args->heartbeatMs;
-    FarmMaster master(options);
+    MasterServer master(options);
     writePortFile(args->portFile, master.port());
     waitForStopSignal(signals);
     master.shutdown();

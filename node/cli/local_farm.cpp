@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "node/cli/farm_client.h"
-#include "node/master/farm_master.h"
+#include "node/master/master_server.h"
 #include "node/worker/farm_worker.h"
 #include "node/common/invalid_job.h"
 #include "renderer/scene_loader.h"
@@ -59,7 +59,7 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
   master.clientToken = randomToken();
   master.workerToken = randomToken();
   master.heartbeatIntervalMs = 1000;
-  FarmMaster farm(master);
+  MasterServer farm(master);
   const std::string address = fmt::format("127.0.0.1:{}", farm.port());
 
   const int workers = options.workers > 0

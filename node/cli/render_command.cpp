@@ -15,6 +15,7 @@
 #include "renderer/image_io/png_preview.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/radiosity_bridge.h"
+#include "renderer/render_limits.h"
 #include "renderer/scene_error.h"
 #include "renderer/scene_loader.h"
 #include "scheduler/output_pattern.h"
@@ -135,6 +136,10 @@ int runRender(const RenderArgs& args) {
   } else {
     frames.push_back(tl.frame_start());
   }
+  // The farm's limits, checked here too, so in-process and local-farm renders accept the same.
+  if (auto violation =
+          findLimitViolation(scene, frames.front(), frames.back(), RenderLimits{}, "scene."))
+    throw SceneError(args.scenePath + ": " + violation->field + ": " + violation->message);
   if (!args.inProcess && args.snapshotDir.empty()) return runOnLocalFarm(args, scene, frames);
   ExrWriteOptions options;
   options.pixelType = scene.render().output().pixel_type() == v1::PIXEL_FLOAT ? ExrPixelType::Float

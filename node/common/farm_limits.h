@@ -3,16 +3,12 @@
 // one bad submission cannot make the master allocate or schedule without bound.
 #include <cstdint>
 
+#include "renderer/render_limits.h"
+
 namespace tessera::node {
 
 struct FarmLimits {
-  uint32_t maxWidth = 16384;
-  uint32_t maxHeight = 16384;
-  uint32_t maxSamplesPerPixel = 65536;
-  uint32_t minTileSize = 8;
-  uint32_t maxTileSize = 1024;
-  uint64_t maxTilesPerJob = 1'000'000;
-  int maxFrames = 100'000;
+  RenderLimits render;                     // the same limits `tessera render --in-process` obeys
   uint64_t maxSceneBytes = 64ull << 20;    // serialized scene
   uint64_t maxUploadBytes = 256ull << 20;  // one tile's EXR
   uint32_t maxChunkBytes = 1u << 20;       // one UploadResult/GetAsset message's data

@@ -4,6 +4,7 @@
 
 #include "node/common/confined_path.h"
 #include "node/common/invalid_job.h"
+#include "renderer/render_limits.h"
 #include "renderer/scene_error.h"
 #include "renderer/scene_loader.h"
 #include "renderer/tile_renderer.h"
@@ -37,12 +38,8 @@ scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limit
   if (spec.has_shutter_close()) scene.mutable_timeline()->set_shutter_close(spec.shutter_close());
   if (scene.timeline().shutter_close() < scene.timeline().shutter_open())
     throw InvalidJob("spec.shutter_close", "must not be before shutter_open");
-  if (spec.has_samples_per_pixel()) {
-    if (spec.samples_per_pixel() < 1 || spec.samples_per_pixel() > limits.maxSamplesPerPixel)
-      throw InvalidJob("spec.samples_per_pixel",
-                       fmt::format("must be in [1, {}]", limits.maxSamplesPerPixel));
+  if (spec.has_samples_per_pixel())
     scene.mutable_render()->set_samples_per_pixel(spec.samples_per_pixel());
-  }
   if (spec.has_tile_size()) scene.mutable_render()->set_tile_size(spec.tile_size());
 
   try {
@@ -50,23 +47,6 @@ scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limit
   } catch (const SceneError& error) {
     throw InvalidJob("spec.scene", error.what());
   }
-  const EffectiveSettings settings = effectiveSettings(scene);
-  const auto& camera = scene.camera();
-  if (camera.width() < 1 || camera.width() > limits.maxWidth)
-    throw InvalidJob("spec.scene.camera.width",
-                     fmt::format("{} is outside [1, {}]", camera.width(), limits.maxWidth));
-  if (camera.height() < 1 || camera.height() > limits.maxHeight)
-    throw InvalidJob("spec.scene.camera.height",
-                     fmt::format("{} is outside [1, {}]", camera.height(), limits.maxHeight));
-  if (settings.samplesPerPixel < 1 || settings.samplesPerPixel > limits.maxSamplesPerPixel)
-    throw InvalidJob(
-        "spec.scene.render.samples_per_pixel",
-        fmt::format("{} is outside [1, {}]", settings.samplesPerPixel, limits.maxSamplesPerPixel));
-  if (settings.tileSize < limits.minTileSize || settings.tileSize > limits.maxTileSize)
-    throw InvalidJob(spec.has_tile_size() ? "spec.tile_size" : "spec.scene.render.tile_size",
-                     fmt::format("{} is outside [{}, {}]", settings.tileSize, limits.minTileSize,
-                                 limits.maxTileSize));
-
   if (spec.has_frame_start()) {
     job.frameStart = spec.frame_start();
     job.frameEnd = spec.has_frame_end() ? spec.frame_end() : job.frameStart;
@@ -76,21 +56,25 @@ scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limit
     job.frameStart = scene.timeline().frame_start();
     job.frameEnd = std::max(scene.timeline().frame_end(), job.frameStart);
   }
-  if (job.frameEnd < job.frameStart)
-    throw InvalidJob("spec.frame_end",
-                     fmt::format("{} is before frame_start {}", job.frameEnd, job.frameStart));
-  if (static_cast<int64_t>(job.frameEnd) - job.frameStart + 1 > limits.maxFrames)
-    throw InvalidJob("spec.frame_end", fmt::format("more than {} frames", limits.maxFrames));
+  if (auto violation =
+          findLimitViolation(scene, job.frameStart, job.frameEnd, limits.render, "spec.scene.")) {
+    // Name the spec's own field where the value came from an override.
+    std::string field = violation->field;
+    if (field == "spec.scene.render.samples_per_pixel" && spec.has_samples_per_pixel())
+      field = "spec.samples_per_pixel";
+    else if (field == "spec.scene.render.tile_size" && spec.has_tile_size())
+      field = "spec.tile_size";
+    else if (field == "spec.scene.timeline.frame_end" && spec.has_frame_start())
+      field = "spec.frame_end";
+    throw InvalidJob(field, violation->message);
+  }
 
+  const EffectiveSettings settings = effectiveSettings(scene);
+  const auto& camera = scene.camera();
   job.width = static_cast<int>(camera.width());
   job.height = static_cast<int>(camera.height());
   job.tileSize = static_cast<int>(settings.tileSize);
   job.samplesPerPixel = settings.samplesPerPixel;
-  const uint64_t tiles = static_cast<uint64_t>(job.frameCount()) *
-                         scheduler::tilesPerFrame(job.width, job.height, job.tileSize);
-  if (tiles > limits.maxTilesPerJob)
-    throw InvalidJob("spec.tile_size", fmt::format("the job would have {} tiles, the limit is {}",
-                                                   tiles, limits.maxTilesPerJob));
 
   confinedPath("/", spec.output_pattern(), "spec.output_pattern");
   if (!endsWith(spec.output_pattern(), ".exr"))

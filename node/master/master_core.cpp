@@ -86,8 +86,6 @@ v1::TaskAssignment MasterCore::assignment(const scheduler::LeaseGrant& grant) co
   task.set_y0(grant.task.y0);
   task.set_x1(grant.task.x1);
   task.set_y1(grant.task.y1);
-  task.set_sample_start(grant.task.sampleStart);
-  task.set_sample_end(grant.task.sampleEnd);
   {
     std::lock_guard lock(mutex_);
     auto files = jobFiles_.find(job.id);
@@ -101,7 +99,6 @@ v1::TaskAssignment MasterCore::assignment(const scheduler::LeaseGrant& grant) co
       }
     }
   }
-  for (const auto& channel : job.channels) task.add_channels(channel);
   task.set_pixel_type(job.spec.scene().render().output().pixel_type());
   task.set_compression(compressionOf(job));
   task.set_deadline_unix_ms(grant.lease.deadlineMs);

@@ -12,7 +12,6 @@
 #include "node/master/master_options.h"
 #include "node/master/scene_assets.h"
 #include "scheduler/frame_assembler.h"
-#include "scheduler/manual_clock.h"
 #include "scheduler/scheduler.h"
 #include "scheduler/sqlite_job_store.h"
 #include "scheduler/tile_intake.h"

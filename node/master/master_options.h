@@ -18,7 +18,7 @@ struct MasterOptions {
   std::filesystem::path outputRoot;           // every output path is confined to it
   std::filesystem::path assetRoot;            // every job's asset_root is confined to it
   std::string clientToken;                    // JobService calls must carry it
-  std::string workerToken;                    // WorkerService calls must carry it
+  std::string workerToken;                    // TaskService calls must carry it
   std::optional<TlsFiles> tls;
   scheduler::SchedulerOptions scheduling;
   uint32_t heartbeatIntervalMs = 2000;

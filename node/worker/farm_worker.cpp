@@ -13,10 +13,10 @@
 #include <optional>
 #include <thread>
 
-#include "node/worker/asset_cache.h"
 #include "node/common/call_auth.h"
 #include "node/common/credentials.h"
 #include "node/common/farm_limits.h"
+#include "node/worker/asset_cache.h"
 #include "renderer/image_io/exr_memory.h"
 #include "tessera/v1/farm.grpc.pb.h"
 
@@ -65,7 +65,7 @@ ExrWriteOptions tileWriteOptions(const v1::TaskAssignment& task, const v1::Scene
 struct FarmWorker::Impl {
   WorkerOptions options;
   WorkerCounters& counters;
-  std::unique_ptr<v1::WorkerService::Stub> stub;
+  std::unique_ptr<v1::TaskService::Stub> stub;
   std::unique_ptr<AssetCache> cache;
   std::string workerId;
   uint32_t heartbeatMs = 2000;
@@ -79,7 +79,7 @@ struct FarmWorker::Impl {
       : options(std::move(workerOptions)), counters(workerCounters) {
     auto channel =
         grpc::CreateChannel(options.masterAddress, channelCredentials(options.rootCertificate));
-    stub = v1::WorkerService::NewStub(channel);
+    stub = v1::TaskService::NewStub(channel);
     if (options.cacheDirectory.empty())
       options.cacheDirectory =
           std::filesystem::temp_directory_path() / fmt::format("tessera-worker-cache-{}", getuid());
@@ -200,16 +200,13 @@ struct FarmWorker::Impl {
     if (!status.ok()) spdlog::warn("FailTask for {}: {}", task.lease_id(), status.error_message());
   }
 
-  void upload(const v1::TaskAssignment& task, const std::string& bytes, uint64_t cameraRays,
-              uint64_t renderMicros) {
+  void upload(const v1::TaskAssignment& task, const std::string& bytes) {
     auto call = context(std::chrono::minutes(2));
     v1::UploadResultResponse response;
     auto writer = stub->UploadResult(call.get(), &response);
     v1::UploadResultRequest message;
     message.set_lease_id(task.lease_id());
     message.set_total_bytes(bytes.size());
-    message.set_camera_rays(cameraRays);
-    message.set_render_micros(renderMicros);
     for (size_t offset = 0; offset < bytes.size(); offset += chunkBytes) {
       message.set_chunk(bytes.substr(offset, chunkBytes));
       if (!writer->Write(message)) break;  // the master answered early; Finish says why
@@ -257,7 +254,7 @@ struct FarmWorker::Impl {
                     task.job_id(), task.frame(), task.x0(), task.y0(), micros / 1000);
       const EncodedExr encoded =
           encodeExr(tile, {task.x0(), task.y0()}, tileWriteOptions(task, *scene));
-      upload(task, encoded.bytes, stats.cameraRays.load(), static_cast<uint64_t>(micros));
+      upload(task, encoded.bytes);
     } catch (const Unauthenticated&) {
       release(task.lease_id());
       throw;
@@ -316,7 +313,8 @@ struct FarmWorker::Impl {
       runTask(*task);
     }
     if (next.valid()) {
-      // A task leased after stop was asked is handed back by letting its lease lapse early.
+      // A task leased after stop was asked is handed back with FailTask, so another worker can
+      // take it at once; the master counts that as one of the task's attempts.
       try {
         if (auto pending = next.get()) {
           failTask(*pending, "worker stopping");

@@ -115,6 +115,29 @@ TEST_F(RenderCli, NegativeSampleCountIsRefused) {
   EXPECT_NE(r.output.find("samples_per_pixel"), std::string::npos) << r.output;
 }
 
+// One set of limits: what the local farm refuses, the in-process renderer refuses too, with the
+// same field named, and nothing is written.
+TEST_F(RenderCli, LimitsAreTheSameInProcessAndOnTheLocalFarm) {
+  auto scene = write("s.txtpb", std::string(kSmallScene) + kRenderBlock);
+  const std::string out = (dir_ / "o.exr").string();
+  for (const char* mode : {"", " --in-process"}) {
+    auto tile = runTessera("render " + scene.string() + " -o " + out + " --tile-size 4" + mode);
+    EXPECT_NE(tile.exitCode, 0) << mode;
+    EXPECT_NE(tile.output.find("scene.render.tile_size: 4 is outside [8, 1024]"), std::string::npos)
+        << mode << tile.output;
+    auto spp = runTessera("render " + scene.string() + " -o " + out + " --spp 100000" + mode);
+    EXPECT_NE(spp.exitCode, 0) << mode;
+    EXPECT_NE(spp.output.find("scene.render.samples_per_pixel: 100000 is outside [1, 65536]"),
+              std::string::npos)
+        << mode << spp.output;
+    auto res = runTessera("render " + scene.string() + " -o " + out + " --res 20000x10" + mode);
+    EXPECT_NE(res.exitCode, 0) << mode;
+    EXPECT_NE(res.output.find("scene.camera.width: 20000 is outside [1, 16384]"), std::string::npos)
+        << mode << res.output;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(RenderCli, SemanticErrorsNameTheFieldPath) {
   std::string text = std::string(kSmallScene) + kRenderBlock;
   text += "materials { name: \"glass\" ior: 0.5 }\n";

@@ -1,4 +1,4 @@
-// Numerical extremes (issue 6): every case asserts no NaN or Inf in the output, no crash, and
+// Numerical extremes: every case asserts no NaN or Inf in the output, no crash, and
 // a bound on the error against a reference or an analytic answer.
 #include <gtest/gtest.h>
 

@@ -13,12 +13,12 @@ namespace {
 using testing::FarmHarness;
 using testing::PatternBackend;
 
-// A worker driven by hand through the raw WorkerService API.
+// A worker driven by hand through the raw TaskService API.
 class RawWorker {
  public:
   explicit RawWorker(FarmHarness& farm)
       : farm_(farm),
-        stub_(v1::WorkerService::NewStub(
+        stub_(v1::TaskService::NewStub(
             grpc::CreateChannel(farm.address(), grpc::InsecureChannelCredentials()))) {
     grpc::ClientContext context;
     addCallToken(context, farm.options.workerToken);
@@ -60,7 +60,7 @@ class RawWorker {
 
  private:
   FarmHarness& farm_;
-  std::unique_ptr<v1::WorkerService::Stub> stub_;
+  std::unique_ptr<v1::TaskService::Stub> stub_;
   std::string id_;
 };
 

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "node/cli/farm_client.h"
-#include "node/master/farm_master.h"
+#include "node/master/master_server.h"
 #include "node/worker/farm_worker.h"
 #include "node/worker/tile_backend.h"
 #include "renderer/tile_renderer.h"
@@ -172,7 +172,7 @@ class FarmHarness {
   }
 
   void startMaster() {
-    master = std::make_unique<FarmMaster>(options);
+    master = std::make_unique<MasterServer>(options);
     if (port == 0) port = master->port();
     options.listenAddress = address();  // a restarted master comes back on the same port
   }
@@ -208,7 +208,7 @@ class FarmHarness {
   std::filesystem::path root;
   MasterOptions options;
   int port = 0;
-  std::unique_ptr<FarmMaster> master;
+  std::unique_ptr<MasterServer> master;
   std::atomic<bool> stopping{false};
   std::vector<std::unique_ptr<FarmWorker>> workers;
   std::vector<std::thread> threads;

@@ -101,7 +101,7 @@ TEST(FarmGrpc, CallsWithoutTheRightTokenAreUnauthenticatedAndChangeNothing) {
     }
   }
   // The worker API refuses the client token too.
-  auto stub = v1::WorkerService::NewStub(
+  auto stub = v1::TaskService::NewStub(
       grpc::CreateChannel(farm.address(), grpc::InsecureChannelCredentials()));
   grpc::ClientContext context;
   addCallToken(context, farm.options.clientToken);
@@ -143,8 +143,8 @@ TEST(FarmGrpc, OutputAndAssetPathsLeavingTheirRootsAreRefused) {
 
 TEST(FarmGrpc, LimitsAreRefusedNamingTheField) {
   FarmHarness farm;
-  farm.options.limits.maxWidth = 512;
-  farm.options.limits.maxTilesPerJob = 100;
+  farm.options.limits.render.maxWidth = 512;
+  farm.options.limits.render.maxTilesPerJob = 100;
   farm.startMaster();
   v1::JobSpec wide = testing::smallJob("w.exr");
   wide.mutable_scene()->mutable_camera()->set_width(513);
@@ -153,7 +153,7 @@ TEST(FarmGrpc, LimitsAreRefusedNamingTheField) {
   samples.set_samples_per_pixel(1u << 20);
   expectInvalid(farm, samples, "spec.samples_per_pixel");
   v1::JobSpec tiles = testing::smallJob("t.exr", 20);  // 20 frames x 12 tiles > 100
-  expectInvalid(farm, tiles, "spec.tile_size");
+  expectInvalid(farm, tiles, "spec.scene.render.tile_size");
   v1::JobSpec frames = testing::smallJob("f.exr");
   frames.set_frame_start(5);
   frames.set_frame_end(2);

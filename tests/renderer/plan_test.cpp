@@ -1,4 +1,4 @@
-// The render plan models only what a scene requires (issue 6): each feature is on for scenes
+// The render plan models only what a scene requires: each feature is on for scenes
 // that need it and off for scenes that do not, and the savings are real (counted rays).
 #include <gtest/gtest.h>
 

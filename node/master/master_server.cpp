@@ -1,4 +1,4 @@
-#include "node/master/farm_master.h"
+#include "node/master/master_server.h"
 
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
@@ -7,7 +7,7 @@
 
 namespace tessera::node {
 
-FarmMaster::FarmMaster(MasterOptions options) {
+MasterServer::MasterServer(MasterOptions options) {
   if (options.clientToken.empty() || options.workerToken.empty())
     throw std::runtime_error("master: both a client token and a worker token are required");
   if (options.clientToken == options.workerToken)
@@ -16,12 +16,12 @@ FarmMaster::FarmMaster(MasterOptions options) {
   const auto credentials = serverCredentials(options.tls ? &*options.tls : nullptr);
   core_ = std::make_unique<MasterCore>(std::move(options), clock_);
   jobService_ = std::make_unique<JobService>(*core_);
-  workerService_ = std::make_unique<WorkerService>(*core_);
+  taskService_ = std::make_unique<TaskService>(*core_);
   grpc::EnableDefaultHealthCheckService(true);
   grpc::ServerBuilder builder;
   builder.AddListeningPort(address, credentials, &port_);
   builder.RegisterService(jobService_.get());
-  builder.RegisterService(workerService_.get());
+  builder.RegisterService(taskService_.get());
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) throw std::runtime_error("master: cannot listen on " + address);
   server_->GetHealthCheckService()->SetServingStatus(true);
@@ -29,11 +29,11 @@ FarmMaster::FarmMaster(MasterOptions options) {
   spdlog::info("master listening on port {}", port_);
 }
 
-FarmMaster::~FarmMaster() {
+MasterServer::~MasterServer() {
   shutdown();
 }
 
-void FarmMaster::housekeeping() {
+void MasterServer::housekeeping() {
   auto& scheduler = core_->scheduler();
   while (!stopping_) {
     const uint64_t seen = scheduler.changeCount();
@@ -44,7 +44,7 @@ void FarmMaster::housekeeping() {
   }
 }
 
-void FarmMaster::shutdown() {
+void MasterServer::shutdown() {
   if (stopping_.exchange(true)) return;
   if (server_) {
     server_->GetHealthCheckService()->SetServingStatus(false);
@@ -54,7 +54,7 @@ void FarmMaster::shutdown() {
   if (housekeeper_.joinable()) housekeeper_.join();
 }
 
-void FarmMaster::wait() {
+void MasterServer::wait() {
   if (server_) server_->Wait();
 }
 

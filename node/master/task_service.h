@@ -6,9 +6,9 @@
 
 namespace tessera::node {
 
-class WorkerService final : public v1::WorkerService::Service {
+class TaskService final : public v1::TaskService::Service {
  public:
-  explicit WorkerService(MasterCore& core) : core_(core) {}
+  explicit TaskService(MasterCore& core) : core_(core) {}
 
   grpc::Status RegisterWorker(grpc::ServerContext* context,
                               const v1::RegisterWorkerRequest* request,

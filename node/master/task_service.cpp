@@ -1,4 +1,4 @@
-#include "node/master/worker_service.h"
+#include "node/master/task_service.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -14,9 +14,9 @@ grpc::Status leaseStatus(const scheduler::LeaseRefused& refused) {
 
 }  // namespace
 
-grpc::Status WorkerService::RegisterWorker(grpc::ServerContext* context,
-                                           const v1::RegisterWorkerRequest* request,
-                                           v1::RegisterWorkerResponse* response) {
+grpc::Status TaskService::RegisterWorker(grpc::ServerContext* context,
+                                         const v1::RegisterWorkerRequest* request,
+                                         v1::RegisterWorkerResponse* response) {
   if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
     return status;
   response->set_worker_id(core_.registerWorker(*request));
@@ -25,9 +25,9 @@ grpc::Status WorkerService::RegisterWorker(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::Status WorkerService::LeaseTask(grpc::ServerContext* context,
-                                      const v1::LeaseTaskRequest* request,
-                                      v1::LeaseTaskResponse* response) {
+grpc::Status TaskService::LeaseTask(grpc::ServerContext* context,
+                                    const v1::LeaseTaskRequest* request,
+                                    v1::LeaseTaskResponse* response) {
   if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
     return status;
   if (request->worker_id().empty())
@@ -51,9 +51,9 @@ grpc::Status WorkerService::LeaseTask(grpc::ServerContext* context,
   }
 }
 
-grpc::Status WorkerService::Heartbeat(grpc::ServerContext* context,
-                                      const v1::HeartbeatRequest* request,
-                                      v1::HeartbeatResponse* response) {
+grpc::Status TaskService::Heartbeat(grpc::ServerContext* context,
+                                    const v1::HeartbeatRequest* request,
+                                    v1::HeartbeatResponse* response) {
   if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
     return status;
   const std::vector<std::string> leases(request->lease_ids().begin(), request->lease_ids().end());
@@ -63,9 +63,9 @@ grpc::Status WorkerService::Heartbeat(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::Status WorkerService::UploadResult(grpc::ServerContext* context,
-                                         grpc::ServerReader<v1::UploadResultRequest>* reader,
-                                         v1::UploadResultResponse* response) {
+grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
+                                       grpc::ServerReader<v1::UploadResultRequest>* reader,
+                                       v1::UploadResultResponse* response) {
   if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
     return status;
   const FarmLimits& limits = core_.options().limits;
@@ -114,9 +114,8 @@ grpc::Status WorkerService::UploadResult(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::Status WorkerService::FailTask(grpc::ServerContext* context,
-                                     const v1::FailTaskRequest* request,
-                                     v1::FailTaskResponse* response) {
+grpc::Status TaskService::FailTask(grpc::ServerContext* context, const v1::FailTaskRequest* request,
+                                   v1::FailTaskResponse* response) {
   if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
     return status;
   try {
@@ -129,9 +128,8 @@ grpc::Status WorkerService::FailTask(grpc::ServerContext* context,
   }
 }
 
-grpc::Status WorkerService::GetAsset(grpc::ServerContext* context,
-                                     const v1::GetAssetRequest* request,
-                                     grpc::ServerWriter<v1::GetAssetResponse>* writer) {
+grpc::Status TaskService::GetAsset(grpc::ServerContext* context, const v1::GetAssetRequest* request,
+                                   grpc::ServerWriter<v1::GetAssetResponse>* writer) {
   if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
     return status;
   const auto blob = core_.blobs().read(request->content_hash());

@@ -1,5 +1,5 @@
 #pragma once
-// A running master: the gRPC server (JobService, WorkerService, grpc.health.v1) around a
+// A running master: the gRPC server (JobService, TaskService, grpc.health.v1) around a
 // MasterCore, plus the housekeeping thread that expires leases and assembles finished frames.
 #include <grpcpp/grpcpp.h>
 
@@ -9,19 +9,19 @@
 
 #include "node/master/job_service.h"
 #include "node/master/master_core.h"
-#include "node/master/worker_service.h"
+#include "node/master/task_service.h"
 #include "scheduler/clock.h"
 
 namespace tessera::node {
 
-class FarmMaster {
+class MasterServer {
  public:
   // Starts listening; throws std::runtime_error when the address cannot be bound or the
   // options are incomplete (both tokens are required).
-  explicit FarmMaster(MasterOptions options);
-  ~FarmMaster();
-  FarmMaster(const FarmMaster&) = delete;
-  FarmMaster& operator=(const FarmMaster&) = delete;
+  explicit MasterServer(MasterOptions options);
+  ~MasterServer();
+  MasterServer(const MasterServer&) = delete;
+  MasterServer& operator=(const MasterServer&) = delete;
 
   int port() const { return port_; }
   MasterCore& core() { return *core_; }
@@ -36,7 +36,7 @@ class FarmMaster {
   scheduler::SystemClock clock_;
   std::unique_ptr<MasterCore> core_;
   std::unique_ptr<JobService> jobService_;
-  std::unique_ptr<WorkerService> workerService_;
+  std::unique_ptr<TaskService> taskService_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
   std::atomic<bool> stopping_{false};

@@ -1,4 +1,4 @@
-# Deploy checks: the Kubernetes manifests and systemd units against the built binary, and the
+# Deploy checks: the Kubernetes manifests, systemd units and compose file against the built binary, and the
 # `tessera health` verb. Python 3 with PyYAML (Debian: python3-yaml, in install-deps.sh).
 find_program(TESSERA_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(TESSERA_PYTHON3 python3)
@@ -16,5 +16,8 @@ add_test(NAME deploy_kubernetes
 add_test(NAME deploy_systemd
          COMMAND ${TESSERA_PYTHON3} ${_deploy}/check_systemd.py --binary $<TARGET_FILE:tessera>
                  --units ${PROJECT_SOURCE_DIR}/deploy/systemd)
-set_tests_properties(deploy_health deploy_kubernetes deploy_systemd PROPERTIES LABELS deploy
+add_test(NAME deploy_compose
+         COMMAND ${TESSERA_PYTHON3} ${_deploy}/check_compose.py --binary $<TARGET_FILE:tessera>
+                 --compose ${PROJECT_SOURCE_DIR}/deploy/compose.yaml)
+set_tests_properties(deploy_health deploy_kubernetes deploy_systemd deploy_compose PROPERTIES LABELS deploy
                      TIMEOUT 300)

@@ -1,0 +1,85 @@
+# A whole farm on one machine from the image: a master with a persistent job store and three
+# workers, on the host network. deploy/test-compose.sh runs it end to end; by hand:
+#   TESSERA_TOKENS=DIR podman-compose -f deploy/compose.yaml up -d
+# DIR holds two token files (KEY=value lines, mode 0600): client.env with TESSERA_CLIENT_TOKEN
+# and worker.env with TESSERA_WORKER_TOKEN. The master reads both; workers only theirs.
+# Frames land in TESSERA_OUTPUT (a host folder writable by uid 10001); scenes and their assets
+# are read from TESSERA_SCENES. The master listens on TESSERA_HOST:TESSERA_PORT, loopback by
+# default: give TESSERA_HOST=0.0.0.0 to let other machines in (and see docs/DEPLOY.md on TLS).
+# There is no web monitor yet, so the only port is the gRPC API.
+name: tessera
+
+x-common: &common
+  image: ${TESSERA_IMAGE:-localhost/tessera:0.1.0}
+  network_mode: host
+  read_only: true
+  tmpfs: [/tmp]
+  ulimits:
+    nofile: { soft: 1024, hard: 1024 }
+    nproc: { soft: 1024, hard: 1024 }
+  restart: unless-stopped
+
+x-worker: &worker
+  <<: *common
+  env_file: ["${TESSERA_TOKENS:-./tokens}/worker.env"]
+  depends_on: [master]
+  volumes: [/cache]
+
+services:
+  master:
+    <<: *common
+    env_file: ["${TESSERA_TOKENS:-./tokens}/client.env", "${TESSERA_TOKENS:-./tokens}/worker.env"]
+    command: ["master", "--listen", "${TESSERA_HOST:-127.0.0.1}:${TESSERA_PORT:-7070}",
+              "--data", "/data/store", "--output-root", "/data/output",
+              "--asset-root", "/data/scenes"]
+    environment:
+      TESSERA_HEALTH: "127.0.0.1:${TESSERA_PORT:-7070}"
+    volumes:
+      - tessera-data:/data
+      - ${TESSERA_OUTPUT:-./output}:/data/output
+      - ${TESSERA_SCENES:-../scenes}:/data/scenes:ro
+    healthcheck:
+      test: ["CMD", "/usr/local/bin/tessera", "health", "127.0.0.1:${TESSERA_PORT:-7070}", "--quiet"]
+      interval: 5s
+      timeout: 5s
+      retries: 3
+      start_period: 5s
+
+  worker-1:
+    <<: *worker
+    command: ["worker", "--master", "127.0.0.1:${TESSERA_PORT:-7070}", "--threads", "1",
+              "--cache", "/cache", "--health-listen", "127.0.0.1:${TESSERA_WORKER1_HEALTH:-7071}"]
+    environment:
+      TESSERA_HEALTH: "127.0.0.1:${TESSERA_WORKER1_HEALTH:-7071}"
+    healthcheck:
+      test: ["CMD", "/usr/local/bin/tessera", "health", "127.0.0.1:${TESSERA_WORKER1_HEALTH:-7071}", "--quiet"]
+      interval: 5s
+      timeout: 5s
+      retries: 3
+
+  worker-2:
+    <<: *worker
+    command: ["worker", "--master", "127.0.0.1:${TESSERA_PORT:-7070}", "--threads", "1",
+              "--cache", "/cache", "--health-listen", "127.0.0.1:${TESSERA_WORKER2_HEALTH:-7072}"]
+    environment:
+      TESSERA_HEALTH: "127.0.0.1:${TESSERA_WORKER2_HEALTH:-7072}"
+    healthcheck:
+      test: ["CMD", "/usr/local/bin/tessera", "health", "127.0.0.1:${TESSERA_WORKER2_HEALTH:-7072}", "--quiet"]
+      interval: 5s
+      timeout: 5s
+      retries: 3
+
+  worker-3:
+    <<: *worker
+    command: ["worker", "--master", "127.0.0.1:${TESSERA_PORT:-7070}", "--threads", "1",
+              "--cache", "/cache", "--health-listen", "127.0.0.1:${TESSERA_WORKER3_HEALTH:-7073}"]
+    environment:
+      TESSERA_HEALTH: "127.0.0.1:${TESSERA_WORKER3_HEALTH:-7073}"
+    healthcheck:
+      test: ["CMD", "/usr/local/bin/tessera", "health", "127.0.0.1:${TESSERA_WORKER3_HEALTH:-7073}", "--quiet"]
+      interval: 5s
+      timeout: 5s
+      retries: 3
+
+volumes:
+  tessera-data:

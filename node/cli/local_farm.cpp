@@ -4,13 +4,14 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <random>
 #include <thread>
 
 #include "node/cli/farm_client.h"
+#include "node/common/invalid_job.h"
 #include "node/master/master_server.h"
 #include "node/worker/farm_worker.h"
-#include "node/common/invalid_job.h"
 #include "renderer/scene_loader.h"
 
 namespace tessera::node {
@@ -62,9 +63,13 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
   MasterServer farm(master);
   const std::string address = fmt::format("127.0.0.1:{}", farm.port());
 
-  const int workers = options.workers > 0
-                          ? options.workers
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int renderThreads =
+      options.threads > 0
+          ? options.threads
+          : std::max({1, options.workers, static_cast<int>(std::thread::hardware_concurrency())});
+  // More workers than threads would oversubscribe; each worker gets its share, the first ones
+  // one more when the split is uneven.
+  const int workers = std::clamp(options.workers > 0 ? options.workers : 1, 1, renderThreads);
   std::atomic<bool> stop{false};
   std::vector<std::unique_ptr<FarmWorker>> pool;
   std::vector<std::thread> threads;
@@ -72,7 +77,7 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
     WorkerOptions worker;
     worker.masterAddress = address;
     worker.token = master.workerToken;
-    worker.threads = std::max(1, options.threadsPerWorker);
+    worker.threads = renderThreads / workers + (i < renderThreads % workers ? 1 : 0);
     worker.cacheDirectory = scratch.path / fmt::format("worker-{}", i);
     worker.hostname = fmt::format("local-{}", i);
     worker.backend = options.backend;

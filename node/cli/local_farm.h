@@ -17,8 +17,12 @@ struct LocalFarmOptions {
   std::string output;               // EXR path or pattern ("shot.####.exr"); '#' in the name only
   std::optional<int> frameStart;    // inclusive range; unset: the scene's timeline
   std::optional<int> frameEnd;
-  int workers = 0;  // 0: one per core
-  int threadsPerWorker = 1;
+  // Render threads in all, shared out among the workers (0: one per core). `--threads N` means
+  // N threads on the local farm as it does in-process.
+  // 0: one per core, or one per worker when more workers are asked for.
+  int threads = 0;
+  // 0: one worker with every thread, so the frame is prepared (BVH, textures, radiosity) once.
+  int workers = 0;
   bool writePreview = true;              // PNG beside each frame
   bool quiet = false;                    // no progress lines
   std::shared_ptr<TileBackend> backend;  // null: the renderer library (tests plug a double)

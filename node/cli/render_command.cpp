@@ -95,7 +95,7 @@ int runOnLocalFarm(const RenderArgs& args, const v1::Scene& scene, const std::ve
   options.frameStart = frames.front();
   options.frameEnd = frames.back();
   options.workers = args.workers;
-  options.threadsPerWorker = args.threads > 0 ? args.threads : 1;
+  options.threads = args.threads;
   options.writePreview = false;  // written below with this command's display mapping
   options.quiet = args.quiet;
   LocalFarmReport report;
@@ -227,7 +227,7 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--in-process", args->inProcess,
                 "Render in this process without the local farm (same pixels)");
-  cmd->add_option("--workers", args->workers, "Local farm workers (default: one per core)")
+  cmd->add_option("--workers", args->workers, "Local farm workers sharing --threads (default: one)")
       ->check(CLI::Range(1, 1024));
   addRenderOverrideFlags(*cmd, args->overrides);
   cmd->callback([args, &exitCode]() {

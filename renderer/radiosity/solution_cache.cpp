@@ -69,9 +69,35 @@ void SolutionCache::store(std::shared_ptr<const RadiositySolution> solution) {
 std::shared_ptr<const RadiositySolution> SolutionCache::findOrSolve(
     uint64_t key, const std::function<RadiositySolution()>& solve) {
   if (auto found = find(key)) return found;
-  auto solution = std::make_shared<const RadiositySolution>(solve());
-  store(solution);
-  return solution;
+  std::promise<std::shared_ptr<const RadiositySolution>> promise;
+  {
+    std::unique_lock<std::mutex> lock(solvingMutex_);
+    if (auto it = solving_.find(key); it != solving_.end()) {
+      auto pending = it->second;
+      lock.unlock();
+      return pending.get();  // rethrows the solver's error to every waiter
+    }
+    // Stored between our find() and here: no solve needed.
+    if (auto found = find(key)) return found;
+    solving_.emplace(key, promise.get_future().share());
+  }
+  struct Done {
+    SolutionCache& cache;
+    uint64_t key;
+    ~Done() {
+      std::lock_guard<std::mutex> lock(cache.solvingMutex_);
+      cache.solving_.erase(key);
+    }
+  } done{*this, key};
+  try {
+    auto solution = std::make_shared<const RadiositySolution>(solve());
+    store(solution);
+    promise.set_value(solution);
+    return solution;
+  } catch (...) {
+    promise.set_exception(std::current_exception());
+    throw;
+  }
 }
 
 }  // namespace tessera::radiosity

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -22,7 +23,8 @@ class SolutionCache {
   // whose key differs, is ignored (and logged): the cache never returns a wrong solution.
   std::shared_ptr<const RadiositySolution> find(uint64_t key);
   void store(std::shared_ptr<const RadiositySolution> solution);
-  // find(key), or solve() then store.
+  // find(key), or solve() then store. Concurrent calls for one key solve once: the others wait
+  // for that solution (local-farm workers preparing the same frame share one solve).
   std::shared_ptr<const RadiositySolution> findOrSolve(
       uint64_t key, const std::function<RadiositySolution()>& solve);
 
@@ -32,6 +34,8 @@ class SolutionCache {
   std::filesystem::path directory_;
   std::mutex mutex_;
   std::map<uint64_t, std::shared_ptr<const RadiositySolution>> memory_;
+  std::mutex solvingMutex_;
+  std::map<uint64_t, std::shared_future<std::shared_ptr<const RadiositySolution>>> solving_;
 };
 
 }  // namespace tessera::radiosity

@@ -63,7 +63,7 @@ void BM_LocalFarmFrame(benchmark::State& state) {
   options.frameStart = 0;
   options.frameEnd = 0;
   options.workers = static_cast<int>(state.range(0));
-  options.threadsPerWorker = 1;
+  options.threads = options.workers;  // one thread per worker
   options.writePreview = false;
   options.quiet = true;
   for (auto _ : state)

@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "renderer/radiosity/radiosity_error.h"
 #include "renderer/radiosity/radiosity_lookup.h"
@@ -132,6 +135,32 @@ TEST(SolutionCache, SolvesOnceAndReadsBackFromDisk) {
   SolutionCache another(dir);
   EXPECT_EQ(another.find(12345), nullptr);
   std::filesystem::remove_all(dir);
+}
+
+TEST(SolutionCache, ConcurrentCallersForOneKeySolveOnce) {
+  // Local-farm workers prepare the same frame at the same time; only one may pay for the solve.
+  const auto room = cornellLikeRoom();
+  SolutionCache cache;
+  const uint64_t key = solutionKey(room, quick());
+  std::atomic<int> solves{0};
+  std::vector<std::shared_ptr<const RadiositySolution>> got(4);
+  std::vector<std::thread> callers;
+  for (size_t i = 0; i < got.size(); ++i)
+    callers.emplace_back([&, i] {
+      got[i] = cache.findOrSolve(key, [&] {
+        ++solves;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));  // others arrive meanwhile
+        return solveRadiosity(room, quick());
+      });
+    });
+  for (auto& t : callers) t.join();
+  EXPECT_EQ(solves.load(), 1);
+  for (const auto& g : got) EXPECT_EQ(g, got[0]);
+  // A failed solve reaches its caller and is not cached: the next call solves again.
+  const uint64_t other = key + 1;
+  EXPECT_THROW(cache.findOrSolve(other, []() -> RadiositySolution { throw RadiosityError("x"); }),
+               RadiosityError);
+  EXPECT_NE(cache.findOrSolve(other, [&] { return solveRadiosity(room, quick()); }), nullptr);
 }
 
 TEST(RadiosityLookup, InterpolatesBetweenVertexValues) {

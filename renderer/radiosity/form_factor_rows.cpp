@@ -1,5 +1,7 @@
 #include "renderer/radiosity/form_factor_rows.h"
 
+#include <tbb/parallel_for.h>
+
 namespace tessera::radiosity {
 
 FormFactorRows::FormFactorRows(const FormFactorCalculator& calculator, size_t patchCount,
@@ -24,6 +26,21 @@ std::shared_ptr<const FormFactorRow> FormFactorRows::row(int shooter) const {
     ++cachedCount_;
   }
   return fresh;
+}
+
+bool FormFactorRows::isCached(int shooter) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return cached_[shooter] != nullptr;
+}
+
+void FormFactorRows::prefetch(const std::vector<int>& shooters) const {
+  std::vector<int> missing;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (int s : shooters)
+      if (!cached_[s] && cachedCount_ + missing.size() < maxCachedRows_) missing.push_back(s);
+  }
+  tbb::parallel_for(size_t{0}, missing.size(), [&](size_t k) { row(missing[k]); });
 }
 
 }  // namespace tessera::radiosity

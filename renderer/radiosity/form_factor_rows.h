@@ -19,6 +19,10 @@ class FormFactorRows {
 
   // Thread-safe.
   std::shared_ptr<const FormFactorRow> row(int shooter) const;
+  bool isCached(int shooter) const;
+  // Computes, in parallel, the rows of `shooters` that are not cached yet, while the cache has
+  // room for them (beyond it they would be thrown away, so nothing is computed).
+  void prefetch(const std::vector<int>& shooters) const;
 
   uint64_t rowsComputed() const { return computed_.load(std::memory_order_relaxed); }
   size_t patchCount() const { return patchCount_; }

@@ -12,6 +12,10 @@
 namespace tessera::radiosity {
 
 namespace {
+// Rows computed ahead per batch: a few per core keeps every core busy without computing many
+// rows that the solve will not need.
+constexpr int kRowLookahead = 16;
+
 double maxReflectivity(const PatchMesh& mesh) {
   double m = 0.0;
   for (const Patch& p : mesh.patches)
@@ -40,6 +44,11 @@ RadiosityState solveProgressive(const PatchMesh& mesh, const FormFactorRows& row
     const int count = static_cast<int>(std::min<int64_t>(settings.shootersPerRound, left));
     const std::vector<int> shooters = chooseShooters(mesh, state, count);
     if (shooters.empty()) break;
+    // Rows dominate the cost and the next shooters are nearly always among those with the most
+    // unshot power now: compute their rows in parallel ahead of the (serial) shots. Rows are
+    // deterministic, so the solution does not depend on this.
+    if (!rows.isCached(shooters.front()))
+      rows.prefetch(chooseShooters(mesh, state, std::max(count, kRowLookahead)));
     applyRound(state, shootRound(mesh, rows, state, shooters));
     report.shots += static_cast<int64_t>(shooters.size());
     ++report.rounds;

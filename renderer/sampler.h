@@ -1,10 +1,13 @@
 #pragma once
-// Cook's jittered, code-assigned sampling. A pixel's samples come in sets of grid x grid; in a
-// set, sample j takes cell j of the pixel's grid (one sample per subarea, jittered within it),
-// and for every other dimension (lens, time, light zone, gloss direction...) the cells are
-// assigned by an independent permutation keyed by (seed, frame, pixel, set, dimension): every
-// dimension is stratified and no two are correlated. All values are pure functions of
-// (seed, frame, pixel, sample index, dimension).
+// Sample points: Owen-scrambled Sobol' pairs, shuffled per dimension (Burley 2020, "Practical
+// Hash-based Owen Scrambling"; pbrt-v4's and Cycles' samplers are of this family). Each 1-D or
+// 2-D dimension of a pixel's samples is a (0,2)-sequence in base 2 after nested uniform
+// scrambling: every power-of-two prefix, and every aligned block of one, is stratified in all
+// elementary intervals (for 16 samples: the 4 x 4 cells, the 16 x 1 and the 1 x 16 strips), so
+// error keeps falling faster than 1 / N as samples are added instead of levelling at the size of
+// one jittered set. Each dimension shuffles the sample order with its own scramble of the index,
+// so dimensions are not correlated. All values are pure functions of (seed, frame, pixel,
+// sample index, dimension).
 #include <cstdint>
 
 #include "renderer/util/math.h"
@@ -13,24 +16,24 @@ namespace tessera {
 
 class PixelSampler {
  public:
+  // `grid`: a pixel's samples come in sets of grid x grid (the step of adaptive sampling).
   PixelSampler(uint64_t seed, int frame, int pixelX, int pixelY, uint32_t grid);
 
   uint32_t samplesPerSet() const { return cells_; }
   // Begins sample `index` of this pixel; dimensions restart from the first.
   void startSample(uint32_t index);
-  // The jittered position of this sample inside the pixel, in [0, 1)^2 (dimension 0).
+  // The position of this sample inside the pixel, in [0, 1)^2 (dimension 0).
   Vec2 pixelPosition() const;
-  // The next stratified value (1-D: grid^2 strata; 2-D: the grid x grid cells).
+  // The next dimension's value, in [0, 1) (or [0, 1)^2).
   float next1D();
   Vec2 next2D();
 
-  // The raw per-dimension pieces, exposed for tests.
-  uint32_t cellOf(uint32_t sampleIndex, uint32_t dimension) const;
-  float jitter(uint32_t sampleIndex, uint32_t dimension, uint32_t axis) const;
+  // Dimension `dimension` of sample `sampleIndex`, for tests (dimension 0 is the pixel).
+  Vec2 point2D(uint32_t sampleIndex, uint32_t dimension) const;
+  float point1D(uint32_t sampleIndex, uint32_t dimension) const;
 
  private:
   uint64_t pixelKey_;
-  uint32_t grid_;
   uint32_t cells_;
   uint32_t index_ = 0;
   uint32_t dimension_ = 1;

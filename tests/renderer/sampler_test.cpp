@@ -1,9 +1,11 @@
-// Cook's jittered sampling with code assignment: one sample per cell, permutations that are
-// permutations, and pure functions of their inputs.
+// Owen-scrambled Sobol' points: every power-of-two block stratified in all elementary
+// intervals, dimensions decorrelated, error that falls faster than independent jittered sets,
+// and pure functions of their inputs.
 #include "renderer/sampler.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "renderer/util/hash.h"
@@ -11,58 +13,82 @@
 namespace tessera {
 namespace {
 
-TEST(Sampler, EveryCellOfThePixelGetsExactlyOneSamplePerSet) {
-  for (uint32_t grid : {1u, 2u, 3u, 4u, 5u, 8u}) {
-    PixelSampler s(42, 3, 17, 9, grid);
-    const uint32_t n = grid * grid;
-    for (uint32_t set = 0; set < 3; ++set) {
-      std::vector<int> count(n, 0);
-      for (uint32_t j = 0; j < n; ++j) {
-        s.startSample(set * n + j);
-        Vec2 p = s.pixelPosition();
-        ASSERT_GE(p.x, 0.0f);
-        ASSERT_LT(p.x, 1.0f);
-        ASSERT_GE(p.y, 0.0f);
-        ASSERT_LT(p.y, 1.0f);
-        int cx = static_cast<int>(p.x * grid), cy = static_cast<int>(p.y * grid);
-        count[cy * grid + cx]++;
-      }
-      for (uint32_t c = 0; c < n; ++c) EXPECT_EQ(count[c], 1) << "grid " << grid << " cell " << c;
+// True when the samples [first, first + n) of `dimension` put exactly one point in each
+// elementary interval of area 1/n: (2^a x 2^b) cells for every a + b = log2 n.
+bool isNet(const PixelSampler& s, uint32_t dimension, uint32_t first, uint32_t n) {
+  int m = 0;
+  while ((1u << m) < n) ++m;
+  for (int a = 0; a <= m; ++a) {
+    const uint32_t cx = 1u << a, cy = 1u << (m - a);
+    std::vector<int> count(n, 0);
+    for (uint32_t i = first; i < first + n; ++i) {
+      Vec2 p = s.point2D(i, dimension);
+      if (!(p.x >= 0 && p.x < 1 && p.y >= 0 && p.y < 1)) return false;
+      count[static_cast<uint32_t>(p.y * cy) * cx + static_cast<uint32_t>(p.x * cx)]++;
+    }
+    for (int c : count)
+      if (c != 1) return false;
+  }
+  return true;
+}
+
+TEST(Sampler, EveryPowerOfTwoBlockIsStratifiedInAllElementaryIntervals) {
+  for (int px = 0; px < 8; ++px) {
+    PixelSampler s(42, 3, px, 9, 4);
+    for (uint32_t d = 0; d < 10; ++d) {
+      for (uint32_t n : {1u, 2u, 4u, 16u, 64u, 256u})
+        EXPECT_TRUE(isNet(s, d, 0, n)) << d << " " << n;
+      // Later aligned blocks too: adaptive sampling adds sets of 16 after the first ones.
+      for (uint32_t block = 1; block < 4; ++block)
+        EXPECT_TRUE(isNet(s, d, 16 * block, 16)) << "dimension " << d << " block " << block;
     }
   }
 }
 
-TEST(Sampler, OtherDimensionsAreStratifiedAndDecorrelatedFromThePixelCell) {
-  const uint32_t grid = 4, n = 16;
-  PixelSampler s(7, 0, 100, 200, grid);
-  for (uint32_t d = 1; d < 12; ++d) {
-    std::set<uint32_t> cells;
-    for (uint32_t j = 0; j < n; ++j) cells.insert(s.cellOf(j, d));
-    EXPECT_EQ(cells.size(), n) << "dimension " << d << " is not a permutation";
+TEST(Sampler, OneDimensionalValuesFillAllStrata) {
+  PixelSampler s(1, 0, 5, 5, 4);
+  for (uint32_t n : {16u, 64u}) {
+    std::vector<int> strata(n, 0);
+    for (uint32_t j = 0; j < n; ++j) {
+      s.startSample(j);
+      s.next2D();  // a 2-D dimension first, like the lens
+      float v = s.next1D();
+      ASSERT_GE(v, 0.0f);
+      ASSERT_LT(v, 1.0f);
+      strata[static_cast<int>(v * n)]++;
+    }
+    for (int c : strata) EXPECT_EQ(c, 1);
   }
-  // Dimension 2's code assignment differs from the pixel's (identity) in most pixels.
+}
+
+TEST(Sampler, DimensionsAndPixelsAreDecorrelated) {
+  // The pairing of one dimension's strata with another's differs from pixel to pixel and from
+  // dimension to dimension (no two share a sample order).
   int identical = 0;
   for (int px = 0; px < 64; ++px) {
-    PixelSampler t(7, 0, px, 0, grid);
+    PixelSampler t(7, 0, px, 0, 4);
     bool same = true;
-    for (uint32_t j = 0; j < n; ++j) same &= t.cellOf(j, 2) == j;
+    for (uint32_t j = 0; j < 16; ++j)
+      same &= static_cast<int>(t.point1D(j, 2) * 16) == static_cast<int>(t.point2D(j, 0).x * 16);
     identical += same;
   }
   EXPECT_LE(identical, 1);
-}
-
-TEST(Sampler, OneDimensionalValuesFillAllStrata) {
-  PixelSampler s(1, 0, 5, 5, 4);
-  std::vector<int> strata(16, 0);
-  for (uint32_t j = 0; j < 16; ++j) {
-    s.startSample(j);
-    s.next2D();  // a 2-D dimension first, like the lens
-    float v = s.next1D();
-    ASSERT_GE(v, 0.0f);
-    ASSERT_LT(v, 1.0f);
-    strata[static_cast<int>(v * 16)]++;
-  }
-  for (int c : strata) EXPECT_EQ(c, 1);
+  // Sample correlation between dimensions is small (|r| ~ 1/sqrt(n) for independent values).
+  PixelSampler s(7, 0, 100, 200, 4);
+  const int n = 1024;
+  double worst = 0;
+  for (uint32_t a = 0; a < 6; ++a)
+    for (uint32_t b = a + 1; b < 6; ++b) {
+      double sab = 0, sa = 0, sb = 0, saa = 0, sbb = 0;
+      for (int i = 0; i < n; ++i) {
+        double x = s.point2D(i, a).x, y = s.point2D(i, b).y;
+        sab += x * y, sa += x, sb += y, saa += x * x, sbb += y * y;
+      }
+      double cov = sab / n - sa / n * sb / n;
+      double r = cov / std::sqrt((saa / n - sa * sa / n / n) * (sbb / n - sb * sb / n / n));
+      worst = std::max(worst, std::fabs(r));
+    }
+  EXPECT_LT(worst, 0.12);
 }
 
 TEST(Sampler, SameInputsGiveTheSameValuesAndDifferentSeedsDiffer) {
@@ -96,8 +122,7 @@ TEST(Sampler, PermuteIndexIsABijectionForAnySize) {
   }
 }
 
-TEST(Sampler, JitteredMeanOfALinearFunctionIsNearlyExact) {
-  // Stratification: the mean of x over a 4x4 jittered set has error << 1/sqrt(16).
+TEST(Sampler, MeanOfALinearFunctionIsNearlyExact) {
   double worst = 0;
   for (int px = 0; px < 200; ++px) {
     PixelSampler s(3, 0, px, 1, 4);
@@ -108,7 +133,31 @@ TEST(Sampler, JitteredMeanOfALinearFunctionIsNearlyExact) {
     }
     worst = std::max(worst, std::fabs(sum / 16 - 0.5));
   }
-  EXPECT_LT(worst, 0.08);  // independent random samples reach about 0.2 here
+  EXPECT_LT(worst, 0.04);  // one point per 1/16 strip: at most 1/32; random samples reach ~0.2
+}
+
+TEST(Sampler, ErrorOfAnEdgeFallsFasterThanWithIndependentSets) {
+  // A pixel cut by an edge (the disk of radius 0.8 about a corner): the RMS error over pixels
+  // of the covered-area estimate. Independent jittered sets of 16 fall as 1/sqrt(sets), i.e.
+  // x 1/4 from 16 to 256 samples; a (0,2)-sequence falls as N^-3/4, x 1/8.
+  auto rms = [](uint32_t n) {
+    const double exact = M_PI * 0.64 / 4;
+    double sq = 0;
+    for (int px = 0; px < 400; ++px) {
+      PixelSampler s(11, 0, px, 3, 4);
+      double inside = 0;
+      for (uint32_t i = 0; i < n; ++i) {
+        Vec2 p = s.point2D(i, 3);
+        inside += p.x * p.x + p.y * p.y < 0.64;
+      }
+      sq += (inside / n - exact) * (inside / n - exact);
+    }
+    return std::sqrt(sq / 400);
+  };
+  const double e16 = rms(16), e256 = rms(256);
+  std::printf("edge RMS error: 16 samples %.4g, 256 samples %.4g (ratio %.3g)\n", e16, e256,
+              e256 / e16);
+  EXPECT_LT(e256, e16 / 6);
 }
 
 }  // namespace

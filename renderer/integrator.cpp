@@ -28,8 +28,26 @@ Color directLight(const PreparedFrame& frame, const SurfaceHit& hit, const Bsdf&
     if (frame.occluded(hit.p, hit.ng, ls->wi, ls->distance, time)) return;
     sum += f * ls->contribution * scale;
   };
-  if (lights.size() <= kAllLightsLimit) {
+  if (lights.size() == 1 ||
+      (lights.size() <= kAllLightsLimit && frame.plan().integrator != IntegratorKind::kPath)) {
     for (const auto& l : lights) shade(*l, 1.0f);
+  } else if (lights.size() <= kAllLightsLimit) {
+    // The path tracer sends one shadow ray per bounce, to a light chosen in proportion to its
+    // estimated contribution here, with a floor of a tenth of the mean so that every light
+    // stays reachable (unbiased). Cook's integrators above give every light its own ray.
+    float weights[kAllLightsLimit];
+    float total = 0;
+    for (size_t i = 0; i < lights.size(); ++i) {
+      weights[i] = lights[i]->estimate(hit.p, hit.frontFace ? hit.ns : -hit.ns);
+      total += weights[i];
+    }
+    const float floorW = total > 0 ? 0.1f * total / lights.size() : 1.0f;
+    total = 0;
+    for (size_t i = 0; i < lights.size(); ++i) total += (weights[i] += floorW);
+    float u = sampler.next1D() * total;
+    size_t i = 0;
+    for (; i + 1 < lights.size() && u >= weights[i]; ++i) u -= weights[i];
+    shade(*lights[i], total / weights[i]);
   } else {
     const auto& cdf = frame.lightPowerCdf();
     float total = cdf.back();

@@ -82,7 +82,10 @@ std::optional<LightSample> AreaLight::sample(const Vec3& p, const Vec3& n, float
   const int zones = grid_ * grid_;
   // Zone weights: projected solid angle of each zone seen from p, estimated at its centre.
   // A floor of a tenth of the mean keeps every zone reachable, so the estimate stays unbiased.
-  float weights[4096] = {};
+  // Only the first `zones` entries are written and used (the loader caps zones at 4096;
+  // clearing all 16 kB per shadow ray showed in profiles).
+  if (zones < 1 || zones > 4096) return std::nullopt;
+  float weights[4096];
   float total = 0;
   for (int z = 0; z < zones; ++z) {
     Vec3 d = zoneCentres_[z] - p;
@@ -145,6 +148,48 @@ std::optional<LightSample> SphereLight::sample(const Vec3& p, const Vec3&, float
   if (!(oneMinusCos > 0)) return std::nullopt;
   float pdf = 1.0f / (2 * kPi * oneMinusCos);
   return LightSample{p + wi * t, wi, t, radiance_ / pdf};
+}
+
+namespace {
+// cos at the receiver, or 1 without a normal (a point in a medium).
+float receiverCosine(const Vec3& n, const Vec3& w) {
+  return n.length2() > 0 ? std::max(0.0f, w.dot(n)) : 1.0f;
+}
+}  // namespace
+
+float PointLight::estimate(const Vec3& p, const Vec3& n) const {
+  Vec3 d = position_ - p;
+  float dist2 = std::max(d.length2(), 1e-30f);
+  return luminance(intensity_) * receiverCosine(n, d / std::sqrt(dist2)) / dist2;
+}
+
+float SpotLight::estimate(const Vec3& p, const Vec3& n) const {
+  auto s = sample(p, n, 0.0f, Vec2(0, 0));
+  return s ? luminance(s->contribution) * receiverCosine(n, s->wi) : 0.0f;
+}
+
+float AreaLight::estimate(const Vec3& p, const Vec3& n) const {
+  // Irradiance from the shape as if it were concentrated at its centre, capped by that of a
+  // whole hemisphere of this radiance (pi L) so that nearby points do not blow it up.
+  Vec3 d = shape_.pointAt(Vec2(0.5f, 0.5f)) - p;
+  float dist2 = std::max(d.length2(), 1e-30f);
+  Vec3 w = d / std::sqrt(dist2);
+  float cosL = -w.dot(shape_.normal);
+  if (twoSided_) cosL = std::fabs(cosL);
+  float e =
+      luminance(radiance_) * shape_.area * std::max(0.0f, cosL) * receiverCosine(n, w) / dist2;
+  return std::min(e, kPi * luminance(radiance_));
+}
+
+float SphereLight::estimate(const Vec3& p, const Vec3& n) const {
+  Vec3 d = centre_ - p;
+  float dist2 = std::max(d.length2(), radius_ * radius_);
+  float e = luminance(radiance_) * kPi * radius_ * radius_ / dist2;
+  // The sphere may be partly below the horizon: the cosine to its centre, not below zero
+  // unless it is wholly below.
+  float c = receiverCosine(n, d / std::sqrt(d.length2() > 0 ? d.length2() : 1.0f));
+  float sinMax = std::sqrt(std::min(1.0f, radius_ * radius_ / dist2));
+  return std::min(e * std::max(c, sinMax * 0.5f), kPi * luminance(radiance_));
 }
 
 }  // namespace tessera

@@ -28,6 +28,9 @@ class Light {
                                             Vec2 u) const = 0;
   // Total emitted power (W), for choosing among many lights.
   virtual float power() const = 0;
+  // A cheap guess of the unoccluded irradiance (luminance) this light gives the point `p`
+  // with normal `n`, for choosing one light among several; never exact, never negative.
+  virtual float estimate(const Vec3& p, const Vec3& n) const = 0;
   virtual bool isDelta() const { return false; }
   virtual int zoneCount() const { return 1; }
 };
@@ -37,6 +40,7 @@ class PointLight final : public Light {
   PointLight(Vec3 position, Color intensity) : position_(position), intensity_(intensity) {}
   std::optional<LightSample> sample(const Vec3& p, const Vec3&, float, Vec2) const override;
   float power() const override { return 4 * kPi * luminance(intensity_); }
+  float estimate(const Vec3& p, const Vec3& n) const override;
   bool isDelta() const override { return true; }
 
  private:
@@ -50,6 +54,7 @@ class SpotLight final : public Light {
             float falloffDegrees);
   std::optional<LightSample> sample(const Vec3& p, const Vec3&, float, Vec2) const override;
   float power() const override;
+  float estimate(const Vec3& p, const Vec3& n) const override;
   bool isDelta() const override { return true; }
 
  private:
@@ -77,6 +82,7 @@ class AreaLight final : public Light {
   std::optional<LightSample> sample(const Vec3& p, const Vec3& n, float uZone,
                                     Vec2 u) const override;
   float power() const override;
+  float estimate(const Vec3& p, const Vec3& n) const override;
   int zoneCount() const override { return grid_ * grid_; }
   const PlanarShape& shape() const { return shape_; }
 
@@ -95,6 +101,7 @@ class SphereLight final : public Light {
   std::optional<LightSample> sample(const Vec3& p, const Vec3& n, float uZone,
                                     Vec2 u) const override;
   float power() const override { return luminance(radiance_) * kPi * 4 * kPi * radius_ * radius_; }
+  float estimate(const Vec3& p, const Vec3& n) const override;
 
  private:
   Vec3 centre_;

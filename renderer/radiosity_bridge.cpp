@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <limits>
+
 #include "renderer/proto_conversions.h"
+#include "renderer/radiosity/patch_mesh.h"
 #include "renderer/radiosity/radiosity_lookup.h"
 #include "renderer/radiosity/radiosity_settings_proto.h"
 #include "renderer/radiosity/radiosity_solve.h"
@@ -60,7 +64,42 @@ class SolutionView final : public RadiositySolutionView {
   std::vector<std::vector<RadiosityTriangleRef>> refs_;
 };
 
+// Form-factor rays per second on one core, for the plan's cost estimate (docs/PERFORMANCE.md:
+// 8-15 M/s for the hemicube on the shared 2-core machine).
+constexpr int kPlanRaysPerSecond = 10;
+
+double surfacesDiagonal(const std::vector<radiosity::RadiositySurface>& surfaces) {
+  Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const auto& s : surfaces)
+    for (const auto& p : s.positions)
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], p[c]);
+        hi[c] = std::max(hi[c], p[c]);
+      }
+  return lo.x <= hi.x ? (hi - lo).length() : 0.0;
+}
+
 }  // namespace
+
+radiosity::RadiositySettings radiositySettingsFor(const v1::RadiositySettings& proto, bool cheap,
+                                                  const RadiosityInput& input) {
+  radiosity::RadiositySettings s = radiosity::fromProto(proto);
+  if (!cheap) return s;
+  // The hybrid traces direct light and specular paths itself; radiosity only carries the
+  // smooth indirect term. At few samples per pixel noise outweighs the bias of coarse patches
+  // and a coarse hemicube (docs/PERFORMANCE.md, "time to accuracy"). Fields the scene sets
+  // are kept.
+  if (!(proto.patch_size() > 0))
+    s.patchSize = surfacesDiagonal(input.surfaces) / kHybridPatchDivisor;
+  if (!proto.has_hemicube_resolution()) {
+    s.hemicubeResolution = kHybridHemicubeResolution;
+    if (!proto.has_hemicube_origins())
+      s.hemicubeOrigins = std::max(1, std::min(4, s.hemicubeResolution / 2));
+  }
+  if (!proto.has_shooting_threshold()) s.shootingThreshold = kHybridShootingThreshold;
+  radiosity::validate(s);
+  return s;
+}
 
 // Defined here, beside its only caller, so that prepared_frame.cpp needs no radiosity headers.
 void PreparedFrame::attachRadiosity(std::unique_ptr<RadiositySolutionView> solution) {
@@ -144,6 +183,11 @@ RadiosityInput radiosityInput(const PreparedFrame& frame) {
 }
 
 void prepareRadiosity(PreparedFrame& frame, const RadiositySnapshots* snapshots) {
+  prepareRadiosity(frame, RadiosityMode::kSolve, snapshots);
+}
+
+void prepareRadiosity(PreparedFrame& frame, RadiosityMode mode,
+                      const RadiositySnapshots* snapshots) {
   RenderPlan& plan = frame.mutablePlan();
   const auto requested = frame.scene().render().integrator();
   bool explicitRadiosity =
@@ -158,12 +202,44 @@ void prepareRadiosity(PreparedFrame& frame, const RadiositySnapshots* snapshots)
                                  "disk and sphere lights are traced directly)");
       return;
     }
+    const uint32_t spp = frame.settings().samplesPerPixel;
+    if (spp > kAutoHybridMaxSamples) {
+      plan.integrator = IntegratorKind::kPath;
+      plan.notes.push_back(fmt::format(
+          "integrator: path (auto; diffuse interreflection at {} samples per pixel, more than "
+          "{}: there the path tracer's noise falls below the cheap hybrid's radiosity bias, "
+          "and it converges without bias)",
+          spp, kAutoHybridMaxSamples));
+      return;
+    }
     plan.integrator = IntegratorKind::kHybrid;
-    plan.notes.push_back(
-        "integrator: hybrid (auto; diffuse interreflection: radiosity for "
-        "diffuse indirect light, distributed ray tracing for direct light and specular paths)");
+    plan.notes.push_back(fmt::format(
+        "integrator: hybrid (auto; diffuse interreflection at {} samples per pixel, at most {}: "
+        "coarse radiosity for diffuse indirect light, distributed ray tracing for direct light "
+        "and specular paths, the fastest way to this image's noise level)",
+        spp, kAutoHybridMaxSamples));
   }
-  radiosity::RadiositySettings settings = radiosity::fromProto(frame.scene().render().radiosity());
+  radiosity::RadiositySettings settings =
+      radiositySettingsFor(frame.scene().render().radiosity(), !explicitRadiosity, input);
+  if (mode == RadiosityMode::kEstimate) {
+    // Meshing is cheap; the form factors are the cost: about one row per patch (progressive
+    // refinement shoots every patch that receives light; rows are cached), each row a hemicube
+    // of 3 res^2 rays or raySamples rays per receiver.
+    const radiosity::PatchMesh mesh =
+        radiosity::buildPatchMesh(input.surfaces, settings.patchSize, settings.maxPatches);
+    const double n = static_cast<double>(mesh.patches.size());
+    const double rays = settings.method == radiosity::FormFactorMethod::kHemicube
+                            ? n * 3.0 * settings.hemicubeResolution * settings.hemicubeResolution
+                            : n * n * settings.raySamples;
+    plan.notes.push_back(fmt::format(
+        "radiosity: {} patches of {:.4g} (hemicube {}, stop at {:.3g}% unshot); about {:.3g} M "
+        "form-factor rays, roughly {:.2g} s on one core at {} M rays/s (estimated, not solved "
+        "for the plan)",
+        mesh.patches.size(), mesh.patchSize, settings.hemicubeResolution,
+        100.0 * settings.shootingThreshold, rays * 1e-6, rays / (kPlanRaysPerSecond * 1e6),
+        kPlanRaysPerSecond));
+    return;
+  }
   std::shared_ptr<const radiosity::RadiositySolution> solution;
   if (snapshots && snapshots->every > 0 && snapshots->show) {
     // Solved afresh (not from the cache) so that every step can be shown.

@@ -3,12 +3,14 @@
 // radiosity surfaces (one per object and material), the solution is computed once per distinct
 // scene (a process-wide cache keyed by the solution hash), and a view of it is attached for
 // the `radiosity` and `hybrid` integrators.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "renderer/prepared_frame.h"
 #include "renderer/radiosity/radiosity_point_light.h"
+#include "renderer/radiosity/radiosity_settings.h"
 #include "renderer/radiosity/radiosity_surface.h"
 
 namespace tessera {
@@ -29,6 +31,17 @@ struct RadiosityInput {
 
 RadiosityInput radiosityInput(const PreparedFrame& frame);
 
+// Radiosity settings: the scene's, and with `cheap` (the hybrid that `auto` picks for few samples
+// per pixel) coarser defaults for the fields it leaves unset: patches of 1/kHybridPatchDivisor
+// of the scene's diagonal and a coarse hemicube. An explicit hybrid keeps the accurate defaults.
+inline constexpr double kHybridPatchDivisor = 8.0;
+inline constexpr int kHybridHemicubeResolution = 32;
+inline constexpr double kHybridShootingThreshold = 0.01;
+// `auto` picks the cheap hybrid up to this many samples per pixel, the path tracer above.
+inline constexpr uint32_t kAutoHybridMaxSamples = 64;
+radiosity::RadiositySettings radiositySettingsFor(const v1::RadiositySettings& proto, bool cheap,
+                                                  const RadiosityInput& input);
+
 // Decides whether the frame uses radiosity (an explicit radiosity/hybrid integrator, or "auto"
 // with diffuse surfaces and area emitters), solves and attaches it, and notes the decision and
 // the solve's report in the frame's plan.
@@ -41,5 +54,11 @@ struct RadiositySnapshots {
 };
 
 void prepareRadiosity(PreparedFrame& frame, const RadiositySnapshots* snapshots = nullptr);
+
+// kEstimate decides as kSolve does but only meshes the scene and notes the solve's expected
+// cost in the plan (`tessera plan`): no radiosity is attached.
+enum class RadiosityMode { kSolve, kEstimate };
+void prepareRadiosity(PreparedFrame& frame, RadiosityMode mode,
+                      const RadiositySnapshots* snapshots = nullptr);
 
 }  // namespace tessera

@@ -19,6 +19,13 @@ std::shared_ptr<const PreparedFrame> prepareFrame(const v1::Scene& scene,
   return prepared;
 }
 
+std::shared_ptr<const PreparedFrame> planFrame(const v1::Scene& scene,
+                                               const std::filesystem::path& assetRoot, int frame) {
+  auto prepared = std::make_shared<PreparedFrame>(scene, assetRoot, frame);
+  prepareRadiosity(*prepared, RadiosityMode::kEstimate);
+  return prepared;
+}
+
 std::vector<std::string> outputChannels(const v1::Scene& scene) {
   std::vector<std::string> names = {"R", "G", "B", "A"};
   for (const auto& c : scene.render().output().channels()) {
@@ -32,6 +39,17 @@ std::vector<std::string> outputChannels(const v1::Scene& scene) {
 }
 
 namespace {
+
+void addStats(RenderStats& into, const RenderStats& from) {
+  auto add = [](std::atomic<uint64_t>& a, const std::atomic<uint64_t>& b) {
+    a.fetch_add(b.load(std::memory_order_relaxed), std::memory_order_relaxed);
+  };
+  add(into.cameraRays, from.cameraRays);
+  add(into.shadowRays, from.shadowRays);
+  add(into.bounceRays, from.bounceRays);
+  add(into.samples, from.samples);
+  add(into.nonFiniteSamples, from.nonFiniteSamples);
+}
 
 struct PixelResult {
   double sum[3] = {0, 0, 0};
@@ -129,9 +147,13 @@ ImageBuffer renderRect(const PreparedFrame& frame, PixelRect rect, RenderStats* 
   tbb::parallel_for(tbb::blocked_range2d<int>(rect.y0, rect.y1, 8, rect.x0, rect.x1, 8),
                     [&](const tbb::blocked_range2d<int>& block) {
                       if (cancel && cancel->load(std::memory_order_relaxed)) return;
+                      // Counted per block and added once: shared counters bumped per ray
+                      // bounce their cache line between the cores.
+                      RenderStats local;
+                      RenderStats* counters = stats ? &local : nullptr;
                       for (int y = block.rows().begin(); y < block.rows().end(); ++y) {
                         for (int x = block.cols().begin(); x < block.cols().end(); ++x) {
-                          PixelResult r = renderPixel(frame, x, y, stats);
+                          PixelResult r = renderPixel(frame, x, y, counters);
                           int lx = x - rect.x0, ly = y - rect.y0;
                           double n = std::max<uint32_t>(r.count, 1);
                           for (int c = 0; c < 3; ++c)
@@ -154,6 +176,7 @@ ImageBuffer renderRect(const PreparedFrame& frame, PixelRect rect, RenderStats* 
                             }
                         }
                       }
+                      if (stats) addStats(*stats, local);
                     });
   return image;
 }

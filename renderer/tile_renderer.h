@@ -36,6 +36,10 @@ class PreparedFrame;  // scene geometry, lights, camera for one frame (Embree sc
 std::shared_ptr<const PreparedFrame> prepareFrame(const v1::Scene& scene,
                                                   const std::filesystem::path& assetRoot,
                                                   int frame);
+// The same frame for `tessera plan`: every decision made and noted, but the radiosity solve only
+// estimated (its cost noted), so the frame cannot render the radiosity or hybrid integrators.
+std::shared_ptr<const PreparedFrame> planFrame(const v1::Scene& scene,
+                                               const std::filesystem::path& assetRoot, int frame);
 
 // Channels a tile carries: "R","G","B","A" then the layers asked for in render.output.channels.
 std::vector<std::string> outputChannels(const v1::Scene& scene);

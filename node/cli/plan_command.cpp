@@ -24,7 +24,7 @@ void registerPlanCommand(CLI::App& app, int& exitCode) {
     v1::Scene scene = loadSceneFile(args->scene);
     applyOverrides(args->overrides, scene);
     auto root = std::filesystem::absolute(args->scene).parent_path();
-    auto frame = prepareFrame(scene, root, args->frame);
+    auto frame = planFrame(scene, root, args->frame);  // radiosity estimated, not solved
     const auto& s = frame->settings();
     fmt::print("scene: {}\n", args->scene);
     fmt::print("image: {}x{}, {} samples per pixel (grid {}x{} per set){}, max depth {}\n",

@@ -111,6 +111,21 @@ TEST(Plan, RadiosityOnlyWhereDiffuseSurfacesAndAreaEmittersMeet) {
   }
 }
 
+TEST(Plan, PlanningEstimatesTheRadiositySolveWithoutSolvingIt) {
+  v1::Scene s = baseScene();
+  s.mutable_render()->set_integrator(v1::INTEGRATOR_AUTO);
+  auto planned = planFrame(s, ".", 0);
+  EXPECT_EQ(planned->plan().integrator, IntegratorKind::kHybrid);
+  EXPECT_EQ(planned->radiosity(), nullptr);  // nothing was solved
+  bool estimated = false;
+  for (const auto& n : planned->plan().notes)
+    estimated |= n.find("estimated, not solved") != std::string::npos &&
+                 n.find("patches") != std::string::npos;
+  EXPECT_TRUE(estimated);
+  // The same decision as the render's.
+  EXPECT_EQ(prepareFrame(s, ".", 0)->plan().integrator, planned->plan().integrator);
+}
+
 TEST(Plan, OutputCarriesOnlyTheChannelsAskedFor) {
   v1::Scene s = baseScene();
   EXPECT_EQ(outputChannels(s), (std::vector<std::string>{"R", "G", "B", "A"}));

@@ -1,11 +1,13 @@
 #include "scheduler/frame_assembler.h"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <stdexcept>
 
 #include "renderer/image_io/exr_file.h"
 #include "renderer/image_io/exr_memory.h"
+#include "renderer/image_io/image_io_error.h"
 #include "renderer/image_io/png_preview.h"
 #include "renderer/image_io/tiled_frame_writer.h"
 #include "scheduler/output_pattern.h"
@@ -23,6 +25,21 @@ ExrWriteOptions frameWriteOptions(const JobRecord& job) {
   return options;
 }
 
+// A master killed while writing `finalPath` left "<name>.<pid>-<n>.partial.exr" or ".tmp" files
+// beside it (atomic_output_path.h); only this master writes there, so those of other processes
+// are dead.
+void removeStaleTemporaries(const std::filesystem::path& finalPath) {
+  const std::string prefix = finalPath.filename().string() + ".";
+  const std::string ours = prefix + std::to_string(::getpid()) + "-";
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(finalPath.parent_path(), error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with(prefix) && !name.starts_with(ours) &&
+        (name.ends_with(".tmp") || name.ends_with(".partial.exr")))
+      std::filesystem::remove(entry.path(), error);
+  }
+}
+
 }  // namespace
 
 std::string FrameAssembler::assemble(const JobRecord& job, const Task& assembly,
@@ -31,6 +48,8 @@ std::string FrameAssembler::assemble(const JobRecord& job, const Task& assembly,
       framePath(job.spec.output_pattern(), assembly.frame, job.frameCount() > 1);
   const std::filesystem::path target = outputRoot_ / relative;
   std::filesystem::create_directories(target.parent_path());
+  removeStaleTemporaries(target);
+  if (job.spec.write_preview()) removeStaleTemporaries(outputRoot_ / previewPath(relative));
   TiledFrameSpec spec;
   spec.width = job.width;
   spec.height = job.height;
@@ -39,12 +58,33 @@ std::string FrameAssembler::assemble(const JobRecord& job, const Task& assembly,
   spec.options = frameWriteOptions(job);
   // One tile in memory at a time; the writer aborts its partial file if anything throws.
   TiledFrameWriter writer(target, spec);
+  std::vector<TaskId> redo;
+  std::string firstProblem;
   for (const Task& tile : tiles) {
     if (tile.state != TaskState::Done)
       throw std::runtime_error(fmt::format("frame {} of job {}: tile task {} is not done",
                                            assembly.frame, job.id, tile.id));
-    const ExrImage decoded = decodeExr(spool_.read(job.id, tile.id));
-    writer.writeTile(decoded.image, {tile.x0, tile.y0});
+    // Every unusable tile is found in one pass, so they are all rendered again together.
+    try {
+      const ExrImage decoded = decodeExr(spool_.read(job.id, tile.id));
+      if (decoded.origin.x != tile.x0 || decoded.origin.y != tile.y0 ||
+          decoded.image.width != tile.width() || decoded.image.height != tile.height())
+        throw SpoolTileUnusable(tile.id,
+                                fmt::format("spooled tile of task {} is not its tile", tile.id));
+      if (redo.empty()) writer.writeTile(decoded.image, {tile.x0, tile.y0});
+    } catch (const SpoolTileUnusable& unusable) {
+      if (redo.empty()) firstProblem = unusable.what();
+      redo.push_back(tile.id);
+    } catch (const ImageIoError& damaged) {
+      if (redo.empty()) firstProblem = damaged.what();
+      redo.push_back(tile.id);
+    }
+  }
+  if (!redo.empty()) {
+    writer.abort();
+    throw TilesToRedo(redo,
+                      fmt::format("frame {} of job {}: {} spooled tile(s) unusable, first: {}",
+                                  assembly.frame, job.id, redo.size(), firstProblem));
   }
   writer.finish();
   if (job.spec.write_preview()) {

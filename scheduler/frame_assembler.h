@@ -3,6 +3,7 @@
 // preview beside it when the job asks for one). Tiles are combined in the graph's fixed order, so
 // the bytes of the frame do not depend on which worker sent which tile first.
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -12,14 +13,22 @@
 
 namespace tessera::scheduler {
 
+// Finished tiles whose spooled files turned out missing or damaged: render them again.
+struct TilesToRedo : std::runtime_error {
+  TilesToRedo(std::vector<TaskId> ids, const std::string& message)
+      : std::runtime_error(message), taskIds(std::move(ids)) {}
+  std::vector<TaskId> taskIds;
+};
+
 class FrameAssembler {
  public:
   FrameAssembler(std::filesystem::path outputRoot, const TileSpool& spool)
       : outputRoot_(std::move(outputRoot)), spool_(spool) {}
 
   // Writes frame `assembly.frame` of `job` from `tiles` (all done, in graph order) and returns
-  // its path relative to the output root. Throws ImageIoError / std::runtime_error naming the
-  // file on failure; nothing partial is left at the output path.
+  // its path relative to the output root. Throws TilesToRedo listing every unusable spooled
+  // tile, ImageIoError / std::runtime_error naming the file on other failures; nothing partial
+  // is left at the output path.
   std::string assemble(const JobRecord& job, const Task& assembly,
                        const std::vector<Task>& tiles) const;
 

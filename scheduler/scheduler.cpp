@@ -292,7 +292,21 @@ void Scheduler::releaseLease(const std::string& leaseId, const std::string& reas
   if (store_) store_->deleteLease(leaseId);
 }
 
+void Scheduler::forgiveStall(int64_t now) {
+  if (options_.stallThresholdMs <= 0 || lastTickMs_ < 0) return;
+  if (now - lastTickMs_ <= options_.stallThresholdMs) return;
+  // Workers could not reach a stalled master; give them a full period, as after a restart.
+  const int64_t deadline = now + options_.leaseDurationMs;
+  for (auto& [id, lease] : leases_) {
+    if (lease.deadlineMs >= deadline) continue;
+    lease.deadlineMs = deadline;
+    expiryQueue_.push({deadline, id});
+  }
+  lastTickMs_ = now;
+}
+
 void Scheduler::expireLocked(int64_t now) {
+  forgiveStall(now);
   StoreBatch batch(expiryQueue_.empty() || expiryQueue_.top().first > now ? nullptr : store_);
   while (!expiryQueue_.empty() && expiryQueue_.top().first <= now) {
     const auto [deadline, leaseId] = expiryQueue_.top();
@@ -310,7 +324,9 @@ void Scheduler::expireLocked(int64_t now) {
 
 void Scheduler::expireLeases() {
   std::lock_guard lock(mutex_);
-  expireLocked(clock_.nowMs());
+  const int64_t now = clock_.nowMs();
+  expireLocked(now);
+  lastTickMs_ = now;
   if (store_) store_->flush();
 }
 
@@ -366,11 +382,12 @@ void Scheduler::makeReady(Task& task, JobEntry& job) {
     job.ready.push_back(task.id);
 }
 
-void Scheduler::complete(const std::string& leaseId) {
+void Scheduler::complete(const std::string& leaseId, const std::function<void()>& commitResult) {
   std::lock_guard lock(mutex_);
   const int64_t now = clock_.nowMs();
   expireLocked(now);
   const Lease lease = validLease(leaseId, now);
+  if (commitResult) commitResult();
   StoreBatch batch(store_);
   releaseLease(leaseId, "already completed");
   // The other copy of a backed-up task stops; its result will be refused.
@@ -391,7 +408,10 @@ bool Scheduler::failLocked(Task& task, const std::string& workerId, const std::s
   if (!workerId.empty() && ++job.failuresByWorker[workerId] >= options_.blocklistAfterFailures)
     job.blocklist.insert(workerId);
   if (isFinal(job.record.state)) return false;
-  if (task.attempts >= job.record.maxAttempts) {
+  const int maxAttempts = task.kind == TaskKind::Assembly
+                              ? std::max(job.record.maxAttempts, options_.maxAssemblyAttempts)
+                              : job.record.maxAttempts;
+  if (task.attempts >= maxAttempts) {
     task.state = TaskState::Failed;
     if (store_) store_->updateTask(task);
     endJob(job, v1::JOB_FAILED,
@@ -450,9 +470,13 @@ void Scheduler::cancel(const std::string& jobId) {
 
 std::optional<Task> Scheduler::takeAssembly() {
   std::lock_guard lock(mutex_);
-  if (assemblyReady_.empty()) return std::nullopt;
-  Task& task = tasks_.at(assemblyReady_.front());
-  assemblyReady_.pop_front();
+  const int64_t now = clock_.nowMs();
+  // A failed assembly waits out its backoff; other frames may go first meanwhile.
+  auto next = std::find_if(assemblyReady_.begin(), assemblyReady_.end(),
+                           [&](TaskId id) { return tasks_.at(id).notBeforeMs <= now; });
+  if (next == assemblyReady_.end()) return std::nullopt;
+  Task& task = tasks_.at(*next);
+  assemblyReady_.erase(next);
   task.state = TaskState::Leased;
   if (store_) store_->updateTask(task);
   return task;
@@ -477,6 +501,64 @@ void Scheduler::failAssembly(TaskId assemblyTaskId, const std::string& error) {
   if (task.state != TaskState::Leased) return;
   StoreBatch batch(store_);
   failLocked(task, "", error, true);
+}
+
+void Scheduler::redoTiles(TaskId assemblyTaskId, const std::vector<TaskId>& tileIds,
+                          const std::string& reason) {
+  std::lock_guard lock(mutex_);
+  Task& assembly = tasks_.at(assemblyTaskId);
+  JobEntry& job = entry(assembly.jobId);
+  if (assembly.state != TaskState::Leased || isFinal(job.record.state)) return;
+  StoreBatch batch(store_);
+  int redone = 0;
+  for (TaskId id : tileIds) {
+    Task& tile = tasks_.at(id);
+    if (tile.state != TaskState::Done || tile.jobId != assembly.jobId) continue;
+    tile.state = TaskState::Ready;
+    tile.notBeforeMs = 0;
+    tile.lastError = reason;
+    if (store_) store_->updateTask(tile);
+    job.tilesDone--;
+    job.ready.push_front(id);  // the frame waits for it: render it first
+    ++redone;
+  }
+  pendingDependencies_[assemblyTaskId] += redone;
+  assembly.state = redone > 0 ? TaskState::Waiting : TaskState::Ready;
+  if (store_) store_->updateTask(assembly);
+  if (redone == 0) assemblyReady_.push_back(assemblyTaskId);
+  notifyChange();
+}
+
+v1::JobStatus Scheduler::retry(const std::string& jobId) {
+  std::lock_guard lock(mutex_);
+  JobEntry& job = entry(jobId);
+  if (job.record.state != v1::JOB_FAILED && job.record.state != v1::JOB_CANCELLED)
+    throw JobNotRetryable(fmt::format("job {} is {}: only a failed or cancelled job is retried",
+                                      jobId, v1::JobState_Name(job.record.state)));
+  StoreBatch batch(store_);
+  job.failuresByWorker.clear();
+  job.blocklist.clear();
+  // Tasks in graph (id) order, so that the ready queue keeps its order.
+  std::vector<TaskId> ids;
+  for (const auto& [id, task] : tasks_)
+    if (task.jobId == jobId && task.state != TaskState::Done) ids.push_back(id);
+  std::sort(ids.begin(), ids.end());
+  for (TaskId id : ids) {
+    Task& task = tasks_.at(id);
+    task.attempts = 0;
+    task.notBeforeMs = 0;
+    if (pendingDependencies_[id] > 0) {
+      task.state = TaskState::Waiting;
+      if (store_) store_->updateTask(task);
+    } else {
+      makeReady(task, job);
+    }
+  }
+  job.record.state = job.tilesDone > 0 || job.framesDone > 0 ? v1::JOB_RUNNING : v1::JOB_QUEUED;
+  job.record.error.clear();
+  if (store_) store_->updateJobState(jobId, job.record.state, "");
+  notifyChange();
+  return statusLocked(job);
 }
 
 JobRecord Scheduler::job(const std::string& jobId) const {
@@ -525,6 +607,22 @@ std::vector<v1::JobStatus> Scheduler::list(bool includeFinished) const {
     if (includeFinished || !isFinal(job.record.state)) all.push_back(statusLocked(job));
   }
   return all;
+}
+
+Scheduler::JobPage Scheduler::listPage(bool includeFinished, int64_t afterSeq, size_t limit) const {
+  std::lock_guard lock(mutex_);
+  JobPage page;
+  for (const auto& id : jobOrder_) {
+    const JobEntry& job = jobs_.at(id);
+    if (job.record.seq <= afterSeq || (!includeFinished && isFinal(job.record.state))) continue;
+    if (page.jobs.size() >= limit) {
+      page.more = true;
+      break;
+    }
+    page.jobs.push_back(statusLocked(job));
+    page.lastSeq = job.record.seq;
+  }
+  return page;
 }
 
 std::vector<Task> Scheduler::tilesOfFrame(const std::string& jobId, int frame) const {

@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -34,6 +35,13 @@ struct SchedulerOptions {
   // (once it has run this long and longer than the job's mean task): the first result wins. This
   // cuts the end-of-job tail left by slow or silently dead workers. 0 disables backups.
   int64_t backupMinAgeMs = 5000;
+  // Assembly fails for the master's reasons (a full disk), not a worker's: it gets more tries,
+  // with the same backoff, before the job fails (about three minutes with the defaults).
+  int maxAssemblyAttempts = 12;
+  // A gap this long between expireLeases() calls means the master itself stalled (stopped,
+  // swapped out): leases then get a fresh period instead of being charged to their tasks.
+  // 0 turns the check off (tests that drive time by hand).
+  int64_t stallThresholdMs = 0;
 };
 
 // Why a result or heartbeat for a lease is refused.
@@ -46,6 +54,11 @@ struct LeaseRefused : std::runtime_error {
 };
 
 struct JobNotFound : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Only a failed or cancelled job can be retried.
+struct JobNotRetryable : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
@@ -81,9 +94,11 @@ class Scheduler {
   // The task a lease covers, if the lease is valid now. Throws LeaseRefused.
   Task checkLease(const std::string& leaseId);
 
-  // Accepts the result of a leased task (after the caller stored it). Throws LeaseRefused when
-  // the lease stopped being valid meanwhile; the result must then be discarded.
-  void complete(const std::string& leaseId);
+  // Accepts the result of a leased task. `commitResult` (publishing the stored result) runs
+  // under the scheduler's lock after the lease is checked, so a result is published only under
+  // a valid lease. Throws LeaseRefused when the lease is no longer valid (nothing published),
+  // or whatever `commitResult` throws (the lease stays as it was).
+  void complete(const std::string& leaseId, const std::function<void()>& commitResult = {});
 
   // A leased task failed (worker error or a refused result). Returns true when it will be
   // retried, false when its attempts are exhausted and the job failed. Throws LeaseRefused.
@@ -100,10 +115,25 @@ class Scheduler {
   std::optional<Task> takeAssembly();
   void finishAssembly(TaskId assemblyTaskId, const std::string& output);
   void failAssembly(TaskId assemblyTaskId, const std::string& error);
+  // Assembly found these finished tiles missing or damaged: they are rendered again (no
+  // attempt charged) and the assembly waits for them.
+  void redoTiles(TaskId assemblyTaskId, const std::vector<TaskId>& tileIds,
+                 const std::string& reason);
+
+  // Puts a failed or cancelled job back to work: unfinished tasks get their attempts back.
+  // Throws JobNotFound or JobNotRetryable.
+  v1::JobStatus retry(const std::string& jobId);
 
   JobRecord job(const std::string& jobId) const;         // throws JobNotFound
   v1::JobStatus status(const std::string& jobId) const;  // throws JobNotFound
   std::vector<v1::JobStatus> list(bool includeFinished) const;
+  // At most `limit` jobs submitted after the one numbered `afterSeq`, in submission order.
+  struct JobPage {
+    std::vector<v1::JobStatus> jobs;
+    int64_t lastSeq = 0;  // of the last job in `jobs`
+    bool more = false;    // further jobs follow
+  };
+  JobPage listPage(bool includeFinished, int64_t afterSeq, size_t limit) const;
   // Finished tile tasks of a frame in graph (row-major) order: the fixed assembly order.
   std::vector<Task> tilesOfFrame(const std::string& jobId, int frame) const;
   Task task(TaskId id) const;
@@ -139,6 +169,7 @@ class Scheduler {
   void makeReady(Task& task, JobEntry& job);
   void promoteDelayed(JobEntry& job, int64_t now);
   void expireLocked(int64_t now);
+  void forgiveStall(int64_t now);
   bool liftBlocklistIfEveryWorkerIsOnIt(JobEntry& job, int64_t now);
   Lease grantLease(Task& task, JobEntry& job, const std::string& workerId, int64_t now);
   std::optional<LeaseGrant> backupLease(const std::string& workerId, int64_t now);
@@ -176,6 +207,7 @@ class Scheduler {
   int64_t nextJobSeq_ = 1;
   TaskId nextTaskId_ = 1;
   uint64_t tilesAccepted_ = 0;
+  int64_t lastTickMs_ = -1;  // last expireLeases() call, for stall detection
   std::mt19937_64 leaseRandom_;
 };
 

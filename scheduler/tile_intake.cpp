@@ -48,9 +48,12 @@ void TileIntake::accept(const std::string& leaseId, std::string_view exrBytes) {
     scheduler_.fail(leaseId, rejected.what());
     throw;
   }
-  // Spool first, then mark done: a crash in between only costs one re-render of this tile.
-  spool_.write(task.jobId, task.id, exrBytes);
-  scheduler_.complete(leaseId);
+  // Durable and verified first (SpoolWriteError leaves the lease as it was, so the worker may
+  // send again); then published and marked done in one step under the still valid lease. A
+  // refusal in between removes the staged file. A crash between publishing and the store's
+  // commit costs one re-render of this tile.
+  TileSpool::Staged staged = spool_.stage(task.jobId, task.id, exrBytes);
+  scheduler_.complete(leaseId, [&] { staged.publish(); });
 }
 
 }  // namespace tessera::scheduler

@@ -20,7 +20,8 @@ class TileIntake {
  public:
   TileIntake(Scheduler& scheduler, const TileSpool& spool) : scheduler_(scheduler), spool_(spool) {}
 
-  // Throws LeaseRefused (nothing changes) or TileRejected (the task is requeued).
+  // Throws LeaseRefused (nothing changes), TileRejected (the task is requeued) or
+  // SpoolWriteError (nothing stored; the lease stands and the upload may be sent again).
   void accept(const std::string& leaseId, std::string_view exrBytes);
 
  private:

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <vector>
 
 #include "test_job.h"
@@ -49,6 +50,17 @@ TEST(TaskGraph, AssemblyOfAFrameDependsOnExactlyItsTiles) {
     EXPECT_EQ(assembly.dependencies, tilesOfFrame);
   }
   EXPECT_EQ(assemblies, 2);
+}
+
+TEST(TaskGraph, FramesEndingAtTheLargestFrameNumberStop) {
+  JobRecord job = testing::smallJob(1);
+  job.frameStart = std::numeric_limits<int>::max() - 1;
+  job.frameEnd = std::numeric_limits<int>::max();
+  TaskId next = 1;
+  const std::vector<Task> tasks = buildTaskGraph(job, next);
+  ASSERT_EQ(tasks.size(), 2u * (12 + 1));
+  EXPECT_EQ(tasks.front().frame, std::numeric_limits<int>::max() - 1);
+  EXPECT_EQ(tasks.back().frame, std::numeric_limits<int>::max());
 }
 
 TEST(TaskGraph, ImageSmallerThanATileIsOneClippedTile) {

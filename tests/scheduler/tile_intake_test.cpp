@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cerrno>
+
 #include "scheduler/manual_clock.h"
 #include "test_job.h"
 #include "tile_fixture.h"
@@ -65,6 +67,45 @@ TEST_F(TileIntakeTest, StaleLeaseIsRefusedAndNothingIsWritten) {
   EXPECT_THROW(intake->accept(grant.lease.id, testing::tileBytes(grant.task)), LeaseRefused);
   EXPECT_FALSE(std::filesystem::exists(spool->path(jobId, grant.task.id)));
   EXPECT_EQ(scheduler.task(grant.task.id).state, TaskState::Ready);
+}
+
+// Writing the tile takes so long that the lease runs out meanwhile (a slow disk, a stop).
+class ClockAdvancingOps final : public FileOps {
+ public:
+  ClockAdvancingOps(ManualClock& clock, int64_t byMs) : clock_(clock), byMs_(byMs) {}
+  int fsync(int fd) const override {
+    clock_.advanceMs(byMs_);
+    return ::fsync(fd);
+  }
+
+ private:
+  ManualClock& clock_;
+  int64_t byMs_;
+};
+
+TEST_F(TileIntakeTest, AnUploadRefusedAfterItsWriteLeavesNoSpoolFile) {
+  TileSpool slow(directory / "spool",
+                 std::make_shared<ClockAdvancingOps>(clock, SchedulerOptions{}.leaseDurationMs));
+  TileIntake intake(scheduler, slow);
+  EXPECT_THROW(intake.accept(grant.lease.id, testing::tileBytes(grant.task)), LeaseRefused);
+  EXPECT_FALSE(std::filesystem::exists(slow.path(jobId, grant.task.id)));
+  EXPECT_TRUE(std::filesystem::is_empty(slow.path(jobId, grant.task.id).parent_path()));
+  EXPECT_EQ(scheduler.status(jobId).tiles_done(), 0u);
+}
+
+TEST_F(TileIntakeTest, AFailedSpoolWriteKeepsTheLeaseSoTheTileCanBeSentAgain) {
+  struct NoSpace final : FileOps {
+    ssize_t write(int, const void*, size_t) const override {
+      errno = ENOSPC;
+      return -1;
+    }
+  };
+  TileSpool full(directory / "spool", std::make_shared<NoSpace>());
+  TileIntake failing(scheduler, full);
+  EXPECT_THROW(failing.accept(grant.lease.id, testing::tileBytes(grant.task)), SpoolWriteError);
+  EXPECT_EQ(scheduler.task(grant.task.id).attempts, 0);
+  intake->accept(grant.lease.id, testing::tileBytes(grant.task));  // space is back
+  EXPECT_EQ(scheduler.status(jobId).tiles_done(), 1u);
 }
 
 TEST_F(TileIntakeTest, WrongSizeIsRefused) {

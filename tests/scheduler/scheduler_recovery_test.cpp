@@ -1,0 +1,158 @@
+// What the scheduler does when the master, not a worker, is at fault: an assembly that fails
+// backs off, a job that failed can be retried, tiles lost from the spool are rendered again, and
+// a master that stalled does not charge its stall to the tasks.
+#include <gtest/gtest.h>
+
+#include "scheduler/manual_clock.h"
+#include "scheduler/scheduler.h"
+#include "test_job.h"
+
+namespace tessera::scheduler {
+namespace {
+
+SchedulerOptions recoveryOptions() {
+  SchedulerOptions options;
+  options.leaseDurationMs = 10000;
+  options.backoffBaseMs = 1000;
+  options.backoffMaxMs = 8000;
+  options.maxAssemblyAttempts = 6;
+  return options;
+}
+
+class SchedulerRecovery : public ::testing::Test {
+ protected:
+  void finishTiles() {
+    while (auto grant = scheduler.lease("w1")) scheduler.complete(grant->lease.id);
+  }
+
+  ManualClock clock;
+  Scheduler scheduler{clock, nullptr, recoveryOptions()};
+};
+
+TEST_F(SchedulerRecovery, AFailedAssemblyWaitsOutADoublingBackoff) {
+  const std::string id = scheduler.submit(testing::smallJob(1, 1, 2));
+  finishTiles();
+  int64_t expectedWait = 1000;
+  for (int attempt = 1; attempt < 6; ++attempt) {
+    auto assembly = scheduler.takeAssembly();
+    ASSERT_TRUE(assembly) << "attempt " << attempt;
+    scheduler.failAssembly(assembly->id, "No space left on device");
+    EXPECT_EQ(scheduler.status(id).state(), v1::JOB_RUNNING) << "attempt " << attempt;
+    // Not again at once, and not a millisecond before the backoff ends.
+    EXPECT_FALSE(scheduler.takeAssembly()) << "attempt " << attempt;
+    clock.advanceMs(expectedWait - 1);
+    EXPECT_FALSE(scheduler.takeAssembly()) << "attempt " << attempt;
+    clock.advanceMs(1);
+    expectedWait = std::min<int64_t>(expectedWait * 2, 8000);
+  }
+  // The last of maxAssemblyAttempts (more than the job's two) fails the job.
+  auto last = scheduler.takeAssembly();
+  ASSERT_TRUE(last);
+  scheduler.failAssembly(last->id, "No space left on device");
+  EXPECT_EQ(scheduler.status(id).state(), v1::JOB_FAILED);
+  EXPECT_NE(scheduler.status(id).error().find("No space left"), std::string::npos);
+}
+
+TEST_F(SchedulerRecovery, AFailedJobIsRetriedKeepingItsFinishedTiles) {
+  const std::string id = scheduler.submit(testing::smallJob(2, 1, 1));
+  for (int i = 0; i < 13; ++i) scheduler.complete(scheduler.lease("w1")->lease.id);
+  const auto doomed = scheduler.lease("w1");
+  EXPECT_FALSE(scheduler.fail(doomed->lease.id, "renderer crashed"));
+  ASSERT_EQ(scheduler.status(id).state(), v1::JOB_FAILED);
+  EXPECT_THROW(scheduler.lease("w1").value(), std::bad_optional_access);
+
+  const v1::JobStatus retried = scheduler.retry(id);
+  EXPECT_EQ(retried.state(), v1::JOB_RUNNING);
+  EXPECT_EQ(retried.tiles_done(), 13u);
+  EXPECT_TRUE(retried.error().empty());
+  EXPECT_EQ(scheduler.task(doomed->task.id).attempts, 0);
+  int leased = 0;
+  while (auto grant = scheduler.lease("w1")) {
+    scheduler.complete(grant->lease.id);
+    ++leased;
+  }
+  EXPECT_EQ(leased, 24 - 13);  // only the unfinished tiles, each once
+  while (auto assembly = scheduler.takeAssembly()) scheduler.finishAssembly(assembly->id, "f");
+  EXPECT_EQ(scheduler.status(id).state(), v1::JOB_DONE);
+  EXPECT_THROW(scheduler.retry(id), JobNotRetryable);
+  EXPECT_THROW(scheduler.retry("j-404"), JobNotFound);
+}
+
+TEST_F(SchedulerRecovery, ACancelledJobCanBeRetried) {
+  const std::string id = scheduler.submit(testing::smallJob(1));
+  const auto held = scheduler.lease("w1");
+  scheduler.cancel(id);
+  EXPECT_THROW(scheduler.retry(scheduler.submit(testing::smallJob(1))), JobNotRetryable);
+  EXPECT_EQ(scheduler.retry(id).state(), v1::JOB_QUEUED);
+  EXPECT_THROW(scheduler.complete(held->lease.id), LeaseRefused);  // the old lease stays dead
+  int leased = 0;
+  while (auto grant = scheduler.lease("w1")) {
+    if (grant->task.jobId != id) continue;
+    scheduler.complete(grant->lease.id);
+    ++leased;
+  }
+  EXPECT_EQ(leased, 12);
+}
+
+TEST_F(SchedulerRecovery, TilesLostFromTheSpoolAreRenderedAgainWithoutFailingTheFrame) {
+  const std::string id = scheduler.submit(testing::smallJob(1, 1, 1));
+  finishTiles();
+  auto assembly = scheduler.takeAssembly();
+  ASSERT_TRUE(assembly);
+  const auto tiles = scheduler.tilesOfFrame(id, 1);
+  scheduler.redoTiles(assembly->id, {tiles[2].id, tiles[7].id}, "spooled tile missing");
+  EXPECT_EQ(scheduler.status(id).state(), v1::JOB_RUNNING);
+  EXPECT_EQ(scheduler.status(id).tiles_done(), 10u);
+  EXPECT_FALSE(scheduler.takeAssembly());  // waits for the two tiles
+  std::vector<TaskId> again;
+  while (auto grant = scheduler.lease("w1")) {
+    again.push_back(grant->task.id);
+    EXPECT_EQ(grant->task.attempts, 0);  // not the worker's fault: nothing charged
+    scheduler.complete(grant->lease.id);
+  }
+  EXPECT_EQ(again, (std::vector<TaskId>{tiles[7].id, tiles[2].id}));
+  auto second = scheduler.takeAssembly();
+  ASSERT_TRUE(second);
+  scheduler.finishAssembly(second->id, "frame");
+  EXPECT_EQ(scheduler.status(id).state(), v1::JOB_DONE);
+}
+
+TEST(SchedulerStall, AMasterStallDoesNotChargeAttemptsToLeasedTasks) {
+  ManualClock clock;
+  SchedulerOptions options = recoveryOptions();
+  options.stallThresholdMs = 2000;
+  Scheduler scheduler(clock, nullptr, options);
+  const std::string id = scheduler.submit(testing::smallJob(1, 1, 1));
+  scheduler.expireLeases();
+  const auto grant = scheduler.lease("w1");
+  for (int i = 0; i < 5; ++i) {  // the housekeeper ticks; the worker beats
+    clock.advanceMs(100);
+    scheduler.expireLeases();
+  }
+  // The master stops for longer than a lease; the first call after it is a worker's.
+  clock.advanceMs(30000);
+  const HeartbeatResult beat = scheduler.heartbeat("w1", {grant->lease.id});
+  EXPECT_TRUE(beat.stopLeaseIds.empty());
+  scheduler.expireLeases();
+  EXPECT_EQ(scheduler.task(grant->task.id).attempts, 0);
+  EXPECT_EQ(scheduler.status(id).state(), v1::JOB_RUNNING);
+  EXPECT_NO_THROW(scheduler.complete(grant->lease.id));
+}
+
+TEST(SchedulerStall, AWorkerThatStopsBeatingWhileTheMasterRunsStillLosesItsLease) {
+  ManualClock clock;
+  SchedulerOptions options = recoveryOptions();
+  options.stallThresholdMs = 2000;
+  Scheduler scheduler(clock, nullptr, options);
+  scheduler.submit(testing::smallJob(1, 1, 3));
+  const auto grant = scheduler.lease("w1");
+  for (int i = 0; i < 120; ++i) {  // 12 s of ticks, no heartbeat
+    clock.advanceMs(100);
+    scheduler.expireLeases();
+  }
+  EXPECT_EQ(scheduler.task(grant->task.id).attempts, 1);
+  EXPECT_THROW(scheduler.complete(grant->lease.id), LeaseRefused);
+}
+
+}  // namespace
+}  // namespace tessera::scheduler

@@ -1,13 +1,16 @@
 #include "renderer/obj_import.h"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <tiny_obj_loader.h>
 
 #include <cmath>
 #include <map>
+#include <sstream>
 #include <tuple>
 
 #include "renderer/scene_error.h"
+#include "renderer/util/confined_path.h"
 
 namespace tessera {
 namespace {
@@ -27,6 +30,35 @@ void addMtlTextures(const tinyobj::material_t& mat, v1::Material* m) {
   if (!mat.bump_texname.empty() && mat.bump_texopt.bump_multiplier != 1.0f)
     m->set_bump_scale(mat.bump_texopt.bump_multiplier);
 }
+// Opens `mtllib` files relative to the OBJ, beneath the asset root only.
+class ConfinedMaterialReader : public tinyobj::MaterialReader {
+ public:
+  ConfinedMaterialReader(std::filesystem::path root, std::filesystem::path directory)
+      : root_(std::move(root)), directory_(std::move(directory)) {}
+
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* materialMap, std::string* warning,
+                  std::string* error) override {
+    const std::filesystem::path file = (directory_ / name).lexically_normal();
+    struct stat info {};
+    if (::lstat(file.c_str(), &info) != 0) return false;  // tinyobjloader warns and goes on
+    try {
+      std::istringstream text(readConfined(root_, file.string(), "mtllib " + name));
+      tinyobj::LoadMtl(materialMap, materials, &text, warning, error);
+      return true;
+    } catch (const ConfinedPathError& refused) {
+      refused_ = refused.what();
+      return false;
+    }
+  }
+  const std::string& refused() const { return refused_; }
+
+ private:
+  std::filesystem::path root_;
+  std::filesystem::path directory_;
+  std::string refused_;
+};
+
 }  // namespace
 
 v1::Material materialFromMtl(const std::string& name, const float kd[3], const float ks[3],
@@ -64,22 +96,33 @@ v1::Material materialFromMtl(const std::string& name, const float kd[3], const f
   return m;
 }
 
-ObjModel importObj(const std::filesystem::path& path) {
+ObjModel importObj(const std::filesystem::path& path, const std::filesystem::path& assetRoot) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw SceneError(fmt::format("{}: no such OBJ file", path.string()));
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
-  config.mtl_search_path = path.parent_path().string();
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path.string(), config)) {
-    std::string err = reader.Error();
+  const std::filesystem::path directory = std::filesystem::absolute(path).parent_path();
+  const std::filesystem::path root = assetRoot.empty() ? directory : assetRoot;
+  std::istringstream objText;
+  try {
+    objText.str(readConfined(root, std::filesystem::absolute(path).string(), path.string()));
+  } catch (const ConfinedPathError& refused) {
+    throw SceneError(refused.what());
+  }
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::string warning, err;
+  ConfinedMaterialReader materialReader(root, directory);
+  const bool parsed =
+      tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &err, &objText, &materialReader);
+  if (!materialReader.refused().empty())
+    throw SceneError(fmt::format("{}: {}", path.string(), materialReader.refused()));
+  if (!parsed) {
     while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
     throw SceneError(fmt::format("{}: cannot read OBJ: {}", path.string(), err));
   }
-  const auto& attrib = reader.GetAttrib();
   ObjModel model;
-  for (const auto& mat : reader.GetMaterials()) {
+  for (const auto& mat : materials) {
     model.materials.push_back(materialFromMtl(mat.name, mat.diffuse, mat.specular,
                                               mat.transmittance, mat.emission, mat.shininess,
                                               mat.ior, mat.dissolve, mat.illum));
@@ -89,7 +132,7 @@ ObjModel importObj(const std::filesystem::path& path) {
   bool anyUvs = !attrib.texcoords.empty();
   std::map<std::tuple<int, int, int>, uint32_t> vertexOf;
   size_t nv = attrib.vertices.size() / 3;
-  for (const auto& shape : reader.GetShapes()) {
+  for (const auto& shape : shapes) {
     const auto& mesh = shape.mesh;
     size_t offset = 0;
     for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {

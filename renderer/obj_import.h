@@ -20,8 +20,11 @@ struct ObjModel {
   std::vector<v1::Material> materials;
 };
 
-// Throws SceneError naming the file (and line, where tinyobjloader gives it).
-ObjModel importObj(const std::filesystem::path& path);
+// Throws SceneError naming the file (and line, where tinyobjloader gives it). The OBJ and the
+// MTL libraries it names are read under confinedPath's rule beneath `assetRoot` (empty: the
+// OBJ's own directory); a library that is missing is only a warning, one that leaves the root
+// is an error.
+ObjModel importObj(const std::filesystem::path& path, const std::filesystem::path& assetRoot = {});
 
 // The MTL -> scene material mapping: Kd, Ks, Ns, Ni, d/Tr, Tf, Ke, illum (3: mirror;
 // 4, 6, 7, 9: dielectric). importObj adds map_Kd, map_Ks, map_Ns, bump/map_bump (with -bm as

@@ -14,6 +14,7 @@
 #include "renderer/textures/lat_long_environment.h"
 #include "renderer/textures/texture_error.h"
 #include "renderer/transforms.h"
+#include "renderer/util/confined_path.h"
 #include "renderer/util/embree_ray.h"
 
 namespace tessera {
@@ -51,38 +52,34 @@ Vec3 transformNormal(const Imath::M44f& inv, const Vec3& n) {
 }
 
 // OBJ files are shared between the frames of a sequence: read once per process.
-std::shared_ptr<const ObjModel> cachedObj(const std::filesystem::path& path) {
+std::shared_ptr<const ObjModel> cachedObj(const std::filesystem::path& path,
+                                          const std::filesystem::path& assetRoot) {
   static std::mutex mutex;
   static std::map<std::string,
                   std::pair<std::filesystem::file_time_type, std::shared_ptr<const ObjModel>>>
       cache;
   std::error_code ec;
   auto mtime = std::filesystem::last_write_time(path, ec);
-  std::string key = std::filesystem::absolute(path, ec).string();
+  std::string key = std::filesystem::absolute(path, ec).string() + '\n' + assetRoot.string();
   {
     std::lock_guard lock(mutex);
     auto it = cache.find(key);
     if (it != cache.end() && it->second.first == mtime) return it->second.second;
   }
-  auto model = std::make_shared<const ObjModel>(importObj(path));
+  auto model = std::make_shared<const ObjModel>(importObj(path, assetRoot));
   std::lock_guard lock(mutex);
   cache[key] = {mtime, model};
   return model;
 }
 
-// An asset path must stay inside the asset root: no absolute paths, no escaping "..".
+// An asset must be a regular file beneath the asset root once its links are resolved.
 std::filesystem::path resolveAsset(const std::filesystem::path& root, const std::string& rel,
                                    const std::string& field) {
-  std::filesystem::path p(rel);
-  if (p.is_absolute())
-    throw SceneError(fmt::format("{}: '{}' must be relative to the scene's directory", field, rel));
-  std::filesystem::path full = (root / p).lexically_normal();
-  std::filesystem::path normRoot = root.lexically_normal();
-  auto rootStr = normRoot.string();
-  if (full.string().compare(0, rootStr.size(), rootStr) != 0 ||
-      p.lexically_normal().string().rfind("..", 0) == 0)
-    throw SceneError(fmt::format("{}: '{}' leaves the scene's asset directory", field, rel));
-  return full;
+  try {
+    return openConfined(root, rel, field).path;
+  } catch (const ConfinedPathError& refused) {
+    throw SceneError(refused.what());
+  }
 }
 
 }  // namespace
@@ -187,7 +184,8 @@ void PreparedFrame::buildObjects(const v1::Scene& scene, const std::filesystem::
     };
     switch (o.shape_case()) {
       case v1::Object::kMesh: {
-        auto model = cachedObj(resolveAsset(assetRoot, o.mesh().path(), field + ".mesh.path"));
+        auto model = cachedObj(resolveAsset(assetRoot, o.mesh().path(), field + ".mesh.path"),
+                               assetRoot);
         // OBJ materials join the scene's list, under "<object>/<mtl name>".
         std::vector<int> objMat(model->materials.size());
         const std::filesystem::path objDir = std::filesystem::path(o.mesh().path()).parent_path();

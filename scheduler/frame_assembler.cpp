@@ -10,6 +10,7 @@
 #include "renderer/image_io/image_io_error.h"
 #include "renderer/image_io/png_preview.h"
 #include "renderer/image_io/tiled_frame_writer.h"
+#include "renderer/util/confined_path.h"
 #include "scheduler/output_pattern.h"
 
 namespace tessera::scheduler {
@@ -46,8 +47,8 @@ std::string FrameAssembler::assemble(const JobRecord& job, const Task& assembly,
                                      const std::vector<Task>& tiles) const {
   const std::string relative =
       framePath(job.spec.output_pattern(), assembly.frame, job.frameCount() > 1);
-  const std::filesystem::path target = outputRoot_ / relative;
-  std::filesystem::create_directories(target.parent_path());
+  const std::filesystem::path target =
+      confinedOutputPath(outputRoot_, relative, "spec.output_pattern");
   removeStaleTemporaries(target);
   if (job.spec.write_preview()) removeStaleTemporaries(outputRoot_ / previewPath(relative));
   TiledFrameSpec spec;
@@ -89,7 +90,8 @@ std::string FrameAssembler::assemble(const JobRecord& job, const Task& assembly,
   writer.finish();
   if (job.spec.write_preview()) {
     // The preview is made from the file as written, so it shows exactly what was delivered.
-    writePngPreview(outputRoot_ / previewPath(relative), readExrFile(target).image);
+    writePngPreview(confinedOutputPath(outputRoot_, previewPath(relative), "preview"),
+                    readExrFile(target).image);
   }
   return relative;
 }

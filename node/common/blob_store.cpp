@@ -1,9 +1,9 @@
 #include "node/common/blob_store.h"
 
-#include <fstream>
-#include <iterator>
+#include <spdlog/spdlog.h>
 
 #include "node/common/content_hash.h"
+#include "renderer/util/confined_path.h"
 
 namespace tessera::node {
 
@@ -14,13 +14,14 @@ std::string BlobStore::addBytes(std::string bytes) {
   return hash;
 }
 
-void BlobStore::addFile(const std::string& contentHash, const std::filesystem::path& file) {
+void BlobStore::addFile(const std::string& contentHash, const std::filesystem::path& root,
+                        const std::string& relative) {
   std::lock_guard lock(mutex_);
-  files_[contentHash] = file;
+  files_[contentHash] = {root, relative};
 }
 
 std::optional<std::string> BlobStore::read(const std::string& hash) const {
-  std::filesystem::path file;
+  FileBlob file;
   {
     std::lock_guard lock(mutex_);
     if (auto it = bytes_.find(hash); it != bytes_.end()) return it->second;
@@ -28,9 +29,13 @@ std::optional<std::string> BlobStore::read(const std::string& hash) const {
     if (it == files_.end()) return std::nullopt;
     file = it->second;
   }
-  std::ifstream stream(file, std::ios::binary);
-  if (!stream) return std::nullopt;
-  std::string bytes(std::istreambuf_iterator<char>(stream), {});
+  std::string bytes;
+  try {
+    bytes = readConfined(file.root, file.relative, "asset");
+  } catch (const ConfinedPathError& refused) {
+    spdlog::warn("blob {}: {}", hash, refused.what());
+    return std::nullopt;
+  }
   // A file edited since submission is not the blob the job was planned with.
   if (contentHash(bytes) != hash) return std::nullopt;
   return bytes;

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include "node/common/confined_path.h"
 #include "node/common/invalid_job.h"
 #include "renderer/render_limits.h"
 #include "renderer/scene_error.h"
@@ -76,10 +75,8 @@ scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limit
   job.tileSize = static_cast<int>(settings.tileSize);
   job.samplesPerPixel = settings.samplesPerPixel;
 
-  confinedPath("/", spec.output_pattern(), "spec.output_pattern");
   if (!endsWith(spec.output_pattern(), ".exr"))
     throw InvalidJob("spec.output_pattern", "'" + spec.output_pattern() + "' must end in .exr");
-  confinedPath("/", spec.asset_root(), "spec.asset_root", true);
 
   job.priority = spec.priority() == 0 ? 1 : spec.priority();
   if (job.priority > 100) throw InvalidJob("spec.priority", "must be in [1, 100]");

@@ -4,6 +4,7 @@
 
 #include "node/common/call_auth.h"
 #include "node/common/invalid_job.h"
+#include "renderer/util/confined_path.h"
 
 namespace tessera::node {
 namespace {
@@ -26,6 +27,8 @@ grpc::Status JobService::SubmitJob(grpc::ServerContext* context,
     spdlog::info("job {} submitted: '{}'", id, request->spec().name());
     return grpc::Status::OK;
   } catch (const InvalidJob& invalid) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, invalid.what()};
+  } catch (const ConfinedPathError& invalid) {
     return {grpc::StatusCode::INVALID_ARGUMENT, invalid.what()};
   } catch (const std::exception& error) {
     return {grpc::StatusCode::INTERNAL, error.what()};

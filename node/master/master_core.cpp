@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include "node/common/confined_path.h"
 #include "node/common/invalid_job.h"
 #include "node/master/job_resolution.h"
+#include "renderer/util/confined_path.h"
 
 namespace tessera::node {
 namespace {
@@ -47,10 +47,9 @@ MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
 
 MasterCore::JobFiles MasterCore::publishJobFiles(const scheduler::JobRecord& job) {
   JobFiles files;
-  const auto assetRoot =
-      confinedPath(options_.assetRoot, job.spec.asset_root(), "spec.asset_root", true);
+  const auto assetRoot = confinedPath(options_.assetRoot, job.spec.asset_root(), "spec.asset_root");
   files.assets = collectSceneAssets(job.spec.scene(), assetRoot);
-  for (const auto& asset : files.assets) blobs_.addFile(asset.contentHash, asset.file);
+  for (const auto& asset : files.assets) blobs_.addFile(asset.contentHash, assetRoot, asset.path);
   files.sceneHash = blobs_.addBytes(job.spec.scene().SerializeAsString());
   return files;
 }

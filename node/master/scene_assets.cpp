@@ -2,51 +2,60 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <iterator>
 #include <set>
 #include <sstream>
 
-#include "node/common/confined_path.h"
 #include "node/common/content_hash.h"
 #include "node/common/invalid_job.h"
+#include "renderer/util/confined_path.h"
 
 namespace tessera::node {
 namespace {
-
-std::string readWhole(const std::filesystem::path& file) {
-  std::ifstream stream(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(stream), {});
-}
 
 class AssetCollector {
  public:
   explicit AssetCollector(std::filesystem::path root) : root_(std::move(root)) {}
 
-  // Adds `relative` (to the asset root) and whatever it refers to.
+  // Adds `relative` (to the asset root) and whatever it refers to. Workers lay the file out at
+  // the path the scene uses, so it must be relative and stay below the root as written; the
+  // file read is the one it resolves to, beneath the root (links inside the root are fine).
   void add(const std::string& relative, const std::string& where) {
-    const std::filesystem::path file = confinedPath(root_, relative, where);
-    const std::string normal = file.lexically_relative(root_).generic_string();
+    const std::filesystem::path reference(relative);
+    if (reference.is_absolute())
+      throw InvalidJob(where,
+                       fmt::format("'{}' must be relative to the job's asset root", relative));
+    const std::string normal = reference.lexically_normal().generic_string();
+    if (normal == ".." || normal.rfind("../", 0) == 0)
+      throw InvalidJob(where, fmt::format("'{}' leaves the job's asset root", relative));
     if (!seen_.insert(normal).second) return;
-    if (!std::filesystem::is_regular_file(file))
-      throw InvalidJob(where, fmt::format("asset '{}' not found under the asset root", relative));
-    std::string bytes = readWhole(file);
+    std::string bytes;
+    std::filesystem::path file;
+    try {
+      ConfinedFile opened = openConfined(root_, normal, where);
+      file = opened.path;
+      bytes = readWhole(opened, where);
+    } catch (const ConfinedPathError& refused) {
+      throw InvalidJob(where, "asset " + refused.problem);
+    }
     assets_.push_back({normal, file, contentHash(bytes), bytes.size()});
-    const std::string extension = file.extension().string();
-    if (extension == ".obj" || extension == ".OBJ") followReferences(normal, bytes, {"mtllib"});
+    const std::string extension = reference.extension().string();
+    if (extension == ".obj" || extension == ".OBJ")
+      followReferences(normal, bytes, {"mtllib"}, true);
     if (extension == ".mtl" || extension == ".MTL")
       followReferences(normal, bytes,
                        {"map_Kd", "map_Ks", "map_Ka", "map_Ns", "map_d", "map_bump", "bump",
-                        "map_Ke", "disp", "norm"});
+                        "map_Ke", "disp", "norm"},
+                       false);
   }
 
   std::vector<SceneAsset> take() { return std::move(assets_); }
 
  private:
-  // References in OBJ/MTL files are relative to the referring file; the file name is the last
-  // word of the line (options such as "-bm 0.5" come before it).
+  // References in OBJ/MTL files are relative to the referring file. A texture's file name is
+  // the last word of the line (options such as "-bm 0.5" come before it); `mtllib` names one or
+  // more files (every word), as the OBJ loader reads them.
   void followReferences(const std::string& referrer, const std::string& text,
-                        const std::set<std::string>& keywords) {
+                        const std::set<std::string>& keywords, bool everyWord) {
     const std::filesystem::path directory = std::filesystem::path(referrer).parent_path();
     std::istringstream lines(text);
     std::string line;
@@ -57,9 +66,12 @@ class AssetCollector {
       std::string keyword, word, last;
       words >> keyword;
       if (!keywords.count(keyword)) continue;
-      while (words >> word) last = word;
-      if (last.empty()) continue;
-      add((directory / last).generic_string(), fmt::format("{}:{}", referrer, number));
+      const std::string at = fmt::format("{}:{}", referrer, number);
+      while (words >> word) {
+        if (everyWord) add((directory / word).generic_string(), at);
+        last = word;
+      }
+      if (!everyWord && !last.empty()) add((directory / last).generic_string(), at);
     }
   }
 

@@ -4,8 +4,8 @@
 #include <iterator>
 #include <stdexcept>
 
-#include "node/common/confined_path.h"
 #include "node/common/content_hash.h"
+#include "renderer/util/confined_path.h"
 
 namespace tessera::node {
 namespace {
@@ -26,6 +26,11 @@ void writeWhole(const std::filesystem::path& file, const std::string& bytes) {
   std::filesystem::rename(temporary, file);
 }
 
+void checkHash(const std::string& hash) {
+  if (hash.size() != 64 || hash.find_first_not_of("0123456789abcdef") != std::string::npos)
+    throw std::runtime_error("asset cache: '" + hash + "' is not a SHA-256 content hash");
+}
+
 }  // namespace
 
 AssetCache::AssetCache(std::filesystem::path directory, Fetch fetch)
@@ -34,8 +39,7 @@ AssetCache::AssetCache(std::filesystem::path directory, Fetch fetch)
 }
 
 std::filesystem::path AssetCache::blob(const std::string& hash) {
-  if (hash.size() != 64 || hash.find_first_not_of("0123456789abcdef") != std::string::npos)
-    throw std::runtime_error("asset cache: '" + hash + "' is not a SHA-256 content hash");
+  checkHash(hash);
   const auto file = directory_ / "blobs" / hash;
   if (std::filesystem::exists(file)) return file;
   const std::string bytes = fetch_(hash);
@@ -59,18 +63,18 @@ std::shared_ptr<const v1::Scene> AssetCache::scene(const std::string& sceneHash)
 std::filesystem::path AssetCache::assetRoot(const v1::TaskAssignment& task) {
   std::lock_guard lock(mutex_);
   if (auto it = roots_.find(task.scene_hash()); it != roots_.end()) return it->second;
+  checkHash(task.scene_hash());
   const auto root = directory_ / "roots" / task.scene_hash();
+  std::filesystem::create_directories(root);
   for (const auto& asset : task.assets()) {
-    const auto target = confinedPath(root, asset.path(), "assets.path");
+    const auto target = confinedOutputPath(root, asset.path(), "assets.path");
     if (std::filesystem::exists(target)) continue;
-    std::filesystem::create_directories(target.parent_path());
     // Hard links share the blob's bytes; copy when the cache spans file systems.
     std::error_code linkError;
     const auto source = blob(asset.content_hash());
     std::filesystem::create_hard_link(source, target, linkError);
     if (linkError) std::filesystem::copy_file(source, target);
   }
-  std::filesystem::create_directories(root);
   roots_[task.scene_hash()] = root;
   return root;
 }

@@ -9,10 +9,10 @@
 namespace tessera::scheduler {
 
 struct JobRecord {
-  std::string id;    // "j-<seq>"
-  int64_t seq = 0;   // submission order
-  v1::JobSpec spec;  // effective spec: scene with the overrides applied
-  int frameStart = 0, frameEnd = 0;
+  std::string id;                    // "j-<seq>"
+  int64_t seq = 0;                   // submission order
+  v1::JobSpec spec;                  // effective spec: scene with the overrides applied
+  int frameStart = 0, frameEnd = 0;  // lowest and highest frame
   int width = 0, height = 0, tileSize = 64;
   uint32_t samplesPerPixel = 16;
   uint32_t priority = 1;  // fair-share weight
@@ -22,7 +22,19 @@ struct JobRecord {
   std::string error;
   int64_t submittedMs = 0;
 
-  int frameCount() const { return frameEnd - frameStart + 1; }
+  // Frames in render order: the spec's explicit list (job resolution always fills it), else the
+  // range frameStart..frameEnd.
+  std::vector<int> frameList() const {
+    if (spec.frames_size() > 0) return {spec.frames().begin(), spec.frames().end()};
+    std::vector<int> frames;
+    // Counted in 64 bits: with frameEnd == INT_MAX an int counter would wrap.
+    for (int64_t frame = frameStart; frame <= frameEnd; ++frame)
+      frames.push_back(static_cast<int>(frame));
+    return frames;
+  }
+  int frameCount() const {
+    return spec.frames_size() > 0 ? spec.frames_size() : frameEnd - frameStart + 1;
+  }
 };
 
 }  // namespace tessera::scheduler

@@ -574,6 +574,7 @@ v1::JobStatus Scheduler::statusLocked(const JobEntry& job) const {
   status.set_priority(job.record.priority);
   status.set_frame_start(job.record.frameStart);
   status.set_frame_end(job.record.frameEnd);
+  status.set_frame_count(static_cast<uint32_t>(job.record.frameCount()));
   status.set_tiles_total(job.tilesTotal);
   status.set_tiles_done(job.tilesDone);
   status.set_frames_done(job.framesDone);

@@ -15,9 +15,7 @@ std::vector<Task> buildTaskGraph(const JobRecord& job, TaskId& nextTaskId) {
   std::vector<Task> tasks;
   const int perFrame = tilesPerFrame(job.width, job.height, job.tileSize);
   tasks.reserve(static_cast<size_t>(job.frameCount()) * (perFrame + 1));
-  // Counted in 64 bits: with frameEnd == INT_MAX an int counter would wrap and never stop.
-  for (int64_t f = job.frameStart; f <= job.frameEnd; ++f) {
-    const int frame = static_cast<int>(f);
+  for (int frame : job.frameList()) {
     Task assembly;
     assembly.kind = TaskKind::Assembly;
     for (int y = 0; y < job.height; y += job.tileSize) {

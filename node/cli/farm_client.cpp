@@ -82,10 +82,10 @@ v1::JobStatus FarmClient::watch(const std::string& jobId, uint32_t minIntervalMs
 }
 
 std::string describeStatus(const v1::JobStatus& status) {
-  std::string line = fmt::format("{} '{}' {} {}/{} tiles, {}/{} frames", status.job_id(),
-                                 status.name(), v1::JobState_Name(status.state()).substr(4),
-                                 status.tiles_done(), status.tiles_total(), status.frames_done(),
-                                 status.frame_end() - status.frame_start() + 1);
+  std::string line =
+      fmt::format("{} '{}' {} {}/{} tiles, {}/{} frames", status.job_id(), status.name(),
+                  v1::JobState_Name(status.state()).substr(4), status.tiles_done(),
+                  status.tiles_total(), status.frames_done(), status.frame_count());
   if (status.eta_seconds() > 0) line += fmt::format(", ETA {:.0f} s", status.eta_seconds());
   if (!status.error().empty()) line += ": " + status.error();
   return line;

@@ -13,6 +13,8 @@
 
 #include "node/cli/commands.h"
 #include "node/cli/farm_client.h"
+#include "node/cli/frame_spec.h"
+#include "node/cli/render_options.h"
 #include "node/master/master_server.h"
 #include "node/worker/farm_worker.h"
 #include "node/worker/worker_health.h"
@@ -192,7 +194,7 @@ struct SubmitArgs {
   std::string assetRoot;
   std::string name;
   std::string frames;
-  std::optional<uint32_t> spp, tileSize;
+  RenderOverrides overrides;  // the scene and quality flags of `tessera render`
   std::optional<double> fps, shutterOpen, shutterClose;
   uint32_t priority = 1;
   std::string compression = "zip";
@@ -211,9 +213,9 @@ void registerSubmit(CLI::App& app, int& exitCode) {
   cmd->add_option("--asset-root", args->assetRoot,
                   "The scene's asset directory, relative to the master's asset root");
   cmd->add_option("--name", args->name, "Job name (default: the scene file name)");
-  cmd->add_option("--frames", args->frames, "Frame range A-B or a single frame");
-  cmd->add_option("--spp", args->spp, "Samples per pixel");
-  cmd->add_option("--tile-size", args->tileSize, "Tile side in pixels");
+  cmd->add_option("--frames", args->frames,
+                  "Frames: 1-100, 1-100x5 (every 5th), 1,5,9, 1-10,20-30x2");
+  addRenderOverrideFlags(*cmd, args->overrides);
   cmd->add_option("--fps", args->fps, "Frames per second");
   cmd->add_option("--shutter-open", args->shutterOpen, "Shutter open, seconds after frame start");
   cmd->add_option("--shutter-close", args->shutterClose, "Shutter close, seconds");
@@ -226,25 +228,23 @@ void registerSubmit(CLI::App& app, int& exitCode) {
   cmd->callback([args, &exitCode] {
     v1::JobSpec spec;
     *spec.mutable_scene() = loadSceneFile(args->scene);
+    try {
+      applyOverrides(args->overrides, *spec.mutable_scene());
+    } catch (const std::invalid_argument&) {
+      exitCode = 2;
+      throw;
+    }
     spec.set_name(args->name.empty() ? std::filesystem::path(args->scene).filename().string()
                                      : args->name);
     spec.set_output_pattern(args->output);
     spec.set_asset_root(args->assetRoot);
     if (!args->frames.empty()) {
-      int first = 0, last = 0;
-      char dash = 0;
-      if (std::sscanf(args->frames.c_str(), "%d%c%d", &first, &dash, &last) == 3 && dash == '-') {
-      } else if (std::sscanf(args->frames.c_str(), "%d", &first) == 1) {
-        last = first;
-      } else {
-        throw CLI::ValidationError("--frames",
-                                   "expected A-B or a frame number, got " + args->frames);
+      try {
+        for (int frame : parseFrameSpec(args->frames)) spec.add_frames(frame);
+      } catch (const std::invalid_argument& bad) {
+        throw CLI::ValidationError("--frames", bad.what());
       }
-      spec.set_frame_start(first);
-      spec.set_frame_end(last);
     }
-    if (args->spp) spec.set_samples_per_pixel(*args->spp);
-    if (args->tileSize) spec.set_tile_size(*args->tileSize);
     if (args->fps) spec.set_fps(*args->fps);
     if (args->shutterOpen) spec.set_shutter_open(*args->shutterOpen);
     if (args->shutterClose) spec.set_shutter_close(*args->shutterClose);

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "node/common/invalid_job.h"
+#include "node/master/job_frames.h"
 #include "renderer/render_limits.h"
 #include "renderer/scene_error.h"
 #include "renderer/scene_loader.h"
@@ -46,23 +49,27 @@ scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limit
   } catch (const SceneError& error) {
     throw InvalidJob("spec.scene", error.what());
   }
-  if (spec.has_frame_start()) {
-    job.frameStart = spec.frame_start();
-    job.frameEnd = spec.has_frame_end() ? spec.frame_end() : job.frameStart;
-  } else if (spec.has_frame_end()) {
-    throw InvalidJob("spec.frame_start", "is required when frame_end is given");
-  } else {
-    job.frameStart = scene.timeline().frame_start();
-    job.frameEnd = std::max(scene.timeline().frame_end(), job.frameStart);
-  }
+  const std::vector<int> frames =
+      resolveJobFrames(spec, scene.timeline(), static_cast<int>(limits.render.maxFrames));
+  job.frameStart = *std::min_element(frames.begin(), frames.end());
+  job.frameEnd = *std::max_element(frames.begin(), frames.end());
+  job.spec.mutable_frames()->Assign(frames.begin(), frames.end());
+  job.spec.clear_frame_start();
+  job.spec.clear_frame_end();
+  // The limits count frames; an explicit list may be sparse, so it is checked by its size.
+  const bool list = spec.frames_size() > 0;
   if (auto violation =
-          findLimitViolation(scene, job.frameStart, job.frameEnd, limits.render, "spec.scene.")) {
+          findLimitViolation(scene, list ? 0 : job.frameStart,
+                             list ? static_cast<int64_t>(frames.size()) - 1 : job.frameEnd,
+                             limits.render, "spec.scene.")) {
     // Name the spec's own field where the value came from an override.
     std::string field = violation->field;
     if (field == "spec.scene.render.samples_per_pixel" && spec.has_samples_per_pixel())
       field = "spec.samples_per_pixel";
     else if (field == "spec.scene.render.tile_size" && spec.has_tile_size())
       field = "spec.tile_size";
+    else if (field == "spec.scene.timeline.frame_end" && list)
+      field = "spec.frames";
     else if (field == "spec.scene.timeline.frame_end" && spec.has_frame_start())
       field = "spec.frame_end";
     throw InvalidJob(field, violation->message);

@@ -1,6 +1,7 @@
 #include "scheduler/scheduler.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 
@@ -121,6 +122,7 @@ void Scheduler::restore() {
 }
 
 std::string Scheduler::submit(JobRecord record) {
+  SyncOnReturn durable(store_);
   std::lock_guard lock(mutex_);
   record.seq = nextJobSeq_++;
   record.id = fmt::format("j-{}", record.seq);
@@ -177,7 +179,7 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   if (!best) return backupLease(workerId, now);
   Task& task = tasks_.at(best->ready.front());
   best->ready.pop_front();
-  StoreBatch batch(store_, StoreBatch::Lazy);
+  StoreBatch batch(store_);
   task.state = TaskState::Leased;
   if (store_) store_->updateTask(task);
   const Lease lease = grantLease(task, *best, workerId, now);
@@ -225,7 +227,7 @@ std::optional<LeaseGrant> Scheduler::backupLease(const std::string& workerId, in
         static_cast<double>(now - grantedMs) < job.meanTaskMs)
       continue;
     Task& task = tasks_.at(held.taskId);
-    StoreBatch batch(store_, StoreBatch::Lazy);
+    StoreBatch batch(store_);
     const Lease lease = grantLease(task, job, workerId, now);
     notifyChange();
     return LeaseGrant{lease, task};
@@ -327,7 +329,14 @@ void Scheduler::expireLeases() {
   const int64_t now = clock_.nowMs();
   expireLocked(now);
   lastTickMs_ = now;
-  if (store_) store_->flush();
+  if (!store_) return;
+  // Commits the lease grants, which no answer waits for. A failure is retried on the next call;
+  // the answers that needed the pending batches reported it.
+  try {
+    store_->sync();
+  } catch (const StoreError& error) {
+    spdlog::error("{}; retrying", error.what());
+  }
 }
 
 HeartbeatResult Scheduler::heartbeat(const std::string& workerId,
@@ -383,6 +392,7 @@ void Scheduler::makeReady(Task& task, JobEntry& job) {
 }
 
 void Scheduler::complete(const std::string& leaseId, const std::function<void()>& commitResult) {
+  SyncOnReturn durable(store_);
   std::lock_guard lock(mutex_);
   const int64_t now = clock_.nowMs();
   expireLocked(now);
@@ -436,6 +446,7 @@ bool Scheduler::failLocked(Task& task, const std::string& workerId, const std::s
 }
 
 bool Scheduler::fail(const std::string& leaseId, const std::string& error) {
+  SyncOnReturn durable(store_);
   std::lock_guard lock(mutex_);
   const int64_t now = clock_.nowMs();
   expireLocked(now);
@@ -461,6 +472,7 @@ void Scheduler::endJob(JobEntry& job, v1::JobState state, const std::string& err
 }
 
 void Scheduler::cancel(const std::string& jobId) {
+  SyncOnReturn durable(store_);
   std::lock_guard lock(mutex_);
   JobEntry& job = entry(jobId);
   if (isFinal(job.record.state)) return;
@@ -483,6 +495,7 @@ std::optional<Task> Scheduler::takeAssembly() {
 }
 
 void Scheduler::finishAssembly(TaskId assemblyTaskId, const std::string& output) {
+  SyncOnReturn durable(store_);
   std::lock_guard lock(mutex_);
   Task& task = tasks_.at(assemblyTaskId);
   JobEntry& job = entry(task.jobId);
@@ -496,6 +509,7 @@ void Scheduler::finishAssembly(TaskId assemblyTaskId, const std::string& output)
 }
 
 void Scheduler::failAssembly(TaskId assemblyTaskId, const std::string& error) {
+  SyncOnReturn durable(store_);
   std::lock_guard lock(mutex_);
   Task& task = tasks_.at(assemblyTaskId);
   if (task.state != TaskState::Leased) return;

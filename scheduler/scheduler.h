@@ -1,7 +1,10 @@
 #pragma once
 // The master's brain, without any networking: jobs become task graphs, workers pull tasks under
 // leases, results are accepted once, failures retried with backoff, several jobs share workers by
-// priority. Thread-safe; every operation persists its changes before returning.
+// priority. Thread-safe. Every operation writes its changes to the store; those whose answer is a
+// promise (submit, complete, fail, cancel, assembly) return after the store synced them, outside
+// the lock, so concurrent completions share one commit. They throw StoreError when the commit
+// failed: the change stays in memory and pending in the store, retried by the next sync.
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -105,7 +108,8 @@ class Scheduler {
   bool fail(const std::string& leaseId, const std::string& error);
 
   // Returns expired leases' tasks to the queue (each expiry counts as a failed attempt), and
-  // commits lazily stored leases. The master calls it every 100 ms.
+  // commits pending writes such as lease grants (logging a failure). The master calls it every
+  // 100 ms.
   void expireLeases();
 
   // Cancels a job: queued tasks are dropped, leased ones are told to stop. Throws JobNotFound.

@@ -1,7 +1,9 @@
 #include "scheduler/sqlite_job_store.h"
 
+#include <fmt/format.h>
 #include <sqlite3.h>
 
+#include <iterator>
 #include <sstream>
 
 namespace tessera::scheduler {
@@ -51,7 +53,7 @@ void bindText(sqlite3_stmt* statement, int index, const std::string& text) {
 
 }  // namespace
 
-SqliteJobStore::SqliteJobStore(const std::filesystem::path& path) {
+SqliteJobStore::SqliteJobStore(const std::filesystem::path& path) : path_(path.string()) {
   if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
     std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
@@ -60,8 +62,13 @@ SqliteJobStore::SqliteJobStore(const std::filesystem::path& path) {
   }
   sqlite3_busy_timeout(db_, 5000);
   exec("PRAGMA journal_mode=WAL");
-  // NORMAL in WAL mode survives a process kill (only an OS crash can lose the last commits).
+  // NORMAL in WAL mode survives a killed master; only an OS crash or power loss can drop the last
+  // commits. A commit that inserts a job is fsynced (see apply), so no job id that a client was
+  // given can be handed out again.
   exec("PRAGMA synchronous=NORMAL");
+  // The WAL is truncated back to this size after a checkpoint, so a burst (or a full disk that
+  // kept commits pending) does not leave it large for good.
+  exec("PRAGMA journal_size_limit=67108864");
   exec(
       "CREATE TABLE IF NOT EXISTS jobs (id TEXT PRIMARY KEY, seq INTEGER, spec BLOB,"
       " frame_start INTEGER, frame_end INTEGER, width INTEGER, height INTEGER,"
@@ -86,7 +93,7 @@ SqliteJobStore::SqliteJobStore(const std::filesystem::path& path) {
 
 SqliteJobStore::~SqliteJobStore() {
   try {
-    flush();
+    sync();
   } catch (const StoreError&) {
     // Nothing to do in a destructor; what was not committed is re-done after a restart.
   }
@@ -120,101 +127,168 @@ void SqliteJobStore::step(sqlite3_stmt* statement, const char* what) {
     throw StoreError(std::string("job store: cannot ") + what + ": " + sqlite3_errmsg(db_));
 }
 
-// Nested batches collapse into the outermost transaction; lazy ones may leave it open.
 void SqliteJobStore::beginBatch() {
-  if (batchDepth_++ == 0 && !transactionOpen_) {
-    exec("BEGIN");
-    transactionOpen_ = true;
-  }
+  std::lock_guard lock(pendingMutex_);
+  ++batchDepth_;
 }
 
-void SqliteJobStore::commitBatch(bool durable) {
+// Nested batches end with the outermost one.
+void SqliteJobStore::commitBatch() {
+  std::lock_guard lock(pendingMutex_);
   if (--batchDepth_ > 0) return;
-  constexpr int kMaxLazyBatches = 256;
-  if (!durable && ++lazyBatches_ < kMaxLazyBatches) return;
-  flush();
+  endedWrites_ = pending_.size();
+  ++endedBatches_;
 }
 
-void SqliteJobStore::flush() {
-  if (batchDepth_ > 0 || !transactionOpen_) return;
-  exec("COMMIT");
-  transactionOpen_ = false;
-  lazyBatches_ = 0;
+void SqliteJobStore::record(Write write) {
+  std::lock_guard lock(pendingMutex_);
+  pending_.push_back(std::move(write));
+  if (batchDepth_ > 0) return;
+  endedWrites_ = pending_.size();
+  ++endedBatches_;
+}
+
+void SqliteJobStore::sync() {
+  uint64_t ticket;
+  {
+    std::lock_guard lock(pendingMutex_);
+    ticket = endedBatches_;
+  }
+  std::lock_guard commit(commitMutex_);
+  if (durableBatches_ >= ticket) return;  // the sync before this one committed them
+  std::vector<Write> writes;
+  uint64_t upTo;
+  bool insertsJob;
+  {
+    std::lock_guard lock(pendingMutex_);
+    writes.assign(std::make_move_iterator(pending_.begin()),
+                  std::make_move_iterator(pending_.begin() + endedWrites_));
+    pending_.erase(pending_.begin(), pending_.begin() + endedWrites_);
+    endedWrites_ = 0;
+    upTo = endedBatches_;
+    insertsJob = pendingJobInserts_ > 0;
+    pendingJobInserts_ = 0;
+  }
+  try {
+    apply(writes, insertsJob);
+  } catch (const StoreError& error) {
+    // Nothing of the transaction reached the disk: keep its batches, in order, for the next sync.
+    const size_t batches = upTo - durableBatches_;
+    std::lock_guard lock(pendingMutex_);
+    pending_.insert(pending_.begin(), std::make_move_iterator(writes.begin()),
+                    std::make_move_iterator(writes.end()));
+    endedWrites_ += writes.size();
+    if (insertsJob) ++pendingJobInserts_;
+    throw StoreError(fmt::format("{} (is the disk of {} full?); {} changes kept to retry",
+                                 error.what(), path_, batches));
+  }
+  durableBatches_ = upTo;
+}
+
+void SqliteJobStore::apply(std::vector<Write>& writes, bool fsync) {
+  if (writes.empty()) return;
+  if (fsync) exec("PRAGMA synchronous=FULL");  // this commit syncs the WAL, and all before it
+  exec("BEGIN");
+  try {
+    for (auto& write : writes) write();
+    exec("COMMIT");
+  } catch (const StoreError&) {
+    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    if (fsync) sqlite3_exec(db_, "PRAGMA synchronous=NORMAL", nullptr, nullptr, nullptr);
+    throw;
+  }
+  if (fsync) exec("PRAGMA synchronous=NORMAL");
+  commits_++;
+  rows_ += writes.size();
 }
 
 void SqliteJobStore::insertJob(const JobRecord& job, const std::vector<Task>& tasks) {
-  beginBatch();
-  const std::string spec = job.spec.SerializeAsString();
-  bindText(insertJob_, 1, job.id);
-  sqlite3_bind_int64(insertJob_, 2, job.seq);
-  sqlite3_bind_blob(insertJob_, 3, spec.data(), static_cast<int>(spec.size()), SQLITE_TRANSIENT);
-  sqlite3_bind_int(insertJob_, 4, job.frameStart);
-  sqlite3_bind_int(insertJob_, 5, job.frameEnd);
-  sqlite3_bind_int(insertJob_, 6, job.width);
-  sqlite3_bind_int(insertJob_, 7, job.height);
-  sqlite3_bind_int(insertJob_, 8, job.tileSize);
-  sqlite3_bind_int64(insertJob_, 9, job.samplesPerPixel);
-  sqlite3_bind_int64(insertJob_, 10, job.priority);
-  sqlite3_bind_int(insertJob_, 11, job.maxAttempts);
-  bindText(insertJob_, 12, joinLines(job.channels));
-  sqlite3_bind_int(insertJob_, 13, job.state);
-  bindText(insertJob_, 14, job.error);
-  sqlite3_bind_int64(insertJob_, 15, job.submittedMs);
-  step(insertJob_, "insert job");
-  for (const Task& task : tasks) {
-    sqlite3_bind_int64(insertTask_, 1, static_cast<sqlite3_int64>(task.id));
-    bindText(insertTask_, 2, task.jobId);
-    sqlite3_bind_int(insertTask_, 3, static_cast<int>(task.kind));
-    sqlite3_bind_int(insertTask_, 4, task.frame);
-    sqlite3_bind_int(insertTask_, 5, task.x0);
-    sqlite3_bind_int(insertTask_, 6, task.y0);
-    sqlite3_bind_int(insertTask_, 7, task.x1);
-    sqlite3_bind_int(insertTask_, 8, task.y1);
-    sqlite3_bind_int64(insertTask_, 9, task.sampleStart);
-    sqlite3_bind_int64(insertTask_, 10, task.sampleEnd);
-    bindText(insertTask_, 11, joinIds(task.dependencies));
-    sqlite3_bind_int(insertTask_, 12, static_cast<int>(task.state));
-    sqlite3_bind_int(insertTask_, 13, task.attempts);
-    sqlite3_bind_int64(insertTask_, 14, task.notBeforeMs);
-    bindText(insertTask_, 15, task.lastError);
-    step(insertTask_, "insert task");
+  {
+    std::lock_guard lock(pendingMutex_);
+    ++pendingJobInserts_;
   }
-  commitBatch();
+  record([this, job, tasks] {
+    const std::string spec = job.spec.SerializeAsString();
+    bindText(insertJob_, 1, job.id);
+    sqlite3_bind_int64(insertJob_, 2, job.seq);
+    sqlite3_bind_blob(insertJob_, 3, spec.data(), static_cast<int>(spec.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_int(insertJob_, 4, job.frameStart);
+    sqlite3_bind_int(insertJob_, 5, job.frameEnd);
+    sqlite3_bind_int(insertJob_, 6, job.width);
+    sqlite3_bind_int(insertJob_, 7, job.height);
+    sqlite3_bind_int(insertJob_, 8, job.tileSize);
+    sqlite3_bind_int64(insertJob_, 9, job.samplesPerPixel);
+    sqlite3_bind_int64(insertJob_, 10, job.priority);
+    sqlite3_bind_int(insertJob_, 11, job.maxAttempts);
+    bindText(insertJob_, 12, joinLines(job.channels));
+    sqlite3_bind_int(insertJob_, 13, job.state);
+    bindText(insertJob_, 14, job.error);
+    sqlite3_bind_int64(insertJob_, 15, job.submittedMs);
+    step(insertJob_, "insert job");
+    for (const Task& task : tasks) {
+      sqlite3_bind_int64(insertTask_, 1, static_cast<sqlite3_int64>(task.id));
+      bindText(insertTask_, 2, task.jobId);
+      sqlite3_bind_int(insertTask_, 3, static_cast<int>(task.kind));
+      sqlite3_bind_int(insertTask_, 4, task.frame);
+      sqlite3_bind_int(insertTask_, 5, task.x0);
+      sqlite3_bind_int(insertTask_, 6, task.y0);
+      sqlite3_bind_int(insertTask_, 7, task.x1);
+      sqlite3_bind_int(insertTask_, 8, task.y1);
+      sqlite3_bind_int64(insertTask_, 9, task.sampleStart);
+      sqlite3_bind_int64(insertTask_, 10, task.sampleEnd);
+      bindText(insertTask_, 11, joinIds(task.dependencies));
+      sqlite3_bind_int(insertTask_, 12, static_cast<int>(task.state));
+      sqlite3_bind_int(insertTask_, 13, task.attempts);
+      sqlite3_bind_int64(insertTask_, 14, task.notBeforeMs);
+      bindText(insertTask_, 15, task.lastError);
+      step(insertTask_, "insert task");
+    }
+  });
 }
 
 void SqliteJobStore::updateJobState(const std::string& jobId, v1::JobState state,
                                     const std::string& error) {
-  sqlite3_bind_int(updateJob_, 1, state);
-  bindText(updateJob_, 2, error);
-  bindText(updateJob_, 3, jobId);
-  step(updateJob_, "update job");
+  record([this, jobId, state, error] {
+    sqlite3_bind_int(updateJob_, 1, state);
+    bindText(updateJob_, 2, error);
+    bindText(updateJob_, 3, jobId);
+    step(updateJob_, "update job");
+  });
 }
 
 void SqliteJobStore::updateTask(const Task& task) {
-  sqlite3_bind_int(updateTask_, 1, static_cast<int>(task.state));
-  sqlite3_bind_int(updateTask_, 2, task.attempts);
-  sqlite3_bind_int64(updateTask_, 3, task.notBeforeMs);
-  bindText(updateTask_, 4, task.lastError);
-  sqlite3_bind_int64(updateTask_, 5, static_cast<sqlite3_int64>(task.id));
-  step(updateTask_, "update task");
+  record([this, id = task.id, state = task.state, attempts = task.attempts,
+          notBefore = task.notBeforeMs, error = task.lastError] {
+    sqlite3_bind_int(updateTask_, 1, static_cast<int>(state));
+    sqlite3_bind_int(updateTask_, 2, attempts);
+    sqlite3_bind_int64(updateTask_, 3, notBefore);
+    bindText(updateTask_, 4, error);
+    sqlite3_bind_int64(updateTask_, 5, static_cast<sqlite3_int64>(id));
+    step(updateTask_, "update task");
+  });
 }
 
 void SqliteJobStore::insertLease(const Lease& lease) {
-  bindText(insertLease_, 1, lease.id);
-  sqlite3_bind_int64(insertLease_, 2, static_cast<sqlite3_int64>(lease.taskId));
-  bindText(insertLease_, 3, lease.jobId);
-  bindText(insertLease_, 4, lease.workerId);
-  sqlite3_bind_int64(insertLease_, 5, lease.deadlineMs);
-  step(insertLease_, "insert lease");
+  record([this, lease] {
+    bindText(insertLease_, 1, lease.id);
+    sqlite3_bind_int64(insertLease_, 2, static_cast<sqlite3_int64>(lease.taskId));
+    bindText(insertLease_, 3, lease.jobId);
+    bindText(insertLease_, 4, lease.workerId);
+    sqlite3_bind_int64(insertLease_, 5, lease.deadlineMs);
+    step(insertLease_, "insert lease");
+  });
 }
 
 void SqliteJobStore::deleteLease(const std::string& leaseId) {
-  bindText(deleteLease_, 1, leaseId);
-  step(deleteLease_, "delete lease");
+  record([this, leaseId] {
+    bindText(deleteLease_, 1, leaseId);
+    step(deleteLease_, "delete lease");
+  });
 }
 
 StoredState SqliteJobStore::load() {
-  flush();
+  sync();
+  std::lock_guard commit(commitMutex_);
   StoredState state;
   sqlite3_stmt* jobs = prepare(
       "SELECT id, seq, spec, frame_start, frame_end, width, height, tile_size, spp, priority,"

@@ -1,9 +1,14 @@
 #pragma once
-// JobStore on SQLite in WAL mode: readers never block the writer, and a killed master loses at
-// most what it had not yet answered.
+// JobStore on SQLite in WAL mode with group commit: writes are queued in memory by batch, and
+// sync() applies every ended batch in one transaction. Concurrent syncs queue behind the one
+// committing and find their batches committed by it, so N concurrent results cost one commit.
+#include <atomic>
 #include <filesystem>
+#include <functional>
 #include <memory>
-#include <stdexcept>
+#include <mutex>
+#include <string>
+#include <vector>
 
 #include "scheduler/job_store.h"
 
@@ -12,10 +17,6 @@ struct sqlite3_stmt;
 
 namespace tessera::scheduler {
 
-struct StoreError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 class SqliteJobStore final : public JobStore {
  public:
   // Opens or creates the database; ":memory:" for a throwaway store. Throws StoreError.
@@ -23,8 +24,8 @@ class SqliteJobStore final : public JobStore {
   ~SqliteJobStore() override;
 
   void beginBatch() override;
-  void commitBatch(bool durable = true) override;
-  void flush() override;
+  void commitBatch() override;
+  void sync() override;
   void insertJob(const JobRecord& job, const std::vector<Task>& tasks) override;
   void updateJobState(const std::string& jobId, v1::JobState state,
                       const std::string& error) override;
@@ -33,11 +34,18 @@ class SqliteJobStore final : public JobStore {
   void deleteLease(const std::string& leaseId) override;
   StoredState load() override;
 
+  uint64_t commits() const { return commits_; }  // transactions committed
+  uint64_t rows() const { return rows_; }        // rows written by them
+
  private:
+  using Write = std::function<void()>;
+  void record(Write write);
+  void apply(std::vector<Write>& writes, bool fsync);
   void exec(const char* sql);
   sqlite3_stmt* prepare(const char* sql);
   void step(sqlite3_stmt* statement, const char* what);
 
+  std::string path_;
   sqlite3* db_ = nullptr;
   sqlite3_stmt* insertJob_ = nullptr;
   sqlite3_stmt* updateJob_ = nullptr;
@@ -45,9 +53,17 @@ class SqliteJobStore final : public JobStore {
   sqlite3_stmt* updateTask_ = nullptr;
   sqlite3_stmt* insertLease_ = nullptr;
   sqlite3_stmt* deleteLease_ = nullptr;
+
+  std::mutex pendingMutex_;  // guards the queue below
+  std::vector<Write> pending_;
+  size_t endedWrites_ = 0;  // pending_[0, endedWrites_) belong to ended batches
+  uint64_t endedBatches_ = 0;
+  int pendingJobInserts_ = 0;  // pending batches that insert a job: their commit is fsynced
   int batchDepth_ = 0;
-  bool transactionOpen_ = false;
-  int lazyBatches_ = 0;  // lazy batches in the open transaction
+
+  std::mutex commitMutex_;  // one commit at a time; guards db_ and the statements
+  uint64_t durableBatches_ = 0;
+  std::atomic<uint64_t> commits_{0}, rows_{0};
 };
 
 }  // namespace tessera::scheduler

@@ -1,12 +1,17 @@
 // Scheduler capacity: tasks leased and completed per second with many simulated workers that
-// render nothing (goal: > 10,000/s, enough for a 1,000-node farm at ~10 s per tile).
+// render nothing (goal: > 10,000/s, enough for a 1,000-node farm at ~10 s per tile), and the
+// same with concurrent completions sharing SQLite commits (group commit; goal: > 30,000/s of
+// wall time on disk).
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
+#include <time.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "scheduler/manual_clock.h"
@@ -74,6 +79,72 @@ BENCHMARK(BM_LeaseAndComplete)
     ->Args({1, 100})
     ->Iterations(20000)
     ->Unit(benchmark::kMicrosecond);
+
+// state.range(0): threads completing concurrently, as the master's upload handlers do; 1 is one
+// commit per accepted result. 1000 workers split between the threads; SQLite (WAL) on disk.
+void BM_ConcurrentCompletions(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const int workers = 1000;
+  const auto directory = std::filesystem::temp_directory_path() /
+                         ("tessera-bench-group-commit-" + std::to_string(getpid()));
+  std::filesystem::remove_all(directory);
+  std::filesystem::create_directories(directory);
+  ManualClock clock;
+  auto store = std::make_unique<SqliteJobStore>(directory / "jobs.db");
+  Scheduler scheduler(clock, store.get());
+  for (int j = 0; j < 4; ++j) scheduler.submit(bigJob(8));
+  std::vector<std::string> workerIds, held(workers);
+  for (int i = 0; i < workers; ++i) {
+    workerIds.push_back(fmt::format("w{}", i));
+    held[i] = scheduler.lease(workerIds[i])->lease.id;
+  }
+  const int perThread = 24000 / threads;
+  int64_t completed = 0;
+  bool ranOut = false;
+  timespec cpuBefore{}, cpuAfter{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpuBefore);
+  const uint64_t commitsBefore = store->commits();
+  for (auto _ : state) {
+    std::vector<std::thread> pool;
+    std::atomic<bool> empty{false};
+    for (int t = 0; t < threads; ++t)
+      pool.emplace_back([&, t] {
+        for (int n = 0; n < perThread; ++n) {
+          const int w = t + (n % (workers / threads)) * threads;
+          scheduler.complete(held[w]);
+          auto grant = scheduler.lease(workerIds[w]);
+          if (!grant) {
+            empty = true;
+            return;
+          }
+          held[w] = grant->lease.id;
+        }
+      });
+    for (auto& thread : pool) thread.join();
+    if (empty) ranOut = true;
+    completed += static_cast<int64_t>(perThread) * threads;
+  }
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpuAfter);
+  if (ranOut) state.SkipWithError("ran out of tasks; enlarge the jobs");
+  const double cpuSeconds = static_cast<double>(cpuAfter.tv_sec - cpuBefore.tv_sec) +
+                            static_cast<double>(cpuAfter.tv_nsec - cpuBefore.tv_nsec) * 1e-9;
+  // Wall rate (the benchmark runs on real time), CPU rate of all threads, and grouping.
+  state.counters["tasks_per_s"] = benchmark::Counter(completed, benchmark::Counter::kIsRate);
+  state.counters["tasks_per_cpu_s"] = static_cast<double>(completed) / cpuSeconds;
+  state.counters["tasks_per_commit"] =
+      static_cast<double>(completed) / static_cast<double>(store->commits() - commitsBefore);
+  store.reset();
+  std::filesystem::remove_all(directory);
+}
+
+BENCHMARK(BM_ConcurrentCompletions)
+    ->Arg(1)
+    ->Arg(4)
+    ->Arg(16)
+    ->Arg(64)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

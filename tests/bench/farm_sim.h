@@ -69,11 +69,14 @@ class CountingStore final : public JobStore {
  public:
   explicit CountingStore(JobStore& inner) : inner_(inner) {}
   void beginBatch() override { inner_.beginBatch(); }
-  void commitBatch(bool durable) override {
-    inner_.commitBatch(durable);
+  void commitBatch() override {
+    inner_.commitBatch();
     ++batches;
   }
-  void flush() override { inner_.flush(); }
+  void sync() override {
+    inner_.sync();
+    ++syncs;
+  }
   void insertJob(const scheduler::JobRecord& job,
                  const std::vector<scheduler::Task>& tasks) override {
     rows += 1 + tasks.size();
@@ -98,7 +101,7 @@ class CountingStore final : public JobStore {
   }
   scheduler::StoredState load() override { return inner_.load(); }
 
-  uint64_t rows = 0, batches = 0;
+  uint64_t rows = 0, batches = 0, syncs = 0;
 
  private:
   JobStore& inner_;

@@ -1,5 +1,6 @@
 #include "node/master/job_service.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "node/common/call_auth.h"
@@ -30,6 +31,10 @@ grpc::Status JobService::SubmitJob(grpc::ServerContext* context,
     return {grpc::StatusCode::INVALID_ARGUMENT, invalid.what()};
   } catch (const ConfinedPathError& invalid) {
     return {grpc::StatusCode::INVALID_ARGUMENT, invalid.what()};
+  } catch (const scheduler::StoreError& error) {
+    // Not acknowledged, so not promised: the master keeps serving and the client may retry.
+    spdlog::error("{}", error.what());
+    return {grpc::StatusCode::UNAVAILABLE, fmt::format("master: {}; retry later", error.what())};
   } catch (const std::exception& error) {
     return {grpc::StatusCode::INTERNAL, error.what()};
   }
@@ -68,6 +73,9 @@ grpc::Status JobService::CancelJob(grpc::ServerContext* context,
     return grpc::Status::OK;
   } catch (const scheduler::JobNotFound& missing) {
     return {grpc::StatusCode::NOT_FOUND, missing.what()};
+  } catch (const scheduler::StoreError& error) {
+    spdlog::error("{}", error.what());
+    return {grpc::StatusCode::UNAVAILABLE, fmt::format("master: {}; retry later", error.what())};
   }
 }
 

@@ -38,7 +38,12 @@ void MasterServer::housekeeping() {
   while (!stopping_) {
     const uint64_t seen = scheduler.changeCount();
     scheduler.expireLeases();
-    while (!stopping_ && core_->assembleNextFrame()) {
+    try {
+      while (!stopping_ && core_->assembleNextFrame()) {
+      }
+    } catch (const scheduler::StoreError& error) {
+      // The frame is assembled; its commit is retried with the next one (a full disk).
+      spdlog::error("{}", error.what());
     }
     scheduler.waitForChange(seen, std::chrono::milliseconds(100));
   }

@@ -12,6 +12,12 @@ grpc::Status leaseStatus(const scheduler::LeaseRefused& refused) {
   return {grpc::StatusCode::FAILED_PRECONDITION, refused.what()};
 }
 
+// The master keeps serving; the change is retried by the next commit, so the call may be too.
+grpc::Status storeStatus(const scheduler::StoreError& error) {
+  spdlog::error("{}", error.what());
+  return {grpc::StatusCode::UNAVAILABLE, fmt::format("master: {}; retry later", error.what())};
+}
+
 }  // namespace
 
 grpc::Status TaskService::RegisterWorker(grpc::ServerContext* context,
@@ -107,6 +113,8 @@ grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
   } catch (const scheduler::TileRejected& rejected) {
     spdlog::warn("refused a tile under lease {}: {}", leaseId, rejected.what());
     return {grpc::StatusCode::INVALID_ARGUMENT, rejected.what()};
+  } catch (const scheduler::StoreError& error) {
+    return storeStatus(error);
   } catch (const std::exception& error) {
     return {grpc::StatusCode::INTERNAL, error.what()};
   }
@@ -125,6 +133,8 @@ grpc::Status TaskService::FailTask(grpc::ServerContext* context, const v1::FailT
     return grpc::Status::OK;
   } catch (const scheduler::LeaseRefused& refused) {
     return leaseStatus(refused);
+  } catch (const scheduler::StoreError& error) {
+    return storeStatus(error);
   }
 }
 

@@ -29,8 +29,8 @@ shift
 [ $# -gt 0 ] && shift
 resolutions=${*:-128 256}
 tessera="$build/node/tessera"
-shared=../shared
-[ -d "$shared/scenes" ] || shared=/work/shared
+shared=${SHARED_DIR:-../shared}
+[ -d "$shared/scenes" ] || { echo "time_to_error.sh: no $shared/scenes (run from the repository root, or set SHARED_DIR)" >&2; exit 2; }
 cornell=scenes/cornell-box/cornell_box.txtpb
 obj="$shared/scenes/cornell-box/cornell_box.obj"
 ref="$shared/scenes/cornell-box/reference/cycles_ref_128.exr"

@@ -9,7 +9,7 @@ build=${1:?usage: tradeoff_presets.sh BUILD_DIR [OUT_DIR]}
 out=${2:-/tmp/tessera-accuracy}
 tessera="$build/node/tessera"
 cornell=scenes/cornell-box/cornell_box.txtpb
-cycles=/work/shared/scenes/cornell-box/reference/cycles_ref_128.exr
+cycles=${SHARED_DIR:-../shared}/scenes/cornell-box/reference/cycles_ref_128.exr
 
 # 1. Cornell box, 128x128, against Cycles: integrator x samples.
 "$tessera" tradeoff "$cornell" -o "$out/cornell-integrator-spp" --res 128x128 --threads 2 \

@@ -13,6 +13,7 @@ $SUDO apt-get install -y -q --no-install-recommends \
   libsqlite3-dev libcli11-dev libspdlog-dev libfmt-dev libtinyobjloader-dev libpng-dev \
   libopenimageio-dev openimageio-tools libgtest-dev libgmock-dev libbenchmark-dev \
   gnuplot-nox openssl libssl-dev python3 procps \
-  python3-yaml systemd
+  python3-yaml systemd iproute2
 # python3-yaml: tests/deploy parses the Kubernetes manifests. systemd: its systemd-analyze
 # verifies and rates the units in deploy/systemd (tests/deploy); a minimal Debian lacks it.
+# iproute2: ip netns and tc for the chaos run's network faults (tests/chaos).

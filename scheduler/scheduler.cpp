@@ -544,6 +544,7 @@ void Scheduler::redoTiles(TaskId assemblyTaskId, const std::vector<TaskId>& tile
 }
 
 v1::JobStatus Scheduler::retry(const std::string& jobId) {
+  SyncOnReturn durable(store_);
   std::lock_guard lock(mutex_);
   JobEntry& job = entry(jobId);
   if (job.record.state != v1::JOB_FAILED && job.record.state != v1::JOB_CANCELLED)

@@ -2,8 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
 #include "node/common/call_auth.h"
 #include "node/common/credentials.h"
+#include "node/common/farm_limits.h"
 
 namespace tessera::node {
 namespace {
@@ -13,17 +19,26 @@ void check(const grpc::Status& status, const char* call) {
     throw FarmCallError(status.error_code(), fmt::format("{}: {}", call, status.error_message()));
 }
 
+grpc::ChannelArguments clientChannelArguments() {
+  grpc::ChannelArguments arguments;
+  // A scene up to the master's scene limit goes in one SubmitJob.
+  arguments.SetMaxSendMessageSize(maxMessageBytes(FarmLimits{}));
+  arguments.SetMaxReceiveMessageSize(maxMessageBytes(FarmLimits{}));
+  return arguments;
+}
+
 }  // namespace
 
 FarmClient::FarmClient(const std::string& masterAddress, std::string clientToken,
                        const std::filesystem::path& rootCertificate)
     : token_(std::move(clientToken)),
-      stub_(v1::JobService::NewStub(
-          grpc::CreateChannel(masterAddress, channelCredentials(rootCertificate)))) {}
+      stub_(v1::JobService::NewStub(grpc::CreateCustomChannel(
+          masterAddress, channelCredentials(rootCertificate), clientChannelArguments()))) {}
 
 std::unique_ptr<grpc::ClientContext> FarmClient::context() const {
   auto context = std::make_unique<grpc::ClientContext>();
   addCallToken(*context, token_);
+  context->set_deadline(std::chrono::system_clock::now() + callTimeout_);
   return context;
 }
 
@@ -32,7 +47,9 @@ std::string FarmClient::submit(const v1::JobSpec& spec) {
   *request.mutable_spec() = spec;
   v1::SubmitJobResponse response;
   auto call = context();
-  call->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  // Submitting hashes the job's assets on the master: more time than a status call.
+  call->set_deadline(std::chrono::system_clock::now() +
+                     std::max<std::chrono::milliseconds>(callTimeout_, std::chrono::seconds(60)));
   check(stub_->SubmitJob(call.get(), request, &response), "SubmitJob");
   return response.job_id();
 }
@@ -49,10 +66,15 @@ v1::JobStatus FarmClient::status(const std::string& jobId) {
 std::vector<v1::JobStatus> FarmClient::list(bool includeFinished) {
   v1::ListJobsRequest request;
   request.set_include_finished(includeFinished);
-  v1::ListJobsResponse response;
-  auto call = context();
-  check(stub_->ListJobs(call.get(), request, &response), "ListJobs");
-  return {response.jobs().begin(), response.jobs().end()};
+  std::vector<v1::JobStatus> jobs;
+  do {
+    v1::ListJobsResponse response;
+    auto call = context();
+    check(stub_->ListJobs(call.get(), request, &response), "ListJobs");
+    jobs.insert(jobs.end(), response.jobs().begin(), response.jobs().end());
+    request.set_page_token(response.next_page_token());
+  } while (!request.page_token().empty());
+  return jobs;
 }
 
 v1::JobStatus FarmClient::cancel(const std::string& jobId) {
@@ -64,20 +86,72 @@ v1::JobStatus FarmClient::cancel(const std::string& jobId) {
   return response.status();
 }
 
+v1::JobStatus FarmClient::retry(const std::string& jobId) {
+  v1::RetryJobRequest request;
+  request.set_job_id(jobId);
+  v1::RetryJobResponse response;
+  auto call = context();
+  check(stub_->RetryJob(call.get(), request, &response), "RetryJob");
+  return response.status();
+}
+
 v1::JobStatus FarmClient::watch(const std::string& jobId, uint32_t minIntervalMs,
                                 const std::function<void(const v1::JobStatus&)>& onEvent) {
   v1::WatchJobRequest request;
   request.set_job_id(jobId);
   request.set_min_interval_ms(minIntervalMs);
-  auto call = context();
-  auto reader = stub_->WatchJob(call.get(), request);
+  auto call = std::make_unique<grpc::ClientContext>();
+  addCallToken(*call, token_);
+  // The stream may last for hours, so it has no overall deadline; instead a watchdog cancels it
+  // when the master (which sends an event at least every 10 s) falls silent.
+  const auto silence = callTimeout_ + std::chrono::milliseconds(minIntervalMs);
+  std::mutex mutex;
+  std::condition_variable wake;
+  auto lastWord = std::chrono::steady_clock::now();
+  bool finished = false, silent = false;
+  std::thread watchdog([&] {
+    std::unique_lock lock(mutex);
+    while (!finished) {
+      if (std::chrono::steady_clock::now() - lastWord >= silence) {
+        silent = true;
+        call->TryCancel();
+        return;
+      }
+      wake.wait_until(lock, lastWord + silence);
+    }
+  });
+  auto stopWatchdog = [&] {
+    {
+      std::lock_guard lock(mutex);
+      finished = true;
+    }
+    wake.notify_all();
+    watchdog.join();
+  };
   v1::WatchJobResponse event;
   v1::JobStatus last;
-  while (reader->Read(&event)) {
-    last = event.status();
-    if (onEvent) onEvent(last);
+  grpc::Status status;
+  try {
+    auto reader = stub_->WatchJob(call.get(), request);
+    while (reader->Read(&event)) {
+      {
+        std::lock_guard lock(mutex);
+        lastWord = std::chrono::steady_clock::now();
+      }
+      last = event.status();
+      if (onEvent) onEvent(last);
+    }
+    status = reader->Finish();
+  } catch (...) {
+    call->TryCancel();
+    stopWatchdog();
+    throw;
   }
-  check(reader->Finish(), "WatchJob");
+  stopWatchdog();
+  if (silent)
+    throw FarmCallError(grpc::StatusCode::DEADLINE_EXCEEDED,
+                        fmt::format("WatchJob: no word from the master in {} ms", silence.count()));
+  check(status, "WatchJob");
   return last;
 }
 

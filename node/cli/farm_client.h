@@ -1,8 +1,9 @@
 #pragma once
-// The client side of the job API, as `tessera submit|status|watch|cancel` and the local farm
+// The client side of the job API, as `tessera submit|status|watch|cancel|retry` and the local farm
 // use it. Errors come back as FarmCallError carrying the gRPC status.
 #include <grpcpp/grpcpp.h>
 
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -25,10 +26,16 @@ class FarmClient {
   FarmClient(const std::string& masterAddress, std::string clientToken,
              const std::filesystem::path& rootCertificate = {});
 
+  // Every unary call ends after this long with DEADLINE_EXCEEDED (a stopped master does not
+  // hang the client); a watch ends when no event came for this long plus its interval.
+  void setCallTimeout(std::chrono::milliseconds timeout) { callTimeout_ = timeout; }
+
   std::string submit(const v1::JobSpec& spec);
   v1::JobStatus status(const std::string& jobId);
+  // Every job, fetched page by page.
   std::vector<v1::JobStatus> list(bool includeFinished);
   v1::JobStatus cancel(const std::string& jobId);
+  v1::JobStatus retry(const std::string& jobId);
   // Calls `onEvent` for every progress event; returns the final status.
   v1::JobStatus watch(const std::string& jobId, uint32_t minIntervalMs,
                       const std::function<void(const v1::JobStatus&)>& onEvent);
@@ -37,6 +44,7 @@ class FarmClient {
   std::unique_ptr<grpc::ClientContext> context() const;
 
   std::string token_;
+  std::chrono::milliseconds callTimeout_{30000};
   std::unique_ptr<v1::JobService::Stub> stub_;
 };
 

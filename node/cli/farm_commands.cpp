@@ -1,4 +1,5 @@
-// The cluster verbs: `tessera master`, `tessera worker`, `tessera submit|status|watch|cancel`.
+// The cluster verbs: `tessera master`, `tessera worker`, `tessera
+// submit|status|watch|cancel|retry`.
 #include <fmt/format.h>
 #include <grpcpp/grpcpp.h>
 #include <pthread.h>
@@ -165,6 +166,7 @@ struct ClientArgs {
   std::string master = "127.0.0.1:7070";
   std::string token;
   std::string tlsCa;
+  double timeoutSeconds = 30;
 };
 
 void addClientOptions(CLI::App* cmd, ClientArgs& args) {
@@ -174,6 +176,17 @@ void addClientOptions(CLI::App* cmd, ClientArgs& args) {
       ->required();
   cmd->add_option("--tls-ca", args.tlsCa, "PEM root certificate: connect with TLS")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--timeout", args.timeoutSeconds,
+                  "Seconds a call (or a silent watch) may take before it fails")
+      ->check(CLI::Range(0.1, 86400.0))
+      ->capture_default_str();
+}
+
+FarmClient makeClient(const ClientArgs& args) {
+  FarmClient client(args.master, args.token, args.tlsCa);
+  client.setCallTimeout(
+      std::chrono::milliseconds(static_cast<int64_t>(args.timeoutSeconds * 1000)));
+  return client;
 }
 
 int exitCodeOf(const v1::JobStatus& status) {
@@ -253,7 +266,7 @@ void registerSubmit(CLI::App& app, int& exitCode) {
                          : args->compression == "none" ? v1::TILE_COMPRESSION_NONE
                                                        : v1::TILE_COMPRESSION_ZIP);
     spec.set_write_preview(!args->noPreview);
-    FarmClient client(args->client.master, args->client.token, args->client.tlsCa);
+    FarmClient client = makeClient(args->client);
     const std::string id = client.submit(spec);
     std::printf("%s\n", id.c_str());
     std::fflush(stdout);
@@ -270,7 +283,7 @@ void registerStatus(CLI::App& app, int& exitCode) {
   cmd->add_option("job", *jobId, "Job id (default: list jobs)");
   cmd->add_flag("--all", *all, "Also list finished jobs");
   cmd->callback([args, jobId, all, &exitCode] {
-    FarmClient client(args->master, args->token, args->tlsCa);
+    FarmClient client = makeClient(*args);
     if (!jobId->empty()) {
       std::printf("%s\n", describeStatus(client.status(*jobId)).c_str());
     } else {
@@ -288,7 +301,7 @@ void registerWatch(CLI::App& app, int& exitCode) {
   addClientOptions(cmd, *args);
   cmd->add_option("job", *jobId, "Job id")->required();
   cmd->callback([args, jobId, &exitCode] {
-    FarmClient client(args->master, args->token, args->tlsCa);
+    FarmClient client = makeClient(*args);
     exitCode = exitCodeOf(watchAndPrint(client, *jobId));
   });
 }
@@ -300,9 +313,26 @@ void registerCancel(CLI::App& app, int& exitCode) {
   addClientOptions(cmd, *args);
   cmd->add_option("job", *jobId, "Job id")->required();
   cmd->callback([args, jobId, &exitCode] {
-    FarmClient client(args->master, args->token, args->tlsCa);
+    FarmClient client = makeClient(*args);
     std::printf("%s\n", describeStatus(client.cancel(*jobId)).c_str());
     exitCode = 0;
+  });
+}
+
+void registerRetry(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<ClientArgs>();
+  auto jobId = std::make_shared<std::string>();
+  auto watch = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "retry", "Put a failed or cancelled job back to work (finished tiles are kept)");
+  addClientOptions(cmd, *args);
+  cmd->add_option("job", *jobId, "Job id")->required();
+  cmd->add_flag("--watch", *watch, "Follow the job until it ends");
+  cmd->callback([args, jobId, watch, &exitCode] {
+    FarmClient client = makeClient(*args);
+    std::printf("%s\n", describeStatus(client.retry(*jobId)).c_str());
+    std::fflush(stdout);
+    exitCode = *watch ? exitCodeOf(watchAndPrint(client, *jobId)) : 0;
   });
 }
 
@@ -315,6 +345,7 @@ void registerFarmCommands(CLI::App& app, int& exitCode) {
   registerStatus(app, exitCode);
   registerWatch(app, exitCode);
   registerCancel(app, exitCode);
+  registerRetry(app, exitCode);
 }
 
 }  // namespace tessera::node

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 
 #include "node/common/invalid_job.h"
 #include "node/master/job_frames.h"
@@ -10,6 +12,8 @@
 #include "renderer/scene_error.h"
 #include "renderer/scene_loader.h"
 #include "renderer/tile_renderer.h"
+#include "renderer/util/confined_path.h"
+#include "scheduler/output_pattern.h"
 #include "scheduler/task_graph.h"
 
 namespace tessera::node {
@@ -20,9 +24,52 @@ bool endsWith(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+void checkShutter(double seconds, const char* field, const FarmLimits& limits) {
+  if (!std::isfinite(seconds) || std::abs(seconds) > limits.maxShutterSeconds)
+    throw InvalidJob(field, fmt::format("{} is outside [-{}, {}] seconds", seconds,
+                                        limits.maxShutterSeconds, limits.maxShutterSeconds));
+}
+
+void checkPathComponents(const std::string& path, const char* field, const FarmLimits& limits) {
+  for (const auto& part : std::filesystem::path(path))
+    if (part.native().size() > limits.maxFileNameBytes)
+      throw InvalidJob(field, fmt::format("the name '{}...' is {} bytes, the limit is {}",
+                                          part.native().substr(0, 40), part.native().size(),
+                                          limits.maxFileNameBytes));
+}
+
+// Frame numbers stay far from INT_MAX, so that frame arithmetic and padded names cannot
+// overflow. The field named is where the number came from.
+void checkFrameNumbers(const v1::JobSpec& spec, const std::vector<int>& frames,
+                       const FarmLimits& limits) {
+  const int bound = limits.maxFrameNumber;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i] >= -bound && frames[i] <= bound) continue;
+    std::string field;
+    if (spec.frames_size() > 0)
+      field = fmt::format("spec.frames[{}]", i);
+    else if (spec.has_frame_start())
+      field = i == 0 ? "spec.frame_start" : "spec.frame_end";
+    else
+      field = i == 0 ? "spec.scene.timeline.frame_start" : "spec.scene.timeline.frame_end";
+    throw InvalidJob(field, fmt::format("{} is outside [{}, {}]", frames[i], -bound, bound));
+  }
+}
+
 }  // namespace
 
+void checkOutputLocation(const std::filesystem::path& outputRoot, const scheduler::JobRecord& job) {
+  // The first and last frames' names cover every directory the pattern can make.
+  for (const int frame : {job.frameStart, job.frameEnd})
+    confinedOutputPath(outputRoot,
+                       scheduler::framePath(job.spec.output_pattern(), frame, job.frameCount() > 1),
+                       "spec.output_pattern");
+}
+
 scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limits) {
+  if (spec.name().size() > limits.maxJobNameBytes)
+    throw InvalidJob("spec.name", fmt::format("is {} bytes, the limit is {}", spec.name().size(),
+                                              limits.maxJobNameBytes));
   if (!spec.has_scene()) throw InvalidJob("spec.scene", "is required");
   if (spec.scene().ByteSizeLong() > limits.maxSceneBytes)
     throw InvalidJob("spec.scene", fmt::format("is {} bytes, the limit is {}",
@@ -36,8 +83,16 @@ scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limit
     if (!(spec.fps() > 0)) throw InvalidJob("spec.fps", "must be > 0");
     scene.mutable_timeline()->set_fps(spec.fps());
   }
-  if (spec.has_shutter_open()) scene.mutable_timeline()->set_shutter_open(spec.shutter_open());
-  if (spec.has_shutter_close()) scene.mutable_timeline()->set_shutter_close(spec.shutter_close());
+  if (spec.has_shutter_open()) {
+    checkShutter(spec.shutter_open(), "spec.shutter_open", limits);
+    scene.mutable_timeline()->set_shutter_open(spec.shutter_open());
+  }
+  if (spec.has_shutter_close()) {
+    checkShutter(spec.shutter_close(), "spec.shutter_close", limits);
+    scene.mutable_timeline()->set_shutter_close(spec.shutter_close());
+  }
+  checkShutter(scene.timeline().shutter_open(), "spec.scene.timeline.shutter_open", limits);
+  checkShutter(scene.timeline().shutter_close(), "spec.scene.timeline.shutter_close", limits);
   if (scene.timeline().shutter_close() < scene.timeline().shutter_open())
     throw InvalidJob("spec.shutter_close", "must not be before shutter_open");
   if (spec.has_samples_per_pixel())
@@ -51,6 +106,7 @@ scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limit
   }
   const std::vector<int> frames =
       resolveJobFrames(spec, scene.timeline(), static_cast<int>(limits.render.maxFrames));
+  checkFrameNumbers(spec, frames, limits);
   job.frameStart = *std::min_element(frames.begin(), frames.end());
   job.frameEnd = *std::max_element(frames.begin(), frames.end());
   job.spec.mutable_frames()->Assign(frames.begin(), frames.end());
@@ -84,6 +140,10 @@ scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limit
 
   if (!endsWith(spec.output_pattern(), ".exr"))
     throw InvalidJob("spec.output_pattern", "'" + spec.output_pattern() + "' must end in .exr");
+  // The longest names are those of the last frame (its number may have more digits).
+  for (const int frame : {job.frameStart, job.frameEnd})
+    checkPathComponents(scheduler::framePath(spec.output_pattern(), frame, job.frameCount() > 1),
+                        "spec.output_pattern", limits);
 
   job.priority = spec.priority() == 0 ? 1 : spec.priority();
   if (job.priority > 100) throw InvalidJob("spec.priority", "must be in [1, 100]");

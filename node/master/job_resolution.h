@@ -12,4 +12,9 @@ namespace tessera::node {
 // Throws InvalidJob naming the field ("spec.output_pattern", "spec.scene.camera.width", ...).
 scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limits);
 
+// Creates the job's output directories beneath `outputRoot`, never through a link. Throws
+// ConfinedPathError naming spec.output_pattern when one cannot be made (a regular file in the
+// way, permissions) or a frame's name is taken by something that is not a regular file.
+void checkOutputLocation(const std::filesystem::path& outputRoot, const scheduler::JobRecord& job);
+
 }  // namespace tessera::node

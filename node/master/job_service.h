@@ -1,5 +1,5 @@
 #pragma once
-// The client side of the master: submit, inspect, follow and cancel jobs (client token).
+// The client side of the master: submit, inspect, follow, cancel and retry jobs (client token).
 #include "node/master/master_core.h"
 #include "tessera/v1/farm.grpc.pb.h"
 
@@ -19,6 +19,8 @@ class JobService final : public v1::JobService::Service {
                          v1::CancelJobResponse* response) override;
   grpc::Status WatchJob(grpc::ServerContext* context, const v1::WatchJobRequest* request,
                         grpc::ServerWriter<v1::WatchJobResponse>* writer) override;
+  grpc::Status RetryJob(grpc::ServerContext* context, const v1::RetryJobRequest* request,
+                        v1::RetryJobResponse* response) override;
 
  private:
   MasterCore& core_;

@@ -20,22 +20,35 @@ v1::TileCompression compressionOf(const scheduler::JobRecord& job) {
   return job.spec.compression();
 }
 
+MasterOptions withDefaults(MasterOptions options) {
+  // The housekeeper ticks every 100 ms; two seconds without a tick is the master's own stall.
+  if (options.scheduling.stallThresholdMs == 0) options.scheduling.stallThresholdMs = 2000;
+  return options;
+}
+
 }  // namespace
 
 MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
-    : options_(std::move(options)),
+    : options_(withDefaults(std::move(options))),
       store_(databasePath(options_)),
       scheduler_(clock, &store_, options_.scheduling),
-      spool_(options_.dataDirectory / "spool"),
+      spool_(options_.dataDirectory / "spool", options_.spoolFileOps
+                                                   ? options_.spoolFileOps
+                                                   : std::make_shared<scheduler::FileOps>()),
       intake_(scheduler_, spool_),
-      assembler_(options_.outputRoot, spool_) {
+      assembler_(options_.outputRoot, spool_),
+      uploadBudget_(options_.limits.maxInFlightUploadBytes) {
   std::filesystem::create_directories(options_.outputRoot);
   scheduler_.restore();
+  if (const int removed = spool_.removeTemporaries())
+    spdlog::info("removed {} partly written spool file(s) of an earlier run", removed);
+  removeEndedSpools();
   for (const auto& status : scheduler_.list(false)) {
     const scheduler::JobRecord job = scheduler_.job(status.job_id());
     try {
+      JobFiles files = publishJobFiles(job);
       std::lock_guard lock(mutex_);
-      jobFiles_[job.id] = publishJobFiles(job);
+      jobFiles_[job.id] = std::move(files);
     } catch (const std::exception& error) {
       // The job's assets changed or vanished while the master was down; its tiles will fail.
       spdlog::error("resuming job {}: {}", job.id, error.what());
@@ -48,7 +61,7 @@ MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
 MasterCore::JobFiles MasterCore::publishJobFiles(const scheduler::JobRecord& job) {
   JobFiles files;
   const auto assetRoot = confinedPath(options_.assetRoot, job.spec.asset_root(), "spec.asset_root");
-  files.assets = collectSceneAssets(job.spec.scene(), assetRoot);
+  files.assets = collectSceneAssets(job.spec.scene(), assetRoot, &scanCache_);
   for (const auto& asset : files.assets) blobs_.addFile(asset.contentHash, assetRoot, asset.path);
   files.sceneHash = blobs_.addBytes(job.spec.scene().SerializeAsString());
   return files;
@@ -58,8 +71,11 @@ std::string MasterCore::submit(const v1::JobSpec& spec) {
   scheduler::JobRecord job = resolveJob(spec, options_.limits);
   // Output directories must be creatable inside the output root before the job is accepted.
   confinedPath(options_.outputRoot, spec.output_pattern(), "spec.output_pattern");
-  std::lock_guard lock(mutex_);
+  checkOutputLocation(options_.outputRoot, job);
+  // Assets are read and hashed before the lock: a large texture must not hold up the leases
+  // and assignments of other jobs meanwhile (assignment() takes this lock).
   JobFiles files = publishJobFiles(job);
+  std::lock_guard lock(mutex_);
   const std::string id = scheduler_.submit(std::move(job));
   jobFiles_[id] = std::move(files);
   return id;
@@ -114,12 +130,49 @@ bool MasterCore::assembleNextFrame() {
     scheduler_.finishAssembly(assembly->id, output);
     spdlog::info("job {} frame {} assembled into {}", job.id, assembly->frame, output);
     if (scheduler_.status(job.id).state() == v1::JOB_DONE) spool_.removeJob(job.id);
+  } catch (const scheduler::TilesToRedo& redo) {
+    spdlog::warn("{}; rendering them again", redo.what());
+    scheduler_.redoTiles(assembly->id, redo.taskIds, redo.what());
   } catch (const std::exception& error) {
     spdlog::error("assembling frame {} of job {}: {}", assembly->frame, assembly->jobId,
                   error.what());
     scheduler_.failAssembly(assembly->id, error.what());
   }
   return true;
+}
+
+v1::JobStatus MasterCore::retry(const std::string& jobId) {
+  v1::JobStatus status = scheduler_.retry(jobId);
+  bool published = false;
+  {
+    std::lock_guard lock(mutex_);
+    published = jobFiles_.count(jobId) > 0;
+  }
+  if (!published) {
+    try {
+      JobFiles files = publishJobFiles(scheduler_.job(jobId));
+      std::lock_guard lock(mutex_);
+      jobFiles_[jobId] = std::move(files);
+    } catch (const std::exception& error) {
+      spdlog::error("retrying job {}: {}", jobId, error.what());
+    }
+  }
+  spdlog::info("job {} retried ({} of {} tiles done)", jobId, status.tiles_done(),
+               status.tiles_total());
+  return status;
+}
+
+void MasterCore::removeEndedSpools() {
+  // A retried job renders again the tiles of its unfinished frames (the assembly finds them
+  // missing), so no ended job needs its spool.
+  for (const std::string& jobId : spool_.jobs()) {
+    try {
+      const v1::JobState state = scheduler_.status(jobId).state();
+      if (state != v1::JOB_DONE && state != v1::JOB_CANCELLED && state != v1::JOB_FAILED) continue;
+    } catch (const scheduler::JobNotFound&) {
+    }
+    spool_.removeJob(jobId);
+  }
 }
 
 }  // namespace tessera::node

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "node/common/blob_store.h"
+#include "node/master/byte_budget.h"
 #include "node/master/master_options.h"
 #include "node/master/scene_assets.h"
 #include "scheduler/frame_assembler.h"
@@ -35,9 +36,18 @@ class MasterCore {
   // Assembles at most one finished frame; returns false when none was ready.
   bool assembleNextFrame();
 
+  // Puts a failed or cancelled job back to work (Scheduler::retry).
+  v1::JobStatus retry(const std::string& jobId);
+  // Removes the spooled tiles of jobs that ended (or are no longer known).
+  void removeEndedSpools();
+
   scheduler::Scheduler& scheduler() { return scheduler_; }
   scheduler::TileIntake& intake() { return intake_; }
   const BlobStore& blobs() const { return blobs_; }
+  // Asset files already read and hashed, by identity (a resubmitted scene is not read again).
+  const AssetScanCache& assetScans() const { return scanCache_; }
+  // Bytes of uploads held in memory, across all workers (FarmLimits::maxInFlightUploadBytes).
+  ByteBudget& uploadBudget() { return uploadBudget_; }
   const MasterOptions& options() const { return options_; }
 
  private:
@@ -54,6 +64,8 @@ class MasterCore {
   scheduler::TileIntake intake_;
   scheduler::FrameAssembler assembler_;
   BlobStore blobs_;
+  AssetScanCache scanCache_;
+  ByteBudget uploadBudget_;
   mutable std::mutex mutex_;
   std::map<std::string, JobFiles> jobFiles_;
   std::atomic<uint64_t> nextWorker_{1};

@@ -3,11 +3,13 @@
 // frames; its tokens; its scheduling and limits.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "node/common/credentials.h"
 #include "node/common/farm_limits.h"
+#include "scheduler/file_ops.h"
 #include "scheduler/scheduler.h"
 
 namespace tessera::node {
@@ -23,6 +25,8 @@ struct MasterOptions {
   scheduler::SchedulerOptions scheduling;
   uint32_t heartbeatIntervalMs = 2000;
   FarmLimits limits;
+  // System calls of the tile spool; null: the real ones (tests inject failures here).
+  std::shared_ptr<const scheduler::FileOps> spoolFileOps;
 };
 
 }  // namespace tessera::node

@@ -13,6 +13,7 @@ MasterServer::MasterServer(MasterOptions options) {
   if (options.clientToken == options.workerToken)
     throw std::runtime_error("master: the client and worker tokens must differ");
   const std::string address = options.listenAddress;
+  const int maxMessage = maxMessageBytes(options.limits);
   const auto credentials = serverCredentials(options.tls ? &*options.tls : nullptr);
   core_ = std::make_unique<MasterCore>(std::move(options), clock_);
   jobService_ = std::make_unique<JobService>(*core_);
@@ -20,6 +21,12 @@ MasterServer::MasterServer(MasterOptions options) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::ServerBuilder builder;
   builder.AddListeningPort(address, credentials, &port_);
+  // A scene up to FarmLimits::maxSceneBytes fits in one SubmitJob (gRPC's default is 4 MiB).
+  builder.SetMaxReceiveMessageSize(maxMessage);
+  builder.SetMaxSendMessageSize(maxMessage);
+  // Workers ping every 10 s to notice a dead link (workerChannelArguments); allow it.
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 5000);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
   builder.RegisterService(jobService_.get());
   builder.RegisterService(taskService_.get());
   server_ = builder.BuildAndStart();
@@ -35,6 +42,7 @@ MasterServer::~MasterServer() {
 
 void MasterServer::housekeeping() {
   auto& scheduler = core_->scheduler();
+  auto nextTidy = std::chrono::steady_clock::now();
   while (!stopping_) {
     const uint64_t seen = scheduler.changeCount();
     scheduler.expireLeases();
@@ -44,6 +52,10 @@ void MasterServer::housekeeping() {
     } catch (const scheduler::StoreError& error) {
       // The frame is assembled; its commit is retried with the next one (a full disk).
       spdlog::error("{}", error.what());
+    }
+    if (std::chrono::steady_clock::now() >= nextTidy) {
+      core_->removeEndedSpools();
+      nextTidy = std::chrono::steady_clock::now() + std::chrono::seconds(1);
     }
     scheduler.waitForChange(seen, std::chrono::milliseconds(100));
   }

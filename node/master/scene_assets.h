@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "node/master/asset_scan_cache.h"
 #include "tessera/v1/scene.pb.h"
 
 namespace tessera::node {
@@ -18,8 +19,10 @@ struct SceneAsset {
 };
 
 // Throws InvalidJob naming the scene field (or the referring file and line) when a path leaves
-// `assetRoot` or a file does not exist.
+// `assetRoot` or a file does not exist. Files are read in pieces, never whole; `cache` (may be
+// null) spares reading a file again that was scanned before and has not changed.
 std::vector<SceneAsset> collectSceneAssets(const v1::Scene& scene,
-                                           const std::filesystem::path& assetRoot);
+                                           const std::filesystem::path& assetRoot,
+                                           AssetScanCache* cache = nullptr);
 
 }  // namespace tessera::node

@@ -91,6 +91,16 @@ grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
     return leaseStatus(refused);
   }
   const uint64_t total = message.total_bytes();
+  // The whole tile is held until it is checked and spooled; all uploads together stay within
+  // the budget, and one that finds no room soon is told to come back (the worker sends again).
+  if (total > core_.uploadBudget().capacity())
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            fmt::format("total_bytes: {} is more than the master holds in flight ({})", total,
+                        core_.uploadBudget().capacity())};
+  if (!core_.uploadBudget().acquire(total, std::chrono::seconds(5)))
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+            "upload: the master's upload memory is in use; send again later"};
+  ByteBudget::Hold hold(core_.uploadBudget(), total);
   std::string bytes;
   bytes.reserve(total);
   do {
@@ -115,6 +125,10 @@ grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
     return {grpc::StatusCode::INVALID_ARGUMENT, rejected.what()};
   } catch (const scheduler::StoreError& error) {
     return storeStatus(error);
+  } catch (const scheduler::SpoolWriteError& error) {
+    // The master's disk, not the tile: the lease stands and the worker sends it again later.
+    spdlog::error("cannot spool the tile of lease {}: {}", leaseId, error.what());
+    return {grpc::StatusCode::UNAVAILABLE, error.what()};
   } catch (const std::exception& error) {
     return {grpc::StatusCode::INTERNAL, error.what()};
   }
@@ -142,20 +156,33 @@ grpc::Status TaskService::GetAsset(grpc::ServerContext* context, const v1::GetAs
                                    grpc::ServerWriter<v1::GetAssetResponse>* writer) {
   if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
     return status;
-  const auto blob = core_.blobs().read(request->content_hash());
-  if (!blob)
-    return {grpc::StatusCode::NOT_FOUND,
-            fmt::format("content_hash: no blob {}", request->content_hash())};
-  const size_t chunk = core_.options().limits.maxChunkBytes;
+  // Streamed a piece at a time: a large asset is never held whole in the master's memory.
   v1::GetAssetResponse message;
-  message.set_total_bytes(blob->size());
-  size_t offset = 0;
-  do {
-    message.set_chunk(blob->substr(offset, chunk));
-    offset += chunk;
-    if (!writer->Write(message)) return grpc::Status::OK;
-    message.clear_total_bytes();
-  } while (offset < blob->size());
+  bool first = true;
+  const auto result =
+      core_.blobs().stream(request->content_hash(), core_.options().limits.maxChunkBytes,
+                           [&](std::string_view piece, uint64_t total) {
+                             if (first) message.set_total_bytes(total);
+                             message.set_chunk(std::string(piece));
+                             first = false;
+                             const bool written = writer->Write(message);
+                             message.clear_total_bytes();
+                             return written;
+                           });
+  switch (result) {
+    case BlobStore::Streamed::Sent:
+    case BlobStore::Streamed::Stopped:  // the worker went away
+      break;
+    case BlobStore::Streamed::Unknown:
+    case BlobStore::Streamed::Refused:
+      return {grpc::StatusCode::NOT_FOUND,
+              fmt::format("content_hash: no blob {}", request->content_hash())};
+    case BlobStore::Streamed::Changed:
+      return {grpc::StatusCode::DATA_LOSS,
+              fmt::format("content_hash: blob {} changed on the master since the job was "
+                          "submitted; discard what was sent",
+                          request->content_hash())};
+  }
   return grpc::Status::OK;
 }
 

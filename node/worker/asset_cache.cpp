@@ -1,5 +1,10 @@
 #include "node/worker/asset_cache.h"
 
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -15,15 +20,44 @@ std::string readWhole(const std::filesystem::path& file) {
   return std::string(std::istreambuf_iterator<char>(stream), {});
 }
 
+// A temporary name beside `file` that no other process or thread uses at the same time
+// (workers may share one cache directory).
+std::filesystem::path temporaryName(const std::filesystem::path& file) {
+  static std::atomic<uint64_t> counter{0};
+  return file.string() + fmt::format(".part-{}-{}", getpid(), counter++);
+}
+
 void writeWhole(const std::filesystem::path& file, const std::string& bytes) {
   std::filesystem::create_directories(file.parent_path());
-  const auto temporary = file.string() + ".part";
+  const auto temporary = temporaryName(file);
   {
     std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
     stream.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!stream) throw std::runtime_error("cannot write cache file " + temporary);
+    if (!stream) {
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
+      throw std::runtime_error("cannot write cache file " + temporary.string());
+    }
   }
   std::filesystem::rename(temporary, file);
+}
+
+// The cache holds the scenes and assets of other people's jobs: only its owner may read it,
+// and a directory someone else owns (planted in a shared /tmp) is refused.
+void makePrivateDirectory(const std::filesystem::path& directory) {
+  std::filesystem::create_directories(directory);
+  struct stat info {};
+  if (::lstat(directory.c_str(), &info) != 0 || !S_ISDIR(info.st_mode))
+    throw std::runtime_error("asset cache: " + directory.string() + " is not a directory");
+  if (info.st_uid != ::geteuid())
+    throw std::runtime_error(fmt::format("asset cache: {} belongs to uid {}, not to this user",
+                                         directory.string(), info.st_uid));
+  if ((info.st_mode & 07777) != 0700 && ::chmod(directory.c_str(), 0700) != 0)
+    throw std::runtime_error("asset cache: cannot make " + directory.string() + " private");
+}
+
+bool holdsHash(const std::filesystem::path& file, const std::string& hash) {
+  return contentHash(readWhole(file)) == hash;
 }
 
 void checkHash(const std::string& hash) {
@@ -35,18 +69,30 @@ void checkHash(const std::string& hash) {
 
 AssetCache::AssetCache(std::filesystem::path directory, Fetch fetch)
     : directory_(std::move(directory)), fetch_(std::move(fetch)) {
+  makePrivateDirectory(directory_);
   std::filesystem::create_directories(directory_ / "blobs");
 }
 
 std::filesystem::path AssetCache::blob(const std::string& hash) {
   checkHash(hash);
   const auto file = directory_ / "blobs" / hash;
-  if (std::filesystem::exists(file)) return file;
+  // A file left by an earlier run (or another worker) is trusted only once its bytes are
+  // checked, once per process; a damaged one is fetched again.
+  if (verified_.count(hash) > 0) return file;
+  if (std::filesystem::exists(file)) {
+    if (holdsHash(file, hash)) {
+      verified_.insert(hash);
+      return file;
+    }
+    ++rejected_;
+    std::filesystem::remove(file);
+  }
   const std::string bytes = fetch_(hash);
   ++fetches_;
   if (contentHash(bytes) != hash)
     throw std::runtime_error("asset cache: blob " + hash + " arrived with a different hash");
   writeWhole(file, bytes);
+  verified_.insert(hash);
   return file;
 }
 
@@ -68,12 +114,16 @@ std::filesystem::path AssetCache::assetRoot(const v1::TaskAssignment& task) {
   std::filesystem::create_directories(root);
   for (const auto& asset : task.assets()) {
     const auto target = confinedOutputPath(root, asset.path(), "assets.path");
-    if (std::filesystem::exists(target)) continue;
-    // Hard links share the blob's bytes; copy when the cache spans file systems.
-    std::error_code linkError;
     const auto source = blob(asset.content_hash());
-    std::filesystem::create_hard_link(source, target, linkError);
-    if (linkError) std::filesystem::copy_file(source, target);
+    std::error_code error;
+    if (std::filesystem::equivalent(source, target, error)) continue;
+    if (std::filesystem::exists(target) && holdsHash(target, asset.content_hash())) continue;
+    // Hard links share the blob's bytes; copy when the cache spans file systems. Either is
+    // made under a name of its own, then renamed over whatever (damaged) file was there.
+    const auto temporary = temporaryName(target);
+    std::filesystem::create_hard_link(source, temporary, error);
+    if (error) std::filesystem::copy_file(source, temporary);
+    std::filesystem::rename(temporary, target);
   }
   roots_[task.scene_hash()] = root;
   return root;
@@ -82,6 +132,11 @@ std::filesystem::path AssetCache::assetRoot(const v1::TaskAssignment& task) {
 uint64_t AssetCache::fetches() const {
   std::lock_guard lock(mutex_);
   return fetches_;
+}
+
+uint64_t AssetCache::rejected() const {
+  std::lock_guard lock(mutex_);
+  return rejected_;
 }
 
 }  // namespace tessera::node

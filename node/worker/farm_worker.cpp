@@ -17,6 +17,7 @@
 #include "node/common/credentials.h"
 #include "node/common/farm_limits.h"
 #include "node/worker/asset_cache.h"
+#include "node/worker/retry_pause.h"
 #include "renderer/image_io/exr_memory.h"
 #include "tessera/v1/farm.grpc.pb.h"
 
@@ -60,7 +61,31 @@ ExrWriteOptions tileWriteOptions(const v1::TaskAssignment& task, const v1::Scene
   return options;
 }
 
+// Failures of the link or of the master's resources, not of the tile: worth sending again.
+bool isTransient(grpc::StatusCode code) {
+  return code == grpc::StatusCode::UNAVAILABLE || code == grpc::StatusCode::DEADLINE_EXCEEDED ||
+         code == grpc::StatusCode::RESOURCE_EXHAUSTED || code == grpc::StatusCode::ABORTED;
+}
+
+constexpr int kUploadAttempts = 8;
+
 }  // namespace
+
+grpc::ChannelArguments workerChannelArguments() {
+  grpc::ChannelArguments arguments;
+  // Reconnect within two seconds of a master coming back, however long it was away (gRPC's
+  // default backoff grows to two minutes).
+  arguments.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+  arguments.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
+  arguments.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
+  // Notice a dead connection (a master host gone, a dropped link) within 15 s, not at the
+  // TCP timeout; the master permits pings this often.
+  arguments.SetInt(GRPC_ARG_KEEPALIVE_TIME_MS, 10000);
+  arguments.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 5000);
+  arguments.SetInt(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  arguments.SetInt(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  return arguments;
+}
 
 struct FarmWorker::Impl {
   WorkerOptions options;
@@ -77,8 +102,9 @@ struct FarmWorker::Impl {
 
   Impl(WorkerOptions workerOptions, WorkerCounters& workerCounters)
       : options(std::move(workerOptions)), counters(workerCounters) {
-    auto channel =
-        grpc::CreateChannel(options.masterAddress, channelCredentials(options.rootCertificate));
+    auto channel = grpc::CreateCustomChannel(options.masterAddress,
+                                             channelCredentials(options.rootCertificate),
+                                             workerChannelArguments());
     stub = v1::TaskService::NewStub(channel);
     if (options.cacheDirectory.empty())
       options.cacheDirectory =
@@ -164,7 +190,9 @@ struct FarmWorker::Impl {
   void heartbeatLoop(const std::atomic<bool>& stop, std::atomic<bool>& done) {
     auto next = Clock::now();
     while (!stop && !done) {
-      next += std::chrono::milliseconds(heartbeatMs);
+      // After a pause (a slow call, the process stopped) one beat goes at once, then the
+      // rhythm resumes: beats missed meanwhile are not made up in a burst.
+      next = std::max(next + std::chrono::milliseconds(heartbeatMs), Clock::now());
       while (!stop && !done && Clock::now() < next)
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       v1::HeartbeatRequest request;
@@ -177,7 +205,7 @@ struct FarmWorker::Impl {
       v1::HeartbeatResponse response;
       auto call = context(std::chrono::seconds(5));
       const bool answered = stub->Heartbeat(call.get(), request, &response).ok();
-      reachable(answered);  // a long render must not hide a master that went away
+      reachable(answered);      // a long render must not hide a master that went away
       if (!answered) continue;  // retried next beat
       std::lock_guard lock(leasesMutex);
       for (const auto& id : response.stop_lease_ids()) {
@@ -200,7 +228,8 @@ struct FarmWorker::Impl {
     if (!status.ok()) spdlog::warn("FailTask for {}: {}", task.lease_id(), status.error_message());
   }
 
-  void upload(const v1::TaskAssignment& task, const std::string& bytes) {
+  // One attempt to send the tile.
+  grpc::Status uploadOnce(const v1::TaskAssignment& task, const std::string& bytes) {
     auto call = context(std::chrono::minutes(2));
     v1::UploadResultResponse response;
     auto writer = stub->UploadResult(call.get(), &response);
@@ -213,15 +242,40 @@ struct FarmWorker::Impl {
       message.Clear();
     }
     writer->WritesDone();
-    const auto status = writer->Finish();
-    if (status.error_code() == grpc::StatusCode::UNAUTHENTICATED)
-      throw Unauthenticated("UploadResult: " + status.error_message());
-    if (status.ok()) {
-      counters.tilesAccepted++;
-    } else {
+    return writer->Finish();
+  }
+
+  // Sends the tile, again after a pause while the failure is the link's or the master's
+  // (unreachable, out of space, out of upload memory) and the lease may still be held. Any
+  // other refusal that leaves the lease standing is reported with FailTask at once, so the
+  // task does not wait out its lease.
+  void upload(const v1::TaskAssignment& task, const std::string& bytes,
+              const std::atomic<bool>& stop) {
+    RetryPause pause(std::chrono::milliseconds(200), std::chrono::milliseconds(5000));
+    for (int attempt = 1;; ++attempt) {
+      const grpc::Status status = uploadOnce(task, bytes);
+      if (status.error_code() == grpc::StatusCode::UNAUTHENTICATED)
+        throw Unauthenticated("UploadResult: " + status.error_message());
+      if (status.ok()) {
+        counters.tilesAccepted++;
+        return;
+      }
+      if (isTransient(status.error_code()) && attempt < kUploadAttempts && !stop) {
+        counters.uploadRetries++;
+        spdlog::warn("worker {}: upload of lease {} failed ({}), sending again in {} ms", workerId,
+                     task.lease_id(), status.error_message(), pause.peek().count());
+        pause.sleep(stop);
+        if (!stop) continue;
+      }
       counters.tilesRefused++;
       spdlog::warn("worker {}: tile of lease {} refused: {}", workerId, task.lease_id(),
                    status.error_message());
+      // INVALID_ARGUMENT: the master already requeued the task; FAILED_PRECONDITION: the lease
+      // is gone. Anything else leaves the lease standing, so hand the task back now.
+      if (status.error_code() != grpc::StatusCode::INVALID_ARGUMENT &&
+          status.error_code() != grpc::StatusCode::FAILED_PRECONDITION && !stop)
+        failTask(task, "upload failed: " + status.error_message());
+      return;
     }
   }
 
@@ -254,7 +308,7 @@ struct FarmWorker::Impl {
                     task.job_id(), task.frame(), task.x0(), task.y0(), micros / 1000);
       const EncodedExr encoded =
           encodeExr(tile, {task.x0(), task.y0()}, tileWriteOptions(task, *scene));
-      upload(task, encoded.bytes);
+      upload(task, encoded.bytes, *stop);
     } catch (const Unauthenticated&) {
       release(task.lease_id());
       throw;
@@ -271,11 +325,12 @@ struct FarmWorker::Impl {
   }
 
   int run(const std::atomic<bool>& stop) {
-    auto pause = std::chrono::milliseconds(100);
+    RetryPause pause(std::chrono::milliseconds(100), std::chrono::milliseconds(2000));
     while (!stop) {
       try {
         registerWorker();
         reachable(true);
+        pause.reset();  // the master answered: the next outage starts from a short pause
         work(stop);
         return 0;
       } catch (const Unauthenticated& refused) {
@@ -285,9 +340,8 @@ struct FarmWorker::Impl {
       } catch (const std::exception& error) {
         reachable(false);
         // The master is down or restarting: try again, a little later each time.
-        spdlog::warn("worker: {}; retrying in {} ms", error.what(), pause.count());
-        std::this_thread::sleep_for(pause);
-        pause = std::min(pause * 2, std::chrono::milliseconds(2000));
+        spdlog::warn("worker: {}; retrying in {} ms", error.what(), pause.peek().count());
+        pause.sleep(stop);
       }
     }
     return 0;

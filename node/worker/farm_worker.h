@@ -3,6 +3,8 @@
 // current one renders), keeps its leases alive, renders with its TileBackend, encodes each
 // tile as an in-memory EXR and streams it back in chunks. A lease the master calls off stops
 // its render promptly.
+#include <grpcpp/support/channel_arguments.h>
+
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -34,7 +36,11 @@ struct WorkerCounters {
   std::atomic<uint64_t> tilesRefused{0};
   std::atomic<uint64_t> tilesCancelled{0};
   std::atomic<uint64_t> blobsFetched{0};
+  std::atomic<uint64_t> uploadRetries{0};
 };
+
+// Channel settings of a worker: fast reconnect after an outage, keepalive pings.
+grpc::ChannelArguments workerChannelArguments();
 
 class FarmWorker {
  public:

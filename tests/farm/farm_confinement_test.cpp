@@ -108,7 +108,9 @@ TEST_F(FarmConfinement, AnOutputDirectoryLinkedOutOfTheOutputRootIsRefused) {
   expectRefused(testing::smallJob("linked/frame.exr"), "spec.output_pattern",
                 "through a symbolic link");
   // A link planted after the job was accepted: its frame is never written outside.
+  // (Submit made the directory; it is swapped for the link.)
   const std::string id = farm.client().submit(testing::smallJob("late/frame.exr"));
+  fs::remove(farm.options.outputRoot / "late");
   fs::create_directory_symlink(outside, farm.options.outputRoot / "late");
   farm.startWorkers(2, std::make_shared<testing::PatternBackend>());
   v1::JobStatus status;

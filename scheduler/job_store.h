@@ -41,6 +41,8 @@ class JobStore {
   virtual void updateTask(const Task& task) = 0;
   virtual void insertLease(const Lease& lease) = 0;
   virtual void deleteLease(const std::string& leaseId) = 0;
+  // Removes an ended job with its tasks (ids firstTask..lastTask) and any lease rows left.
+  virtual void deleteJob(const std::string& jobId, TaskId firstTask, TaskId lastTask) = 0;
   virtual StoredState load() = 0;  // syncs first
 };
 

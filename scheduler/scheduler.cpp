@@ -499,7 +499,7 @@ void Scheduler::finishAssembly(TaskId assemblyTaskId, const std::string& output)
   std::lock_guard lock(mutex_);
   Task& task = tasks_.at(assemblyTaskId);
   JobEntry& job = entry(task.jobId);
-  if (task.state != TaskState::Leased || isFinal(job.record.state)) return;
+  if (task.state != TaskState::Leased || settleAssemblyOfEndedJob(task, job)) return;
   StoreBatch batch(store_);
   markDone(task, job);
   job.framesDone++;
@@ -512,9 +512,19 @@ void Scheduler::failAssembly(TaskId assemblyTaskId, const std::string& error) {
   SyncOnReturn durable(store_);
   std::lock_guard lock(mutex_);
   Task& task = tasks_.at(assemblyTaskId);
-  if (task.state != TaskState::Leased) return;
+  if (task.state != TaskState::Leased || settleAssemblyOfEndedJob(task, entry(task.jobId))) return;
   StoreBatch batch(store_);
   failLocked(task, "", error, true);
+}
+
+bool Scheduler::settleAssemblyOfEndedJob(Task& assembly, JobEntry& job) {
+  if (!isFinal(job.record.state)) return false;
+  // The job ended while its frame was written: the assembly is no longer running (a retry
+  // assembles the frame again), so the job can be forgotten once retention says so.
+  StoreBatch batch(store_);
+  assembly.state = TaskState::Ready;
+  if (store_) store_->updateTask(assembly);
+  return true;
 }
 
 void Scheduler::redoTiles(TaskId assemblyTaskId, const std::vector<TaskId>& tileIds,
@@ -522,7 +532,7 @@ void Scheduler::redoTiles(TaskId assemblyTaskId, const std::vector<TaskId>& tile
   std::lock_guard lock(mutex_);
   Task& assembly = tasks_.at(assemblyTaskId);
   JobEntry& job = entry(assembly.jobId);
-  if (assembly.state != TaskState::Leased || isFinal(job.record.state)) return;
+  if (assembly.state != TaskState::Leased || settleAssemblyOfEndedJob(assembly, job)) return;
   StoreBatch batch(store_);
   int redone = 0;
   for (TaskId id : tileIds) {
@@ -574,6 +584,53 @@ v1::JobStatus Scheduler::retry(const std::string& jobId) {
   if (store_) store_->updateJobState(jobId, job.record.state, "");
   notifyChange();
   return statusLocked(job);
+}
+
+std::vector<std::string> Scheduler::forgetEndedJobs(size_t keep) {
+  SyncOnReturn durable(store_);
+  std::lock_guard lock(mutex_);
+  size_t ended = 0;
+  for (const auto& id : jobOrder_)
+    if (isFinal(jobs_.at(id).record.state)) ++ended;
+  if (ended <= keep) return {};
+  std::set<std::string> doomed;
+  for (size_t i = 0; i + 1 < jobOrder_.size() && doomed.size() < ended - keep; ++i)
+    if (isFinal(jobs_.at(jobOrder_[i]).record.state)) doomed.insert(jobOrder_[i]);
+  // One pass over the tasks: jobs still being assembled wait; the others' tasks go, and a
+  // job's tasks are numbered contiguously, so the store deletes them by id range.
+  std::map<std::string, std::pair<TaskId, TaskId>> taskRange;
+  for (const auto& [id, task] : tasks_) {
+    if (!doomed.count(task.jobId)) continue;
+    if (task.state == TaskState::Leased) {
+      doomed.erase(task.jobId);
+      taskRange.erase(task.jobId);
+      continue;
+    }
+    auto [range, added] = taskRange.try_emplace(task.jobId, id, id);
+    range->second.first = std::min(range->second.first, id);
+    range->second.second = std::max(range->second.second, id);
+  }
+  if (doomed.empty()) return {};
+  StoreBatch batch(store_);
+  for (auto it = tasks_.begin(); it != tasks_.end();) {
+    if (doomed.count(it->second.jobId)) {
+      dependents_.erase(it->first);
+      pendingDependencies_.erase(it->first);
+      it = tasks_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  std::erase_if(jobOrder_, [&](const std::string& id) { return doomed.count(id) > 0; });
+  for (const auto& id : doomed) {
+    jobs_.erase(id);
+    const auto range = taskRange.find(id);
+    if (store_)
+      store_->deleteJob(id, range == taskRange.end() ? 0 : range->second.first,
+                        range == taskRange.end() ? 0 : range->second.second);
+  }
+  notifyChange();
+  return {doomed.begin(), doomed.end()};
 }
 
 JobRecord Scheduler::job(const std::string& jobId) const {

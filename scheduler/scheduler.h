@@ -128,6 +128,13 @@ class Scheduler {
   // Throws JobNotFound or JobNotRetryable.
   v1::JobStatus retry(const std::string& jobId);
 
+  // Retention: forgets the oldest ended (done, failed, cancelled) jobs beyond the newest `keep`
+  // ended ones; their records and tasks leave memory and the store, and they are NOT_FOUND from
+  // then on. The most recently submitted job is always kept, so that no job or task id is
+  // handed out twice after a restart; a job with a frame being assembled waits for the next
+  // call. Returns the ids forgotten.
+  std::vector<std::string> forgetEndedJobs(size_t keep);
+
   JobRecord job(const std::string& jobId) const;         // throws JobNotFound
   v1::JobStatus status(const std::string& jobId) const;  // throws JobNotFound
   std::vector<v1::JobStatus> list(bool includeFinished) const;
@@ -184,6 +191,8 @@ class Scheduler {
                   bool withBackoff);
   void markDone(Task& task, JobEntry& job);
   void endJob(JobEntry& job, v1::JobState state, const std::string& error);
+  // True (and the assembly no longer counted as running) when its job has ended.
+  bool settleAssemblyOfEndedJob(Task& assembly, JobEntry& job);
   v1::JobStatus statusLocked(const JobEntry& job) const;
   std::string newLeaseId(TaskId taskId);
   void notifyChange();

@@ -89,6 +89,10 @@ SqliteJobStore::SqliteJobStore(const std::filesystem::path& path) : path_(path.s
       prepare("UPDATE tasks SET state=?, attempts=?, not_before=?, last_error=? WHERE id=?");
   insertLease_ = prepare("INSERT OR REPLACE INTO leases VALUES (?,?,?,?,?)");
   deleteLease_ = prepare("DELETE FROM leases WHERE id=?");
+  deleteJob_ = prepare("DELETE FROM jobs WHERE id=?");
+  // By id range (the primary key), not by job_id, which has no index.
+  deleteTasks_ = prepare("DELETE FROM tasks WHERE id BETWEEN ? AND ? AND job_id=?");
+  deleteJobLeases_ = prepare("DELETE FROM leases WHERE job_id=?");
 }
 
 SqliteJobStore::~SqliteJobStore() {
@@ -97,8 +101,8 @@ SqliteJobStore::~SqliteJobStore() {
   } catch (const StoreError&) {
     // Nothing to do in a destructor; what was not committed is re-done after a restart.
   }
-  for (auto* statement :
-       {insertJob_, updateJob_, insertTask_, updateTask_, insertLease_, deleteLease_})
+  for (auto* statement : {insertJob_, updateJob_, insertTask_, updateTask_, insertLease_,
+                          deleteLease_, deleteJob_, deleteTasks_, deleteJobLeases_})
     sqlite3_finalize(statement);
   sqlite3_close(db_);
 }
@@ -253,6 +257,19 @@ void SqliteJobStore::updateJobState(const std::string& jobId, v1::JobState state
     bindText(updateJob_, 2, error);
     bindText(updateJob_, 3, jobId);
     step(updateJob_, "update job");
+  });
+}
+
+void SqliteJobStore::deleteJob(const std::string& jobId, TaskId firstTask, TaskId lastTask) {
+  record([this, jobId, firstTask, lastTask] {
+    sqlite3_bind_int64(deleteTasks_, 1, static_cast<sqlite3_int64>(firstTask));
+    sqlite3_bind_int64(deleteTasks_, 2, static_cast<sqlite3_int64>(lastTask));
+    bindText(deleteTasks_, 3, jobId);
+    step(deleteTasks_, "delete tasks");
+    bindText(deleteJobLeases_, 1, jobId);
+    step(deleteJobLeases_, "delete leases");
+    bindText(deleteJob_, 1, jobId);
+    step(deleteJob_, "delete job");
   });
 }
 

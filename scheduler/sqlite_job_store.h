@@ -32,6 +32,7 @@ class SqliteJobStore final : public JobStore {
   void updateTask(const Task& task) override;
   void insertLease(const Lease& lease) override;
   void deleteLease(const std::string& leaseId) override;
+  void deleteJob(const std::string& jobId, TaskId firstTask, TaskId lastTask) override;
   StoredState load() override;
 
   uint64_t commits() const { return commits_; }  // transactions committed
@@ -53,6 +54,9 @@ class SqliteJobStore final : public JobStore {
   sqlite3_stmt* updateTask_ = nullptr;
   sqlite3_stmt* insertLease_ = nullptr;
   sqlite3_stmt* deleteLease_ = nullptr;
+  sqlite3_stmt* deleteJob_ = nullptr;
+  sqlite3_stmt* deleteTasks_ = nullptr;
+  sqlite3_stmt* deleteJobLeases_ = nullptr;
 
   std::mutex pendingMutex_;  // guards the queue below
   std::vector<Write> pending_;

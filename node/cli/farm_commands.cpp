@@ -62,6 +62,7 @@ struct MasterArgs {
   std::string portFile;
   double leaseSeconds = 15;
   uint32_t heartbeatMs = 2000;
+  uint32_t keepEndedJobs = 1000;
 };
 
 void registerMaster(CLI::App& app, int& exitCode) {
@@ -89,6 +90,9 @@ void registerMaster(CLI::App& app, int& exitCode) {
   cmd->add_option("--lease-seconds", args->leaseSeconds, "Lease duration")->capture_default_str();
   cmd->add_option("--heartbeat-ms", args->heartbeatMs, "Heartbeat interval asked of workers")
       ->capture_default_str();
+  cmd->add_option("--keep-ended-jobs", args->keepEndedJobs,
+                  "Ended jobs remembered for status and retry; older ones are forgotten")
+      ->capture_default_str();
   cmd->callback([args, &exitCode] {
     if (args->tlsCert.empty() != args->tlsKey.empty())
       throw CLI::ValidationError("--tls-cert/--tls-key", "give both or neither");
@@ -104,6 +108,7 @@ void registerMaster(CLI::App& app, int& exitCode) {
     if (!args->tlsCert.empty()) options.tls = TlsFiles{args->tlsCert, args->tlsKey};
     options.scheduling.leaseDurationMs = static_cast<int64_t>(args->leaseSeconds * 1000);
     options.heartbeatIntervalMs = args->heartbeatMs;
+    options.keepEndedJobs = args->keepEndedJobs;
     MasterServer master(options);
     writePortFile(args->portFile, master.port());
     waitForStopSignal(signals);

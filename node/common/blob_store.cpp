@@ -17,13 +17,30 @@ std::string BlobStore::addBytes(std::string bytes) {
   auto held = std::make_shared<const std::string>(std::move(bytes));
   std::lock_guard lock(mutex_);
   bytes_.emplace(hash, std::move(held));
+  ++references_[hash];
   return hash;
+}
+
+void BlobStore::release(const std::string& hash) {
+  std::lock_guard lock(mutex_);
+  auto it = references_.find(hash);
+  if (it == references_.end()) return;
+  if (--it->second > 0) return;
+  references_.erase(it);
+  bytes_.erase(hash);
+  files_.erase(hash);
+}
+
+size_t BlobStore::size() const {
+  std::lock_guard lock(mutex_);
+  return bytes_.size() + files_.size();
 }
 
 void BlobStore::addFile(const std::string& contentHash, const std::filesystem::path& root,
                         const std::string& relative) {
   std::lock_guard lock(mutex_);
   files_[contentHash] = {root, relative};
+  ++references_[contentHash];
 }
 
 BlobStore::Streamed BlobStore::stream(

@@ -16,11 +16,14 @@ namespace tessera::node {
 
 class BlobStore {
  public:
-  // Returns the content hash of `bytes`.
+  // Returns the content hash of `bytes`. Every add is one reference, given back by release().
   std::string addBytes(std::string bytes);
   // The asset at `relative` beneath `root`.
   void addFile(const std::string& contentHash, const std::filesystem::path& root,
                const std::string& relative);
+  // Drops one reference; a blob nobody refers to any more is forgotten (its bytes freed).
+  void release(const std::string& contentHash);
+  size_t size() const;  // blobs known
   enum class Streamed {
     Sent,     // every piece went out and the bytes had the hash
     Unknown,  // no blob with this hash
@@ -46,6 +49,7 @@ class BlobStore {
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<const std::string>> bytes_;  // shared: sent unlocked
   std::map<std::string, FileBlob> files_;
+  std::map<std::string, uint64_t> references_;
 };
 
 }  // namespace tessera::node

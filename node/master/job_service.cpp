@@ -92,7 +92,7 @@ grpc::Status JobService::CancelJob(grpc::ServerContext* context,
     return status;
   try {
     core_.scheduler().cancel(request->job_id());
-    core_.removeEndedSpools();
+    core_.releaseEndedJobs();
     *response->mutable_status() = core_.scheduler().status(request->job_id());
     spdlog::info("job {} cancelled", request->job_id());
     return grpc::Status::OK;

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <set>
+
 #include "node/common/invalid_job.h"
 #include "node/master/job_resolution.h"
 #include "renderer/util/confined_path.h"
@@ -42,7 +44,7 @@ MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
   scheduler_.restore();
   if (const int removed = spool_.removeTemporaries())
     spdlog::info("removed {} partly written spool file(s) of an earlier run", removed);
-  removeEndedSpools();
+  releaseEndedJobs();
   for (const auto& status : scheduler_.list(false)) {
     const scheduler::JobRecord job = scheduler_.job(status.job_id());
     try {
@@ -76,7 +78,14 @@ std::string MasterCore::submit(const v1::JobSpec& spec) {
   // and assignments of other jobs meanwhile (assignment() takes this lock).
   JobFiles files = publishJobFiles(job);
   std::lock_guard lock(mutex_);
-  const std::string id = scheduler_.submit(std::move(job));
+  std::string id;
+  try {
+    id = scheduler_.submit(std::move(job));
+  } catch (...) {
+    blobs_.release(files.sceneHash);
+    for (const auto& asset : files.assets) blobs_.release(asset.contentHash);
+    throw;
+  }
   jobFiles_[id] = std::move(files);
   return id;
 }
@@ -142,7 +151,9 @@ bool MasterCore::assembleNextFrame() {
 }
 
 v1::JobStatus MasterCore::retry(const std::string& jobId) {
-  v1::JobStatus status = scheduler_.retry(jobId);
+  // Files first, so that no task is leased without its scene; the ended-job tidy waits meanwhile.
+  std::lock_guard retrying(endedJobsMutex_);
+  const scheduler::JobRecord job = scheduler_.job(jobId);  // throws JobNotFound
   bool published = false;
   {
     std::lock_guard lock(mutex_);
@@ -150,28 +161,55 @@ v1::JobStatus MasterCore::retry(const std::string& jobId) {
   }
   if (!published) {
     try {
-      JobFiles files = publishJobFiles(scheduler_.job(jobId));
+      JobFiles files = publishJobFiles(job);
       std::lock_guard lock(mutex_);
       jobFiles_[jobId] = std::move(files);
     } catch (const std::exception& error) {
       spdlog::error("retrying job {}: {}", jobId, error.what());
     }
   }
+  const v1::JobStatus status = scheduler_.retry(jobId);
   spdlog::info("job {} retried ({} of {} tiles done)", jobId, status.tiles_done(),
                status.tiles_total());
   return status;
 }
 
-void MasterCore::removeEndedSpools() {
-  // A retried job renders again the tiles of its unfinished frames (the assembly finds them
-  // missing), so no ended job needs its spool.
-  for (const std::string& jobId : spool_.jobs()) {
+void MasterCore::forgetOldJobs() {
+  std::lock_guard tidying(endedJobsMutex_);
+  const std::vector<std::string> forgotten = scheduler_.forgetEndedJobs(options_.keepEndedJobs);
+  if (forgotten.empty()) return;
+  for (const auto& id : forgotten) dropJobFiles(id);
+  spdlog::info("forgot {} ended job(s), oldest first (keeping {})", forgotten.size(),
+               options_.keepEndedJobs);
+}
+
+void MasterCore::dropJobFiles(const std::string& jobId) {
+  spool_.removeJob(jobId);
+  std::lock_guard lock(mutex_);
+  auto files = jobFiles_.find(jobId);
+  if (files == jobFiles_.end()) return;
+  blobs_.release(files->second.sceneHash);
+  for (const auto& asset : files->second.assets) blobs_.release(asset.contentHash);
+  jobFiles_.erase(files);
+}
+
+void MasterCore::releaseEndedJobs() {
+  // A retried job publishes its files again, and renders again the tiles of its unfinished
+  // frames (the assembly finds them missing), so no ended job needs its spool or its blobs.
+  std::lock_guard tidying(endedJobsMutex_);
+  std::set<std::string> candidates;
+  for (const std::string& jobId : spool_.jobs()) candidates.insert(jobId);
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [jobId, files] : jobFiles_) candidates.insert(jobId);
+  }
+  for (const std::string& jobId : candidates) {
     try {
       const v1::JobState state = scheduler_.status(jobId).state();
       if (state != v1::JOB_DONE && state != v1::JOB_CANCELLED && state != v1::JOB_FAILED) continue;
     } catch (const scheduler::JobNotFound&) {
     }
-    spool_.removeJob(jobId);
+    dropJobFiles(jobId);
   }
 }
 

@@ -38,8 +38,11 @@ class MasterCore {
 
   // Puts a failed or cancelled job back to work (Scheduler::retry).
   v1::JobStatus retry(const std::string& jobId);
-  // Removes the spooled tiles of jobs that ended (or are no longer known).
-  void removeEndedSpools();
+  // Removes the spooled tiles of jobs that ended (or are no longer known) and lets go of their
+  // scene and asset blobs (a retry publishes them again).
+  void releaseEndedJobs();
+  // Retention: forgets ended jobs beyond MasterOptions::keepEndedJobs (their files too).
+  void forgetOldJobs();
 
   scheduler::Scheduler& scheduler() { return scheduler_; }
   scheduler::TileIntake& intake() { return intake_; }
@@ -56,6 +59,7 @@ class MasterCore {
     std::vector<SceneAsset> assets;
   };
   JobFiles publishJobFiles(const scheduler::JobRecord& job);
+  void dropJobFiles(const std::string& jobId);
 
   MasterOptions options_;
   scheduler::SqliteJobStore store_;
@@ -67,6 +71,7 @@ class MasterCore {
   AssetScanCache scanCache_;
   ByteBudget uploadBudget_;
   mutable std::mutex mutex_;
+  std::mutex endedJobsMutex_;  // a retry and the tidy of ended jobs, one at a time
   std::map<std::string, JobFiles> jobFiles_;
   std::atomic<uint64_t> nextWorker_{1};
 };

@@ -25,6 +25,8 @@ struct MasterOptions {
   scheduler::SchedulerOptions scheduling;
   uint32_t heartbeatIntervalMs = 2000;
   FarmLimits limits;
+  // Ended jobs remembered (status, retry); older ones are forgotten, oldest first.
+  uint32_t keepEndedJobs = 1000;
   // System calls of the tile spool; null: the real ones (tests inject failures here).
   std::shared_ptr<const scheduler::FileOps> spoolFileOps;
 };

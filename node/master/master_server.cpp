@@ -54,7 +54,12 @@ void MasterServer::housekeeping() {
       spdlog::error("{}", error.what());
     }
     if (std::chrono::steady_clock::now() >= nextTidy) {
-      core_->removeEndedSpools();
+      try {
+        core_->forgetOldJobs();
+      } catch (const scheduler::StoreError& error) {
+        spdlog::error("{}", error.what());  // retried with the next commit
+      }
+      core_->releaseEndedJobs();
       nextTidy = std::chrono::steady_clock::now() + std::chrono::seconds(1);
     }
     scheduler.waitForChange(seen, std::chrono::milliseconds(100));

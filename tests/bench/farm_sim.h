@@ -99,6 +99,10 @@ class CountingStore final : public JobStore {
     ++rows;
     inner_.deleteLease(id);
   }
+  void deleteJob(const std::string& id, TaskId first, TaskId last) override {
+    ++rows;
+    inner_.deleteJob(id, first, last);
+  }
   scheduler::StoredState load() override { return inner_.load(); }
 
   uint64_t rows = 0, batches = 0, syncs = 0;

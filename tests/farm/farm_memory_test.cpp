@@ -156,5 +156,35 @@ TEST(FarmMemory, AnUnchangedAssetIsNotReadAgainWhenItsSceneIsSubmittedAgain) {
   EXPECT_EQ(textureHash(third), contentHash(std::string(4000, 'v')));
 }
 
+TEST(FarmMemory, EndedJobsLetGoOfTheirScenesAndOnlyTheNewestAreRemembered) {
+  FarmHarness farm;
+  farm.options.keepEndedJobs = 1;
+  scheduler::ManualClock clock;
+  MasterCore core(farm.options, clock);
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i) {
+    v1::JobSpec spec = testing::smallJob(fmt::format("kept{}.exr", i));
+    spec.mutable_scene()->mutable_camera()->set_fov_degrees(40 + i);  // three scenes
+    ids.push_back(core.submit(spec));
+  }
+  EXPECT_EQ(core.blobs().size(), 3u);
+  while (auto grant = core.scheduler().lease("w")) {
+    ImageBuffer tile(grant->task.width(), grant->task.height(), {"R", "G", "B", "A"});
+    core.intake().accept(grant->lease.id, encodeExr(tile, {grant->task.x0, grant->task.y0}).bytes);
+  }
+  while (core.assembleNextFrame()) {
+  }
+  for (const auto& id : ids) ASSERT_EQ(core.scheduler().status(id).state(), v1::JOB_DONE);
+  core.releaseEndedJobs();
+  EXPECT_EQ(core.blobs().size(), 0u) << "an ended job's scene stays in memory";
+  core.forgetOldJobs();
+  EXPECT_THROW(core.scheduler().status(ids[0]), scheduler::JobNotFound);
+  EXPECT_THROW(core.scheduler().status(ids[1]), scheduler::JobNotFound);
+  EXPECT_EQ(core.scheduler().status(ids[2]).state(), v1::JOB_DONE);
+  // The frames stay where they were delivered.
+  for (int i = 0; i < 3; ++i)
+    EXPECT_TRUE(std::filesystem::exists(farm.options.outputRoot / fmt::format("kept{}.exr", i)));
+}
+
 }  // namespace
 }  // namespace tessera::node

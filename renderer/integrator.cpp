@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "renderer/radiosity_view.h"
+#include "renderer/render_stats.h"
 #include "renderer/surface_shading.h"
-#include "renderer/tile_renderer.h"
 
 namespace tessera {
 namespace {
@@ -90,7 +90,7 @@ std::optional<textures::RayDifferential> bounceDifferential(const PreparedFrame&
   Vec3 n = hit.frontFace ? hit.ns : -hit.ns;  // faces the incoming ray
   Vec3 dNdx(0, 0, 0), dNdy(0, 0, 0);
   const auto& o = frame.objects()[hit.object];
-  if (o.kind == PreparedFrame::ObjectRecord::Kind::kSphere && o.radius > 0) {
+  if (o.kind == SceneObject::Kind::kSphere && o.radius > 0) {
     // A sphere's normal turns with the point: dN = (dP - n (n.dP)) / r.
     dNdx = (surface->dPdx - n * n.dot(surface->dPdx)) / o.radius;
     dNdy = (surface->dPdy - n * n.dot(surface->dPdy)) / o.radius;

@@ -1,5 +1,9 @@
 #include "renderer/lights.h"
 
+#include <fmt/format.h>
+
+#include "renderer/proto_conversions.h"
+#include "renderer/scene_geometry.h"
 #include "renderer/util/sampling.h"
 
 namespace tessera {
@@ -190,6 +194,139 @@ float SphereLight::estimate(const Vec3& p, const Vec3& n) const {
   float c = receiverCosine(n, d / std::sqrt(d.length2() > 0 ? d.length2() : 1.0f));
   float sinMax = std::sqrt(std::min(1.0f, radius_ * radius_ / dist2));
   return std::min(e * std::max(c, sinMax * 0.5f), kPi * luminance(radiance_));
+}
+
+SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTable& materials,
+                       std::vector<SceneObject>& objects) {
+  SceneLights out;
+  for (int i = 0; i < scene.lights_size(); ++i) {
+    const auto& l = scene.lights(i);
+    int zones = l.zones() ? static_cast<int>(l.zones()) : static_cast<int>(defaultZones);
+    // Area lights are also visible geometry with an emissive material.
+    auto emitterMaterial = [&](const v1::Rgb& radiance, bool twoSided) {
+      Material m;
+      m.name = fmt::format("lights[{}]", i);
+      m.emission = toColor(radiance);
+      m.twoSided = twoSided;
+      materials.materials.push_back(m);
+      materials.names.push_back("");
+      return static_cast<int>(materials.materials.size() - 1);
+    };
+    SceneObject rec;
+    rec.name = l.name().empty() ? fmt::format("light{}", i) : l.name();
+    rec.steps.push_back(Imath::M44f());
+    switch (l.shape_case()) {
+      case v1::Light::kPoint:
+        out.lights.push_back(std::make_unique<PointLight>(toVec3(l.point().position()),
+                                                          toColor(l.point().intensity())));
+        out.pointLights++;
+        continue;
+      case v1::Light::kSpot:
+        out.lights.push_back(std::make_unique<SpotLight>(
+            toVec3(l.spot().position()), toVec3(l.spot().direction()),
+            toColor(l.spot().intensity()), static_cast<float>(l.spot().cone_degrees()),
+            static_cast<float>(l.spot().falloff_degrees())));
+        out.pointLights++;
+        continue;
+      case v1::Light::kRect: {
+        PlanarShape s;
+        s.kind = PlanarShape::Kind::kRectangle;
+        s.a = toVec3(l.rect().corner());
+        s.b = toVec3(l.rect().edge1());
+        s.c = toVec3(l.rect().edge2());
+        Vec3 cr = s.b.cross(s.c);
+        s.area = cr.length();
+        s.normal = normalizedSafe(cr);
+        out.lights.push_back(std::make_unique<AreaLight>(s, toColor(l.rect().radiance()),
+                                                         l.rect().two_sided(), zones));
+        int mat = emitterMaterial(l.rect().radiance(), l.rect().two_sided());
+        rec.mesh.positions = {s.a, s.a + s.b, s.a + s.b + s.c, s.a + s.c};
+        rec.mesh.indices = {0, 1, 2, 0, 2, 3};
+        rec.mesh.triangleMaterial = {mat, mat};
+        break;
+      }
+      case v1::Light::kDisk: {
+        PlanarShape s;
+        s.kind = PlanarShape::Kind::kDisk;
+        s.a = toVec3(l.disk().center());
+        s.normal = normalizedSafe(toVec3(l.disk().normal()));
+        s.radius = static_cast<float>(l.disk().radius());
+        Frame f = Frame::fromNormal(s.normal);
+        s.diskU = f.t;
+        s.diskV = f.b;
+        s.area = kPi * s.radius * s.radius;
+        out.lights.push_back(std::make_unique<AreaLight>(s, toColor(l.disk().radiance()),
+                                                         l.disk().two_sided(), zones));
+        rec.kind = SceneObject::Kind::kDisk;
+        rec.centre = s.a;
+        rec.normal = s.normal;
+        rec.radius = s.radius;
+        rec.material = emitterMaterial(l.disk().radiance(), l.disk().two_sided());
+        break;
+      }
+      case v1::Light::kSphere: {
+        out.lights.push_back(std::make_unique<SphereLight>(toVec3(l.sphere().center()),
+                                                           static_cast<float>(l.sphere().radius()),
+                                                           toColor(l.sphere().radiance())));
+        rec.kind = SceneObject::Kind::kSphere;
+        rec.centre = toVec3(l.sphere().center());
+        rec.radius = static_cast<float>(l.sphere().radius());
+        rec.material = emitterMaterial(l.sphere().radiance(), false);
+        break;
+      }
+      default:
+        continue;
+    }
+    out.areaLights++;
+    rec.emittersSampled = true;
+    objects.push_back(std::move(rec));
+  }
+  // Emissive triangles of meshes become triangle area lights (moving ones at shutter open).
+  // (Only the scene's objects: the geometry of the lights above comes after them.)
+  for (int oi = 0; oi < scene.objects_size(); ++oi) {
+    auto& rec = objects[oi];
+    if (rec.kind != SceneObject::Kind::kMesh) continue;
+    size_t emissive = 0;
+    for (int m : rec.mesh.triangleMaterial)
+      if (materials.materials[m].isEmissive()) ++emissive;
+    if (!emissive) continue;
+    rec.emittersSampled = true;
+    int zonesPerTriangle =
+        std::max<int>(1, static_cast<int>(defaultZones / std::max<size_t>(1, emissive)));
+    for (size_t t = 0; t < rec.mesh.triangleMaterial.size(); ++t) {
+      const Material& m = materials.materials[rec.mesh.triangleMaterial[t]];
+      if (!m.isEmissive()) continue;
+      PlanarShape s;
+      s.kind = PlanarShape::Kind::kTriangle;
+      Vec3 v[3];
+      for (int k = 0; k < 3; ++k) {
+        v[k] = rec.mesh.positions[rec.mesh.indices[3 * t + k]];
+        if (rec.moving) v[k] = transformPoint(rec.steps[0], v[k]);
+      }
+      s.a = v[0];
+      s.b = v[1];
+      s.c = v[2];
+      Vec3 cr = (v[1] - v[0]).cross(v[2] - v[0]);
+      s.area = 0.5f * cr.length();
+      s.normal = normalizedSafe(cr);
+      if (!rec.mesh.normals.empty()) {
+        Vec3 avg = rec.mesh.normals[rec.mesh.indices[3 * t]] +
+                   rec.mesh.normals[rec.mesh.indices[3 * t + 1]] +
+                   rec.mesh.normals[rec.mesh.indices[3 * t + 2]];
+        if (rec.moving) avg = transformNormal(rec.worldToObject, avg);  // steps[0]
+        if (avg.dot(s.normal) < 0) s.normal = -s.normal;  // the author's normals say the front
+      }
+      out.lights.push_back(
+          std::make_unique<AreaLight>(s, m.emission, m.twoSided, zonesPerTriangle));
+      out.areaLights++;
+    }
+  }
+  float acc = 0;
+  for (const auto& l : out.lights) {
+    acc += std::max(0.0f, l->power());
+    out.powerCdf.push_back(acc);
+  }
+  return out;
 }
 
 }  // namespace tessera

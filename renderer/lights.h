@@ -4,6 +4,7 @@
 // with probability proportional to the zone's intensity times its projected solid angle seen
 // from the shading point (heavier zones get more rays, as Cook prescribes) and a jittered
 // point inside it. Sphere lights are sampled uniformly in the cone they subtend.
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -11,6 +12,12 @@
 #include "renderer/util/math.h"
 
 namespace tessera {
+
+namespace v1 {
+class Scene;
+}
+struct MaterialTable;
+struct SceneObject;
 
 struct LightSample {
   Vec3 point;          // on the light (or the light's position)
@@ -31,8 +38,6 @@ class Light {
   // A cheap guess of the unoccluded irradiance (luminance) this light gives the point `p`
   // with normal `n`, for choosing one light among several; never exact, never negative.
   virtual float estimate(const Vec3& p, const Vec3& n) const = 0;
-  virtual bool isDelta() const { return false; }
-  virtual int zoneCount() const { return 1; }
 };
 
 class PointLight final : public Light {
@@ -41,7 +46,6 @@ class PointLight final : public Light {
   std::optional<LightSample> sample(const Vec3& p, const Vec3&, float, Vec2) const override;
   float power() const override { return 4 * kPi * luminance(intensity_); }
   float estimate(const Vec3& p, const Vec3& n) const override;
-  bool isDelta() const override { return true; }
 
  private:
   Vec3 position_;
@@ -55,7 +59,6 @@ class SpotLight final : public Light {
   std::optional<LightSample> sample(const Vec3& p, const Vec3&, float, Vec2) const override;
   float power() const override;
   float estimate(const Vec3& p, const Vec3& n) const override;
-  bool isDelta() const override { return true; }
 
  private:
   Vec3 position_, axis_;
@@ -83,7 +86,6 @@ class AreaLight final : public Light {
                                     Vec2 u) const override;
   float power() const override;
   float estimate(const Vec3& p, const Vec3& n) const override;
-  int zoneCount() const override { return grid_ * grid_; }
   const PlanarShape& shape() const { return shape_; }
 
  private:
@@ -108,5 +110,17 @@ class SphereLight final : public Light {
   float radius_;
   Color radiance_;
 };
+
+// The scene's lights, made once per frame. Area lights are also visible geometry: their
+// emitter materials and objects are appended to `materials` and `objects`, and the emissive
+// triangles of the meshes already in `objects` become triangle lights.
+struct SceneLights {
+  std::vector<std::unique_ptr<Light>> lights;
+  std::vector<float> powerCdf;  // cumulative power, for choosing one light among many
+  int pointLights = 0;          // point and spot
+  int areaLights = 0;           // rectangles, disks, spheres and emissive triangles
+};
+SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTable& materials,
+                       std::vector<SceneObject>& objects);
 
 }  // namespace tessera

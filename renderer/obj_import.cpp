@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -45,6 +46,7 @@ class ConfinedMaterialReader : public tinyobj::MaterialReader {
     try {
       std::istringstream text(readConfined(root_, file.string(), "mtllib " + name));
       tinyobj::LoadMtl(materialMap, materials, &text, warning, error);
+      if (std::find(loaded_.begin(), loaded_.end(), name) == loaded_.end()) loaded_.push_back(name);
       return true;
     } catch (const ConfinedPathError& refused) {
       refused_ = refused.what();
@@ -52,11 +54,14 @@ class ConfinedMaterialReader : public tinyobj::MaterialReader {
     }
   }
   const std::string& refused() const { return refused_; }
+  // The libraries read, as the OBJ names them, in first-use order.
+  const std::vector<std::string>& loaded() const { return loaded_; }
 
  private:
   std::filesystem::path root_;
   std::filesystem::path directory_;
   std::string refused_;
+  std::vector<std::string> loaded_;
 };
 
 }  // namespace
@@ -122,6 +127,7 @@ ObjModel importObj(const std::filesystem::path& path, const std::filesystem::pat
     throw SceneError(fmt::format("{}: cannot read OBJ: {}", path.string(), err));
   }
   ObjModel model;
+  model.mtlLibraries = materialReader.loaded();
   for (const auto& mat : materials) {
     model.materials.push_back(materialFromMtl(mat.name, mat.diffuse, mat.specular,
                                               mat.transmittance, mat.emission, mat.shininess,

@@ -18,6 +18,9 @@ struct ObjModel {
   std::vector<uint32_t> indices;      // three per triangle
   std::vector<int> triangleMaterial;  // index into materials, or -1 for the default material
   std::vector<v1::Material> materials;
+  // The MTL libraries read (relative to the OBJ's directory): per `mtllib` line the first of
+  // its file names that loads, as tinyobjloader tries them.
+  std::vector<std::string> mtlLibraries;
 };
 
 // Throws SceneError naming the file (and line, where tinyobjloader gives it). The OBJ and the

@@ -7,7 +7,6 @@
 #include <limits>
 
 #include "renderer/proto_conversions.h"
-#include "renderer/radiosity/patch_mesh.h"
 #include "renderer/radiosity/radiosity_lookup.h"
 #include "renderer/radiosity/radiosity_settings_proto.h"
 #include "renderer/radiosity/radiosity_solve.h"
@@ -64,10 +63,6 @@ class SolutionView final : public RadiositySolutionView {
   std::vector<std::vector<RadiosityTriangleRef>> refs_;
 };
 
-// Form-factor rays per second on one core, for the plan's cost estimate (docs/PERFORMANCE.md:
-// 8-15 M/s for the hemicube on the shared 2-core machine).
-constexpr int kPlanRaysPerSecond = 10;
-
 double surfacesDiagonal(const std::vector<radiosity::RadiositySurface>& surfaces) {
   Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
   for (const auto& s : surfaces)
@@ -101,19 +96,14 @@ radiosity::RadiositySettings radiositySettingsFor(const v1::RadiositySettings& p
   return s;
 }
 
-// Defined here, beside its only caller, so that prepared_frame.cpp needs no radiosity headers.
-void PreparedFrame::attachRadiosity(std::unique_ptr<RadiositySolutionView> solution) {
-  radiosity_ = std::move(solution);
-}
-
-RadiosityInput radiosityInput(const PreparedFrame& frame) {
+RadiosityInput radiosityInput(const FrameBuild& frame) {
   RadiosityInput in;
-  const auto& objects = frame.objects();
-  const auto& materials = frame.materials();
+  const auto& objects = frame.geometry.objects;
+  const auto& materials = frame.geometry.materials.materials;
   in.refs.resize(objects.size());
   for (size_t oi = 0; oi < objects.size(); ++oi) {
     const auto& o = objects[oi];
-    if (o.kind != PreparedFrame::ObjectRecord::Kind::kMesh || o.moving) continue;
+    if (o.kind != SceneObject::Kind::kMesh || o.moving) continue;
     const auto& mesh = o.mesh;
     in.refs[oi].resize(mesh.triangleMaterial.size());
     // Surfaces reflect on their front side (the side their normals or winding face), as in the
@@ -158,7 +148,7 @@ RadiosityInput radiosityInput(const PreparedFrame& frame) {
   }
   // Point and spot lights light the patches directly (the solver keeps that light in B_direct,
   // so the hybrid integrator, which traces it, does not count it twice).
-  for (const auto& l : frame.scene().lights()) {
+  for (const auto& l : frame.scene.lights()) {
     radiosity::RadiosityPointLight p;
     if (l.has_point()) {
       p.position = toVec3(l.point().position());
@@ -182,76 +172,24 @@ RadiosityInput radiosityInput(const PreparedFrame& frame) {
   return in;
 }
 
-void prepareRadiosity(PreparedFrame& frame, const RadiositySnapshots* snapshots) {
-  prepareRadiosity(frame, RadiosityMode::kSolve, snapshots);
-}
-
-void prepareRadiosity(PreparedFrame& frame, RadiosityMode mode,
-                      const RadiositySnapshots* snapshots) {
-  RenderPlan& plan = frame.mutablePlan();
-  const auto requested = frame.scene().render().integrator();
-  bool explicitRadiosity =
-      requested == v1::INTEGRATOR_RADIOSITY || requested == v1::INTEGRATOR_HYBRID;
-  if (!explicitRadiosity && requested != v1::INTEGRATOR_AUTO) return;
-  RadiosityInput input = radiosityInput(frame);
-  if (!explicitRadiosity) {
-    if (!plan.needsRadiosity || !input.hasEmitters) {
-      plan.notes.push_back(input.hasEmitters
-                               ? "radiosity: not used (no diffuse surface to interreflect)"
-                               : "radiosity: not used (no light that radiosity can shoot from: "
-                                 "disk and sphere lights are traced directly)");
-      return;
-    }
-    const uint32_t spp = frame.settings().samplesPerPixel;
-    if (spp > kAutoHybridMaxSamples) {
-      plan.integrator = IntegratorKind::kPath;
-      plan.notes.push_back(fmt::format(
-          "integrator: path (auto; diffuse interreflection at {} samples per pixel, more than "
-          "{}: there the path tracer's noise falls below the cheap hybrid's radiosity bias, "
-          "and it converges without bias)",
-          spp, kAutoHybridMaxSamples));
-      return;
-    }
-    plan.integrator = IntegratorKind::kHybrid;
-    plan.notes.push_back(fmt::format(
-        "integrator: hybrid (auto; diffuse interreflection at {} samples per pixel, at most {}: "
-        "coarse radiosity for diffuse indirect light, distributed ray tracing for direct light "
-        "and specular paths, the fastest way to this image's noise level)",
-        spp, kAutoHybridMaxSamples));
-  }
-  radiosity::RadiositySettings settings =
-      radiositySettingsFor(frame.scene().render().radiosity(), !explicitRadiosity, input);
-  if (mode == RadiosityMode::kEstimate) {
-    // Meshing is cheap; the form factors are the cost: about one row per patch (progressive
-    // refinement shoots every patch that receives light; rows are cached), each row a hemicube
-    // of 3 res^2 rays or raySamples rays per receiver.
-    const radiosity::PatchMesh mesh =
-        radiosity::buildPatchMesh(input.surfaces, settings.patchSize, settings.maxPatches);
-    const double n = static_cast<double>(mesh.patches.size());
-    const double rays = settings.method == radiosity::FormFactorMethod::kHemicube
-                            ? n * 3.0 * settings.hemicubeResolution * settings.hemicubeResolution
-                            : n * n * settings.raySamples;
-    plan.notes.push_back(fmt::format(
-        "radiosity: {} patches of {:.4g} (hemicube {}, stop at {:.3g}% unshot); about {:.3g} M "
-        "form-factor rays, roughly {:.2g} s on one core at {} M rays/s (estimated, not solved "
-        "for the plan)",
-        mesh.patches.size(), mesh.patchSize, settings.hemicubeResolution,
-        100.0 * settings.shootingThreshold, rays * 1e-6, rays / (kPlanRaysPerSecond * 1e6),
-        kPlanRaysPerSecond));
-    return;
-  }
+std::shared_ptr<const RadiositySolutionView> solveFrameRadiosity(
+    const std::shared_ptr<const FrameBuild>& build, const RenderPlan& plan,
+    const RadiositySnapshots* snapshots) {
+  RadiosityInput input = radiosityInput(*build);
+  const radiosity::RadiositySettings settings =
+      radiositySettingsFor(build->scene.render().radiosity(), plan.cheapRadiosity, input);
   std::shared_ptr<const radiosity::RadiositySolution> solution;
   if (snapshots && snapshots->every > 0 && snapshots->show) {
-    // Solved afresh (not from the cache) so that every step can be shown.
     radiosity::SnapshotObserver observer;
     observer.every = snapshots->every;
+    RenderPlan shown = plan;
+    shown.integrator = IntegratorKind::kRadiosity;
     observer.onSnapshot = [&](const radiosity::RadiositySolution& partial) {
-      IntegratorKind kept = plan.integrator;
-      plan.integrator = IntegratorKind::kRadiosity;
-      frame.attachRadiosity(std::make_unique<SolutionView>(
-          std::make_shared<radiosity::RadiositySolution>(partial), input.refs));
+      const PreparedFrame frame(
+          build, shown,
+          std::make_shared<SolutionView>(std::make_shared<radiosity::RadiositySolution>(partial),
+                                         input.refs));
       snapshots->show(frame, partial.report.shots);
-      plan.integrator = kept;
     };
     solution = std::make_shared<radiosity::RadiositySolution>(
         radiosity::solveRadiosity(input.surfaces, input.pointLights, settings, observer));
@@ -260,10 +198,7 @@ void prepareRadiosity(PreparedFrame& frame, RadiosityMode mode,
     solution = radiosity::solveRadiosityCached(input.surfaces, settings, processCache(),
                                                input.pointLights);
   }
-  const auto& r = solution->report;
-  plan.notes.push_back(fmt::format("radiosity: {} patches, {}; {}", r.patches,
-                                   r.converged ? "converged" : "NOT converged", r.message));
-  frame.attachRadiosity(std::make_unique<SolutionView>(solution, std::move(input.refs)));
+  return std::make_shared<SolutionView>(solution, std::move(input.refs));
 }
 
 }  // namespace tessera

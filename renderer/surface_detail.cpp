@@ -5,7 +5,7 @@
 #include "renderer/proto_conversions.h"
 #include "renderer/scene_error.h"
 #include "renderer/textures/texture_error.h"
-#include "renderer/textures/texture_mapping_factory.h"
+#include "renderer/textures/texture_mappings.h"
 
 namespace tessera {
 namespace {

@@ -3,27 +3,26 @@
 #include "renderer/textures/bump_mapping.h"
 #include "renderer/textures/grain_field.h"
 #include "renderer/textures/normal_map.h"
-#include "renderer/textures/triangle_uv_mapping.h"
+#include "renderer/textures/texture_mappings.h"
 
 namespace tessera {
 namespace {
 
-Vec3 directionToWorld(const PreparedFrame::ObjectRecord& o, const Vec3& d) {
+Vec3 directionToWorld(const SceneObject& o, const Vec3& d) {
   Vec3 out;
   o.steps[0].multDirMatrix(d, out);
   return out;
 }
 
 // The hit in the object's own space (solid textures and projections are defined there).
-Vec3 objectPoint(const PreparedFrame::ObjectRecord& o, const SurfaceHit& hit) {
+Vec3 objectPoint(const SceneObject& o, const SurfaceHit& hit) {
   if (o.moving) return hit.objectP;
   Vec3 out;
   o.worldToObject.multVecMatrix(hit.p, out);
   return out;
 }
 
-textures::SurfaceParameterization triangleParameters(const PreparedFrame::ObjectRecord& o,
-                                                     const SurfaceHit& hit) {
+textures::SurfaceParameterization triangleParameters(const SceneObject& o, const SurfaceHit& hit) {
   const auto& mesh = o.mesh;
   textures::UvTriangle tri;
   for (int k = 0; k < 3; ++k) {
@@ -36,8 +35,7 @@ textures::SurfaceParameterization triangleParameters(const PreparedFrame::Object
   return textures::parameterizeTriangle(tri, hit.barycentric.x, hit.barycentric.y);
 }
 
-textures::SurfaceParameterization sphereParameters(const PreparedFrame::ObjectRecord& o,
-                                                   const SurfaceHit& hit) {
+textures::SurfaceParameterization sphereParameters(const SceneObject& o, const SurfaceHit& hit) {
   // hit.uv = (0.5 + atan2(n.z, n.x) / 2 pi, acos(n.y) / pi): differentiate P = c + r n.
   const Vec3& n = hit.ng;
   const float r = o.radius;
@@ -62,11 +60,11 @@ textures::SurfaceParameterization surfaceParameters(const PreparedFrame& frame,
     return s;
   }
   switch (o.kind) {
-    case PreparedFrame::ObjectRecord::Kind::kMesh:
+    case SceneObject::Kind::kMesh:
       return triangleParameters(o, hit);
-    case PreparedFrame::ObjectRecord::Kind::kSphere:
+    case SceneObject::Kind::kSphere:
       return sphereParameters(o, hit);
-    case PreparedFrame::ObjectRecord::Kind::kDisk: {
+    case SceneObject::Kind::kDisk: {
       Frame f = Frame::fromNormal(hit.ng);
       return {hit.uv, f.t * o.radius, f.b * o.radius};
     }

@@ -12,30 +12,14 @@
 namespace tessera {
 
 std::shared_ptr<const PreparedFrame> prepareFrame(const v1::Scene& scene,
-                                                  const std::filesystem::path& assetRoot,
-                                                  int frame) {
-  auto prepared = std::make_shared<PreparedFrame>(scene, assetRoot, frame);
-  prepareRadiosity(*prepared);
-  return prepared;
-}
-
-std::shared_ptr<const PreparedFrame> planFrame(const v1::Scene& scene,
-                                               const std::filesystem::path& assetRoot, int frame) {
-  auto prepared = std::make_shared<PreparedFrame>(scene, assetRoot, frame);
-  prepareRadiosity(*prepared, RadiosityMode::kEstimate);
-  return prepared;
-}
-
-std::vector<std::string> outputChannels(const v1::Scene& scene) {
-  std::vector<std::string> names = {"R", "G", "B", "A"};
-  for (const auto& c : scene.render().output().channels()) {
-    if (c == "depth") names.push_back("Z");
-    if (c == "normal") names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
-    if (c == "albedo") names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
-    if (c == "samples") names.push_back("samples.Y");
-    if (c == "variance") names.insert(names.end(), {"variance.R", "variance.G", "variance.B"});
-  }
-  return names;
+                                                  const std::filesystem::path& assetRoot, int frame,
+                                                  const RadiositySnapshots* snapshots) {
+  std::shared_ptr<const FrameBuild> build = buildFrame(scene, assetRoot, frame);
+  RenderPlan plan = planFrame(scene, frame, summarizeGeometry(scene, build->geometry));
+  std::shared_ptr<const RadiositySolutionView> radiosity;
+  if (plan.radiosity) radiosity = solveFrameRadiosity(build, plan, snapshots);
+  return std::make_shared<const PreparedFrame>(std::move(build), std::move(plan),
+                                               std::move(radiosity));
 }
 
 namespace {

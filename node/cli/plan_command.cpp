@@ -1,11 +1,14 @@
-// `tessera plan SCENE`: what the renderer will model for this scene, and why.
+// `tessera plan SCENE`: what the renderer will model for this scene, and why. It reads the
+// scene's geometry (OBJ files included) but builds no BVH and solves no radiosity.
 #include <fmt/format.h>
 
 #include "node/cli/commands.h"
 #include "node/cli/render_options.h"
-#include "renderer/prepared_frame.h"
+#include "renderer/camera.h"
+#include "renderer/render_plan.h"
+#include "renderer/scene_files.h"
+#include "renderer/scene_geometry.h"
 #include "renderer/scene_loader.h"
-#include "renderer/tile_renderer.h"
 
 namespace tessera::node {
 
@@ -24,18 +27,22 @@ void registerPlanCommand(CLI::App& app, int& exitCode) {
     v1::Scene scene = loadSceneFile(args->scene);
     applyOverrides(args->overrides, scene);
     auto root = std::filesystem::absolute(args->scene).parent_path();
-    auto frame = planFrame(scene, root, args->frame);  // radiosity estimated, not solved
-    const auto& s = frame->settings();
+    validateScene(scene, "scene");
+    sceneFiles(scene, root);  // every file the scene names exists beneath its directory
+    const ShutterInterval shutter = frameShutter(scene, args->frame);
+    const SceneGeometry geometry = buildSceneGeometry(scene, root, shutter.open, shutter.close);
+    const RenderPlan plan = planFrame(scene, args->frame, summarizeGeometry(scene, geometry));
+    const Camera camera(scene.camera(), shutter.open, shutter.close);
+    const EffectiveSettings s = effectiveSettings(scene);
     fmt::print("scene: {}\n", args->scene);
     fmt::print("image: {}x{}, {} samples per pixel (grid {}x{} per set){}, max depth {}\n",
-               frame->camera().width(), frame->camera().height(), s.samplesPerPixel, s.pixelGrid,
-               s.pixelGrid,
+               camera.width(), camera.height(), s.samplesPerPixel, s.pixelGrid, s.pixelGrid,
                s.adaptiveThreshold > 0 ? fmt::format(", adaptive up to {} at {}",
                                                      s.adaptiveMaxSamples, s.adaptiveThreshold)
                                        : std::string(", no adaptive subdivision"),
                s.maxDepth);
-    for (const auto& n : frame->plan().notes) fmt::print("{}\n", n);
-    for (const auto& w : frame->warnings()) fmt::print("warning: {}\n", w);
+    for (const auto& n : plan.notes) fmt::print("{}\n", n);
+    for (const auto& w : geometry.warnings) fmt::print("warning: {}\n", w);
     exitCode = 0;
   });
 }

@@ -151,7 +151,6 @@ int runRender(const RenderArgs& args) {
     if (!args.snapshotDir.empty()) {
       // Progressive radiosity shown after every few shots, as images in the snapshot folder.
       std::filesystem::create_directories(args.snapshotDir);
-      auto mutableFrame = std::make_shared<PreparedFrame>(scene, assetRoot, f);
       RadiositySnapshots snaps;
       snaps.every = args.snapshotEvery;
       snaps.show = [&](const PreparedFrame& partial, int64_t shots) {
@@ -163,8 +162,7 @@ int runRender(const RenderArgs& args) {
         if (!args.quiet)
           spdlog::info("radiosity snapshot after {} shots: {}.png", shots, base.string());
       };
-      prepareRadiosity(*mutableFrame, &snaps);
-      prepared = mutableFrame;
+      prepared = prepareFrame(scene, assetRoot, f, &snaps);
     } else {
       prepared = prepareFrame(scene, assetRoot, f);
     }

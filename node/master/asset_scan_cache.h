@@ -1,8 +1,8 @@
 #pragma once
-// What the master learnt from reading an asset file (its hash, size and the reference lines of
-// an OBJ/MTL), remembered by the file's identity (device, inode, size, modification and change
-// times), so that submitting the same assets again, or resuming jobs after a restart, does not
-// read and hash them again. A file written since has a new identity and is read afresh.
+// What the master learnt from reading an asset file (its hash and size), remembered by the file's
+// identity (device, inode, size, modification and change times), so that submitting the same assets
+// again, or resuming jobs after a restart, does not read and hash them again. A file written since
+// has a new identity and is read afresh.
 #include <sys/stat.h>
 
 #include <cstdint>
@@ -19,8 +19,6 @@ namespace tessera::node {
 struct AssetScan {
   std::string contentHash;
   uint64_t size = 0;
-  // Lines (number, text) whose first word is a reference keyword; empty for other files.
-  std::vector<std::pair<int, std::string>> referenceLines;
 };
 
 class AssetScanCache {

@@ -1,6 +1,7 @@
 #pragma once
-// The files a scene needs besides itself (OBJ meshes, their MTL libraries and texture maps),
-// found once on the master and shipped to workers by content hash.
+// The files a scene needs besides itself (renderer/scene_files.h: OBJ meshes, their MTL
+// libraries, image maps, the environment map), found once on the master and shipped to workers
+// by content hash.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -18,9 +19,9 @@ struct SceneAsset {
   uint64_t size = 0;
 };
 
-// Throws InvalidJob naming the scene field (or the referring file and line) when a path leaves
-// `assetRoot` or a file does not exist. Files are read in pieces, never whole; `cache` (may be
-// null) spares reading a file again that was scanned before and has not changed.
+// Throws InvalidJob naming the scene field when a path leaves `assetRoot` or a file does not
+// exist. Files are hashed in pieces, never read whole; `cache` (may be null) spares reading a
+// file again that was hashed before and has not changed.
 std::vector<SceneAsset> collectSceneAssets(const v1::Scene& scene,
                                            const std::filesystem::path& assetRoot,
                                            AssetScanCache* cache = nullptr);

@@ -3,10 +3,11 @@
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
 
-#include "renderer/util/embree_ray.h"
+#include "renderer/embree_scene.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/scene_loader.h"
+#include "renderer/util/embree_ray.h"
 
 namespace {
 using namespace tessera;
@@ -49,7 +50,7 @@ void BM_PrimaryRaysBareEmbree(benchmark::State& state) {
       for (int k = 0; k < 16; ++k)
         rays.push_back(frame.camera().generateRay(x + (k % 4 + 0.5f) / 4, y + (k / 4 + 0.5f) / 4,
                                                   Vec2(0.5f, 0.5f), 0));
-  RTCScene scene = frame.embreeScene();
+  RTCScene scene = frame.embree().handle();
   for (auto _ : state) {
     unsigned hits = 0;
     for (const Ray& r : rays) {

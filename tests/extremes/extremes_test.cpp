@@ -5,13 +5,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "../renderer/scene_builders.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/image_metrics.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/scene_error.h"
 #include "renderer/scene_loader.h"
 #include "renderer/tile_renderer.h"
+#include "tests/support/scene_builders.h"
 
 namespace tessera {
 namespace {

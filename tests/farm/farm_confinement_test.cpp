@@ -63,7 +63,7 @@ class FarmConfinement : public ::testing::Test {
 TEST_F(FarmConfinement, AMeshLinkedOutOfTheAssetRootIsRefused) {
   farm.startMaster();
   fs::create_symlink(outside / "secret.obj", assets / "mesh/box.obj");
-  expectRefused(meshJob("mesh/box.obj"), "spec.scene.objects[1].mesh.path",
+  expectRefused(meshJob("mesh/box.obj"), "spec.scene.objects[1] ('box').mesh.path",
                 "through a symbolic link");
   EXPECT_TRUE(farm.client().list(true).empty());
 }
@@ -72,18 +72,18 @@ TEST_F(FarmConfinement, AnMtllibOrTextureLinkedOutOfTheAssetRootIsRefused) {
   farm.startMaster();
   std::ofstream(assets / "mesh/box.obj") << "mtllib box.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   fs::create_symlink(outside / "secret.mtl", assets / "mesh/box.mtl");
-  expectRefused(meshJob("mesh/box.obj"), "mesh/box.obj:1", "through a symbolic link");
+  expectRefused(meshJob("mesh/box.obj"), "mtllib box.mtl", "through a symbolic link");
 
   fs::remove(assets / "mesh/box.mtl");
   std::ofstream(assets / "mesh/box.mtl") << "newmtl wood\nKd 0.5 0.5 0.5\nmap_Kd wood.png\n";
   fs::create_symlink(outside / "secret.png", assets / "mesh/wood.png");
-  expectRefused(meshJob("mesh/box.obj"), "mesh/box.mtl:3", "through a symbolic link");
+  expectRefused(meshJob("mesh/box.obj"), "material 'wood'.map_kd", "through a symbolic link");
 
   // A texture named by the scene file itself, inside a folder that is a link out.
   fs::create_directory_symlink(outside, assets / "maps");
   v1::JobSpec textured = testing::smallJob("textured.exr");
   textured.mutable_scene()->mutable_materials(0)->set_map_kd("maps/secret.png");
-  expectRefused(textured, "spec.scene.materials[0].map_kd", "through a symbolic link");
+  expectRefused(textured, "spec.scene.materials[0] ('grey').map_kd", "through a symbolic link");
   EXPECT_TRUE(farm.client().list(true).empty());
 }
 
@@ -91,14 +91,14 @@ TEST_F(FarmConfinement, ProcSelfEnvironAndFifosAreRefused) {
   fs::create_symlink("/proc/self/environ", assets / "environ.obj");
   ASSERT_EQ(::mkfifo((assets / "pipe.obj").c_str(), 0600), 0);
   farm.startMaster();
-  expectRefused(meshJob("environ.obj"), "spec.scene.objects[1].mesh.path",
+  expectRefused(meshJob("environ.obj"), "spec.scene.objects[1] ('box').mesh.path",
                 "through a symbolic link");
-  expectRefused(meshJob("pipe.obj"), "spec.scene.objects[1].mesh.path", "is a FIFO");
+  expectRefused(meshJob("pipe.obj"), "spec.scene.objects[1] ('box').mesh.path", "is a FIFO");
   farm.master.reset();
   // Even a master whose asset root is "/" never reads /proc.
   farm.options.assetRoot = "/";
   farm.startMaster();
-  expectRefused(meshJob("proc/self/environ"), "spec.scene.objects[1].mesh.path", "/proc");
+  expectRefused(meshJob("proc/self/environ"), "spec.scene.objects[1] ('box').mesh.path", "/proc");
   EXPECT_TRUE(farm.client().list(true).empty());
 }
 

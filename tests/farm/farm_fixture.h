@@ -21,6 +21,7 @@
 #include "node/worker/farm_worker.h"
 #include "node/worker/tile_backend.h"
 #include "renderer/tile_renderer.h"
+#include "tests/support/scene_builders.h"
 
 namespace tessera::node::testing {
 
@@ -56,13 +57,7 @@ class PatternBackend final : public TileBackend {
   std::atomic<int> stoppedByCancel{0};
 };
 
-inline v1::Vec3 vec(double x, double y, double z) {
-  v1::Vec3 v;
-  v.set_x(x);
-  v.set_y(y);
-  v.set_z(z);
-  return v;
-}
+using tessera::testing::vec;
 
 // A small valid scene: one sphere under a point light, `width` x `height` pixels.
 inline v1::Scene smallScene(int width = 100, int height = 70, int tileSize = 32) {

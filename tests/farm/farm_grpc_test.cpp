@@ -136,7 +136,7 @@ TEST(FarmGrpc, OutputAndAssetPathsLeavingTheirRootsAreRefused) {
   auto* object = mesh.mutable_scene()->add_objects();
   object->set_name("stolen");
   object->mutable_mesh()->set_path("../../etc/passwd.obj");
-  expectInvalid(farm, mesh, "spec.scene.objects[1].mesh.path");
+  expectInvalid(farm, mesh, "spec.scene.objects[1] ('stolen').mesh.path");
   EXPECT_TRUE(farm.client().list(true).empty());
   EXPECT_FALSE(std::filesystem::exists(farm.root / "escape.exr"));
 }

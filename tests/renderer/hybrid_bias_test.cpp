@@ -12,7 +12,7 @@
 #include "renderer/image_metrics.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/tile_renderer.h"
-#include "scene_builders.h"
+#include "tests/support/scene_builders.h"
 
 namespace tessera {
 namespace {

@@ -5,7 +5,7 @@
 #include "renderer/frame_renderer.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/tile_renderer.h"
-#include "scene_builders.h"
+#include "tests/support/scene_builders.h"
 
 namespace tessera {
 namespace {
@@ -114,16 +114,23 @@ TEST(Plan, RadiosityOnlyWhereDiffuseSurfacesAndAreaEmittersMeet) {
 TEST(Plan, PlanningEstimatesTheRadiositySolveWithoutSolvingIt) {
   v1::Scene s = baseScene();
   s.mutable_render()->set_integrator(v1::INTEGRATOR_AUTO);
-  auto planned = planFrame(s, ".", 0);
-  EXPECT_EQ(planned->plan().integrator, IntegratorKind::kHybrid);
-  EXPECT_EQ(planned->radiosity(), nullptr);  // nothing was solved
+  // The plan stage alone: geometry built (no BVH), nothing solved.
+  const SceneGeometry geometry = buildSceneGeometry(s, ".", 0.0, 0.0);
+  const RenderPlan plan = planFrame(s, 0, summarizeGeometry(s, geometry));
+  EXPECT_EQ(plan.integrator, IntegratorKind::kHybrid);
+  EXPECT_TRUE(plan.cheapRadiosity);
   bool estimated = false;
-  for (const auto& n : planned->plan().notes)
+  for (const auto& n : plan.notes)
     estimated |= n.find("estimated, not solved") != std::string::npos &&
                  n.find("patches") != std::string::npos;
   EXPECT_TRUE(estimated);
   // The same decision as the render's.
-  EXPECT_EQ(prepareFrame(s, ".", 0)->plan().integrator, planned->plan().integrator);
+  EXPECT_EQ(prepareFrame(s, ".", 0)->plan().integrator, plan.integrator);
+  // Above kAutoHybridMaxSamples auto takes the path tracer, and plans no solve.
+  s.mutable_render()->set_samples_per_pixel(kAutoHybridMaxSamples + 1);
+  const RenderPlan many = planFrame(s, 0, summarizeGeometry(s, geometry));
+  EXPECT_EQ(many.integrator, IntegratorKind::kPath);
+  EXPECT_FALSE(many.radiosity);
 }
 
 TEST(Plan, OutputCarriesOnlyTheChannelsAskedFor) {

@@ -77,8 +77,7 @@ TEST(Hybrid, DiffuseIndirectTermUsesTheTexturedAlbedoAtThePixel) {
   s.mutable_render()->set_integrator(v1::INTEGRATOR_HYBRID);
   s.mutable_render()->set_samples_per_pixel(1);
   s.mutable_render()->mutable_output()->add_channels("albedo");
-  PreparedFrame frame(s, ".", 0);
-  frame.attachRadiosity(std::make_unique<UniformIrradiance>());
+  PreparedFrame frame(s, ".", 0, std::make_shared<UniformIrradiance>());
   ImageBuffer img = renderFrame(frame, 16);
   const int iAlbedo = img.channelIndex("albedo.R");
   int light = 0, dark = 0;

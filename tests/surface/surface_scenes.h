@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "renderer/util/image_buffer.h"
-#include "tests/renderer/scene_builders.h"
-#include "tests/textures/temp_directory.h"
+#include "tests/support/scene_builders.h"
+#include "tests/support/temp_directory.h"
 
 namespace tessera::surface_testing {
 

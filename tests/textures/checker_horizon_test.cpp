@@ -10,8 +10,8 @@
 #include <numbers>
 
 #include "renderer/textures/image_textures.h"
-#include "renderer/textures/planar_mapping.h"
-#include "tests/textures/temp_directory.h"
+#include "renderer/textures/texture_mappings.h"
+#include "tests/support/temp_directory.h"
 #include "tests/textures/test_images.h"
 #include "tests/textures/test_random.h"
 

@@ -13,7 +13,7 @@
 #include "renderer/textures/constant_environment.h"
 #include "renderer/textures/lat_long_environment.h"
 #include "renderer/textures/texture_error.h"
-#include "tests/textures/temp_directory.h"
+#include "tests/support/temp_directory.h"
 #include "tests/textures/test_random.h"
 
 namespace tessera::textures {

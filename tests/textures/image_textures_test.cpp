@@ -13,7 +13,7 @@
 #include <functional>
 
 #include "renderer/textures/texture_error.h"
-#include "tests/textures/temp_directory.h"
+#include "tests/support/temp_directory.h"
 #include "tests/textures/test_images.h"
 #include "tests/textures/test_random.h"
 

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "renderer/textures/texture_error.h"
-#include "renderer/textures/texture_mapping_factory.h"
+#include "renderer/textures/texture_mappings.h"
 #include "tests/textures/test_random.h"
 
 namespace tessera::textures {

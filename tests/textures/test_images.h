@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/textures/temp_directory.h"
+#include "tests/support/temp_directory.h"
 
 namespace tessera::textures::testing {
 

@@ -8,11 +8,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "renderer/textures/cylindrical_mapping.h"
-#include "renderer/textures/planar_mapping.h"
-#include "renderer/textures/spherical_mapping.h"
 #include "renderer/textures/texture_error.h"
-#include "renderer/textures/triangle_uv_mapping.h"
+#include "renderer/textures/texture_mappings.h"
 #include "tests/textures/test_random.h"
 
 namespace tessera::textures {

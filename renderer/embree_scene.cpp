@@ -1,0 +1,140 @@
+#include "renderer/embree_scene.h"
+
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <string>
+
+#include "renderer/scene_error.h"
+#include "renderer/scene_geometry.h"
+#include "renderer/util/embree_ray.h"
+
+namespace tessera {
+namespace {
+
+// Embree reports errors through a callback; it records them so the caller can throw.
+thread_local std::string gEmbreeError;
+void embreeErrorCallback(void*, RTCError code, const char* message) {
+  if (code == RTC_ERROR_NONE) return;
+  gEmbreeError = fmt::format("Embree error {}: {}", static_cast<int>(code),
+                             message ? message : "(no message)");
+}
+void throwOnEmbreeError(RTCDevice device, const char* what) {
+  RTCError err = rtcGetDeviceError(device);
+  if (err != RTC_ERROR_NONE || !gEmbreeError.empty()) {
+    std::string msg =
+        gEmbreeError.empty() ? fmt::format("Embree error {}", static_cast<int>(err)) : gEmbreeError;
+    gEmbreeError.clear();
+    throw SceneError(fmt::format("{} failed: {}", what, msg));
+  }
+}
+
+}  // namespace
+
+EmbreeScene::EmbreeScene(const std::vector<SceneObject>& objects) {
+  device_ = rtcNewDevice(nullptr);
+  if (!device_) throw SceneError("cannot create the Embree device");
+  rtcSetDeviceErrorFunction(device_, embreeErrorCallback, nullptr);
+  scene_ = rtcNewScene(device_);
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const SceneObject& rec = objects[i];
+    RTCGeometry g = nullptr;
+    if (rec.kind == SceneObject::Kind::kMesh) {
+      if (rec.mesh.indices.empty()) continue;
+      g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+      float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                              RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                              rec.mesh.positions.size()));
+      for (size_t k = 0; k < rec.mesh.positions.size(); ++k) {
+        vb[3 * k] = rec.mesh.positions[k].x;
+        vb[3 * k + 1] = rec.mesh.positions[k].y;
+        vb[3 * k + 2] = rec.mesh.positions[k].z;
+      }
+      uint32_t* ib = static_cast<uint32_t*>(
+          rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                  3 * sizeof(uint32_t), rec.mesh.indices.size() / 3));
+      std::copy(rec.mesh.indices.begin(), rec.mesh.indices.end(), ib);
+    } else {
+      bool disk = rec.kind == SceneObject::Kind::kDisk;
+      g = rtcNewGeometry(
+          device_, disk ? RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT : RTC_GEOMETRY_TYPE_SPHERE_POINT);
+      float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+          g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+      vb[0] = rec.centre.x;
+      vb[1] = rec.centre.y;
+      vb[2] = rec.centre.z;
+      vb[3] = rec.radius;
+      if (disk) {
+        float* nb = static_cast<float*>(rtcSetNewGeometryBuffer(
+            g, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 1));
+        nb[0] = rec.normal.x;
+        nb[1] = rec.normal.y;
+        nb[2] = rec.normal.z;
+      }
+    }
+    rtcCommitGeometry(g);
+    if (!rec.moving) {
+      rtcAttachGeometryByID(scene_, g, static_cast<unsigned>(i));
+      rtcReleaseGeometry(g);
+      continue;
+    }
+    // A moving object: its own scene, instanced with one transform per time step.
+    RTCScene inner = rtcNewScene(device_);
+    rtcSetSceneFlags(inner, RTC_SCENE_FLAG_ROBUST);
+    rtcAttachGeometry(inner, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(inner);
+    instanceScenes_.push_back(inner);
+    RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(inst, inner);
+    rtcSetGeometryTimeStepCount(inst, static_cast<unsigned>(rec.steps.size()));
+    for (size_t s = 0; s < rec.steps.size(); ++s) {
+      // Imath row-vector matrices are, read in memory order, column-major for column vectors.
+      float xfm[16];
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) xfm[4 * r + c] = rec.steps[s][r][c];
+      rtcSetGeometryTransform(inst, static_cast<unsigned>(s), RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR,
+                              xfm);
+    }
+    rtcCommitGeometry(inst);
+    rtcAttachGeometryByID(scene_, inst, static_cast<unsigned>(i));
+    rtcReleaseGeometry(inst);
+  }
+  rtcCommitScene(scene_);
+  throwOnEmbreeError(device_, "building the Embree scene");
+}
+
+EmbreeScene::~EmbreeScene() {
+  if (scene_) rtcReleaseScene(scene_);
+  for (RTCScene s : instanceScenes_) rtcReleaseScene(s);
+  if (device_) rtcReleaseDevice(device_);
+}
+
+std::optional<EmbreeHit> EmbreeScene::intersect(const Vec3& origin, const Vec3& dir, float tMax,
+                                                float time) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh = makeEmbreeRayHit(origin, dir, tMax, time);
+  rtcIntersect1(scene_, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  EmbreeHit hit;
+  hit.object = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
+  hit.primitive = rh.hit.primID;
+  hit.u = rh.hit.u;
+  hit.v = rh.hit.v;
+  hit.t = rh.ray.tfar;
+  return hit;
+}
+
+bool EmbreeScene::occluded(const Vec3& origin, const Vec3& dir, float tMax, float time) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay ray = makeEmbreeRay(origin, dir, tMax, time);
+  rtcOccluded1(scene_, &ctx, &ray);
+  return ray.tfar < 0;  // Embree sets tfar to -inf on a hit
+}
+
+}  // namespace tessera

@@ -1,0 +1,47 @@
+#pragma once
+// The frame's Embree device and scene: static objects attached directly, each moving object as
+// an instance of its own scene with one transform per motion step. Embree's headers stay inside
+// embree_scene.cpp; callers see only hits and occlusion answers.
+#include <optional>
+#include <vector>
+
+#include "renderer/util/math.h"
+
+struct RTCDeviceTy;  // Embree's RTCDevice and RTCScene handles
+struct RTCSceneTy;
+
+namespace tessera {
+
+struct SceneObject;
+
+struct EmbreeHit {
+  unsigned object = 0;     // index into the objects the scene was built from
+  unsigned primitive = 0;  // triangle index (0 for spheres and disks)
+  float u = 0, v = 0;      // Embree's barycentric coordinates on a triangle
+  float t = 0;             // ray distance
+};
+
+class EmbreeScene {
+ public:
+  // Throws SceneError with Embree's message when the device or the scene cannot be built.
+  explicit EmbreeScene(const std::vector<SceneObject>& objects);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  // The nearest hit along origin + t dir, t in [0, tMax], at shutter time `time` in [0, 1].
+  std::optional<EmbreeHit> intersect(const Vec3& origin, const Vec3& dir, float tMax,
+                                     float time) const;
+  // True when something lies along origin + t dir for t in [0, tMax].
+  bool occluded(const Vec3& origin, const Vec3& dir, float tMax, float time) const;
+
+  // The Embree scene itself, for benchmarks that compare against bare Embree calls.
+  RTCSceneTy* handle() const { return scene_; }
+
+ private:
+  RTCDeviceTy* device_ = nullptr;
+  RTCSceneTy* scene_ = nullptr;
+  std::vector<RTCSceneTy*> instanceScenes_;
+};
+
+}  // namespace tessera

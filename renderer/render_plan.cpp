@@ -1,0 +1,267 @@
+#include "renderer/render_plan.h"
+
+#include <Imath/ImathBox.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "renderer/camera.h"
+#include "renderer/proto_conversions.h"
+#include "renderer/radiosity/radiosity_settings_proto.h"
+#include "renderer/scene_geometry.h"
+#include "renderer/scene_loader.h"
+#include "renderer/surface_detail.h"
+
+namespace tessera {
+namespace {
+
+// The patch mesh's own rule: a triangle is cut into n x n patches per side, n the power of two
+// at or above its longest edge over the patch size (1/16 of the diagonal when unset).
+// Form-factor rays per second on one core, for the plan's cost estimate (docs/PERFORMANCE.md:
+// 8-15 M/s for the hemicube on the shared 2-core machine).
+constexpr int kPlanRaysPerSecond = 10;
+
+struct PatchEstimate {
+  int64_t patches = 0, cheapPatches = 0;
+};
+
+PatchEstimate estimatePatches(const v1::Scene& scene, const SceneGeometry& g) {
+  struct Triangle {
+    Vec3 a, b, c;
+    bool twoSided;
+  };
+  std::vector<Triangle> triangles;
+  Imath::Box3f bounds;
+  for (int i = 0; i < scene.objects_size() && i < static_cast<int>(g.objects.size()); ++i) {
+    const SceneObject& o = g.objects[i];
+    if (o.kind != SceneObject::Kind::kMesh || o.moving) continue;
+    for (size_t t = 0; t < o.mesh.triangleMaterial.size(); ++t) {
+      const auto& p = o.mesh.positions;
+      const auto& idx = o.mesh.indices;
+      triangles.push_back({p[idx[3 * t]], p[idx[3 * t + 1]], p[idx[3 * t + 2]],
+                           g.materials.materials[o.mesh.triangleMaterial[t]].twoSided});
+    }
+  }
+  for (const auto& l : scene.lights()) {
+    if (!l.has_rect()) continue;
+    Vec3 c = toVec3(l.rect().corner()), e1 = toVec3(l.rect().edge1()),
+         e2 = toVec3(l.rect().edge2());
+    triangles.push_back({c, c + e1, c + e1 + e2, l.rect().two_sided()});
+    triangles.push_back({c, c + e1 + e2, c + e2, l.rect().two_sided()});
+  }
+  for (const auto& t : triangles) {
+    bounds.extendBy(t.a);
+    bounds.extendBy(t.b);
+    bounds.extendBy(t.c);
+  }
+  const double diagonal = bounds.isEmpty() ? 0.0 : bounds.size().length();
+  auto count = [&](double patchSize) -> int64_t {
+    if (!(patchSize > 0)) return static_cast<int64_t>(triangles.size());
+    int64_t patches = 0;
+    for (const auto& t : triangles) {
+      double longest = std::max({(t.b - t.a).length(), (t.c - t.b).length(), (t.a - t.c).length()});
+      double cells = std::min(std::ceil(longest / patchSize - 1e-9), 1e6);
+      int64_t n = 1;
+      while (n < cells) n *= 2;
+      patches += n * n * (t.twoSided ? 2 : 1);
+    }
+    return patches;
+  };
+  const double set = scene.render().radiosity().patch_size();
+  return {count(set > 0 ? set : diagonal / 16.0),
+          count(set > 0 ? set : diagonal / kHybridPatchDivisor)};
+}
+
+const char* requestedName(v1::Integrator integrator) {
+  switch (integrator) {
+    case v1::INTEGRATOR_PATH:
+      return "path";
+    case v1::INTEGRATOR_RADIOSITY:
+      return "radiosity";
+    case v1::INTEGRATOR_HYBRID:
+      return "hybrid";
+    default:
+      return "distributed";
+  }
+}
+
+}  // namespace
+
+ShutterInterval frameShutter(const v1::Scene& scene, int frame) {
+  const auto& tl = scene.timeline();
+  double fps = tl.has_fps() ? tl.fps() : 24.0;
+  double frameTime = frame / fps;
+  return {frameTime + tl.shutter_open(), frameTime + tl.shutter_close()};
+}
+
+GeometrySummary summarizeGeometry(const v1::Scene& scene, const SceneGeometry& g) {
+  GeometrySummary s;
+  const auto& materials = g.materials.materials;
+  for (int i = 0; i < scene.objects_size() && i < static_cast<int>(g.objects.size()); ++i) {
+    const SceneObject& o = g.objects[i];
+    if (o.kind == SceneObject::Kind::kMesh) {
+      // A moving mesh whose triangles were all dropped has no geometry to move.
+      if (o.moving && !o.mesh.indices.empty()) s.movingObjects++;
+      for (int m : o.mesh.triangleMaterial) {
+        if (materials[m].hasDiffuse()) s.anyDiffuse = true;
+        if (materials[m].isEmissive()) {
+          s.areaLights++;
+          if (!o.moving) s.radiosityEmitters = true;
+        }
+      }
+    } else {
+      if (o.moving) s.movingObjects++;
+      if (materials[o.material].hasDiffuse()) s.anyDiffuse = true;
+    }
+  }
+  for (const auto& l : scene.lights()) {
+    switch (l.shape_case()) {
+      case v1::Light::kPoint:
+      case v1::Light::kSpot:
+        s.pointLights++;
+        s.radiosityEmitters = true;
+        break;
+      case v1::Light::kRect:
+        s.areaLights++;
+        s.radiosityEmitters = true;  // meshed as a static emissive quad
+        break;
+      case v1::Light::kDisk:
+      case v1::Light::kSphere:
+        s.areaLights++;
+        break;
+      default:
+        break;
+    }
+  }
+  for (const auto& source : g.materials.sources)
+    if (wantsSurfaceDetail(source)) s.surfaceDetailMaterials++;
+  const PatchEstimate patches = estimatePatches(scene, g);
+  s.estimatedPatches = patches.patches;
+  s.estimatedCheapPatches = patches.cheapPatches;
+  return s;
+}
+
+RenderPlan planFrame(const v1::Scene& scene, int frame, const GeometrySummary& g) {
+  RenderPlan plan;
+  const ShutterInterval shutter = frameShutter(scene, frame);
+  const Camera camera(scene.camera(), shutter.open, shutter.close);
+  plan.cameraMoves = camera.moves();
+  plan.lensSampling = camera.hasLens();
+  plan.movingObjects = g.movingObjects;
+  plan.pointLights = g.pointLights;
+  plan.areaLights = g.areaLights;
+  plan.needsRadiosity = g.anyDiffuse && g.pointLights + g.areaLights > 0;
+  plan.channels = outputChannels(scene);
+  const auto requested = scene.render().integrator();
+  switch (requested) {
+    case v1::INTEGRATOR_PATH:
+      plan.integrator = IntegratorKind::kPath;
+      break;
+    case v1::INTEGRATOR_RADIOSITY:
+      plan.integrator = IntegratorKind::kRadiosity;
+      plan.radiosity = true;
+      break;
+    case v1::INTEGRATOR_HYBRID:
+      plan.integrator = IntegratorKind::kHybrid;
+      plan.radiosity = true;
+      break;
+    case v1::INTEGRATOR_DISTRIBUTED:
+      plan.integrator = IntegratorKind::kDistributed;
+      break;
+    default: {
+      const uint32_t spp = effectiveSettings(scene).samplesPerPixel;
+      if (!plan.needsRadiosity) {
+        plan.notes.push_back("integrator: distributed (auto; no diffuse interreflection to model)");
+      } else if (!g.radiosityEmitters) {
+        plan.notes.push_back(
+            "integrator: distributed (auto; diffuse interreflection, but no light that radiosity "
+            "can shoot from: disk and sphere lights are traced directly)");
+      } else if (spp > kAutoHybridMaxSamples) {
+        plan.integrator = IntegratorKind::kPath;
+        plan.notes.push_back(fmt::format(
+            "integrator: path (auto; diffuse interreflection at {} samples per pixel, more than "
+            "{}: there the path tracer's noise falls below the cheap hybrid's radiosity bias, "
+            "and it converges without bias)",
+            spp, kAutoHybridMaxSamples));
+      } else {
+        plan.integrator = IntegratorKind::kHybrid;
+        plan.radiosity = true;
+        plan.cheapRadiosity = true;
+        plan.notes.push_back(fmt::format(
+            "integrator: hybrid (auto; diffuse interreflection at {} samples per pixel, at most "
+            "{}: coarse radiosity for diffuse indirect light, distributed ray tracing for direct "
+            "light and specular paths, the fastest way to this image's noise level)",
+            spp, kAutoHybridMaxSamples));
+      }
+    }
+  }
+  if (requested != v1::INTEGRATOR_AUTO)
+    plan.notes.push_back(fmt::format("integrator: {} (requested)", requestedName(requested)));
+  plan.notes.push_back(
+      plan.movingObjects
+          ? fmt::format("motion blur: {} moving object(s) get motion geometry", plan.movingObjects)
+          : "motion blur: nothing moves within the shutter; no motion geometry");
+  plan.notes.push_back(plan.cameraMoves ? "camera: moves within the shutter"
+                                        : "camera: static within the shutter");
+  plan.notes.push_back(plan.lensSampling ? "lens: thin lens, rays distributed over the aperture"
+                                         : "lens: pinhole, no lens samples drawn");
+  plan.notes.push_back(
+      fmt::format("lights: {} point/spot (one shadow ray each), {} area "
+                  "(zone-stratified shadow rays)",
+                  plan.pointLights, plan.areaLights));
+  const auto& env = scene.environment();
+  if (!env.map().empty()) {
+    const bool sampled = !env.has_as_light() || env.as_light();
+    plan.notes.push_back(
+        fmt::format("environment: map '{}'{}{}", env.map(),
+                    sampled ? ", importance-sampled as a light (MIS with BSDF rays)"
+                            : ", background only (not sampled as a light)",
+                    env.reflection_mapping() ? "; reflection mapping for mirror and glass" : ""));
+  }
+  if (g.surfaceDetailMaterials)
+    plan.notes.push_back(
+        fmt::format("surface detail: {} textured material(s); camera rays carry differentials for "
+                    "filtered lookups",
+                    g.surfaceDetailMaterials));
+  if (plan.radiosity) {
+    // The form factors are the cost: about one row per patch (progressive refinement shoots
+    // every patch that receives light; rows are cached), each row a hemicube of 3 res^2 rays or
+    // raySamples rays per receiver.
+    const auto& proto = scene.render().radiosity();
+    const radiosity::RadiositySettings settings = radiosity::fromProto(proto);
+    const bool cheap = plan.cheapRadiosity;
+    const int resolution = cheap && !proto.has_hemicube_resolution() ? kHybridHemicubeResolution
+                                                                     : settings.hemicubeResolution;
+    const double threshold = cheap && !proto.has_shooting_threshold() ? kHybridShootingThreshold
+                                                                      : settings.shootingThreshold;
+    const double n = static_cast<double>(cheap ? g.estimatedCheapPatches : g.estimatedPatches);
+    const double rays = settings.method == radiosity::FormFactorMethod::kHemicube
+                            ? n * 3.0 * resolution * resolution
+                            : n * n * settings.raySamples;
+    plan.notes.push_back(fmt::format(
+        "radiosity: about {:.0f} patches (hemicube {}, stop at {:.3g}% unshot); about {:.3g} M "
+        "form-factor rays, roughly {:.2g} s on one core at {} M rays/s (estimated, not solved "
+        "for the plan: patches counted from the triangles' edges)",
+        n, resolution, 100.0 * threshold, rays * 1e-6, rays / (kPlanRaysPerSecond * 1e6),
+        kPlanRaysPerSecond));
+  }
+  std::string channels;
+  for (const auto& c : plan.channels) channels += (channels.empty() ? "" : ", ") + c;
+  plan.notes.push_back("channels: " + channels);
+  return plan;
+}
+
+std::vector<std::string> outputChannels(const v1::Scene& scene) {
+  std::vector<std::string> names = {"R", "G", "B", "A"};
+  for (const auto& c : scene.render().output().channels()) {
+    if (c == "depth") names.push_back("Z");
+    if (c == "normal") names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
+    if (c == "albedo") names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
+    if (c == "samples") names.push_back("samples.Y");
+    if (c == "variance") names.insert(names.end(), {"variance.R", "variance.G", "variance.B"});
+  }
+  return names;
+}
+
+}  // namespace tessera

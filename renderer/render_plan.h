@@ -1,0 +1,70 @@
+#pragma once
+// The plan stage: what the renderer models for one frame and why, decided once from the scene
+// and a summary of its geometry. Nothing is traced or solved to make it: `tessera plan` prints
+// it without building a BVH or a radiosity solution.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace tessera {
+
+namespace v1 {
+class Scene;
+}
+struct SceneGeometry;
+
+// `auto` picks the cheap hybrid up to this many samples per pixel, the path tracer above: there
+// the path tracer's noise falls below the cheap hybrid's radiosity bias.
+inline constexpr uint32_t kAutoHybridMaxSamples = 64;
+// The cheap hybrid's radiosity defaults, for the fields the scene leaves unset: patches of
+// 1/kHybridPatchDivisor of the surfaces' diagonal, a coarse hemicube, an early stop.
+inline constexpr double kHybridPatchDivisor = 8.0;
+inline constexpr int kHybridHemicubeResolution = 32;
+inline constexpr double kHybridShootingThreshold = 0.01;
+
+// The integrator kinds after the plan has resolved "auto".
+enum class IntegratorKind { kDistributed, kPath, kRadiosity, kHybrid };
+
+// The frame's shutter interval in seconds.
+struct ShutterInterval {
+  double open = 0, close = 0;
+};
+ShutterInterval frameShutter(const v1::Scene& scene, int frame);
+
+// What the plan needs to know of the frame's built geometry.
+struct GeometrySummary {
+  int movingObjects = 0;           // objects that get motion geometry
+  int pointLights = 0;             // point and spot lights
+  int areaLights = 0;              // rectangle, disk and sphere lights, emissive triangles
+  bool anyDiffuse = false;         // some object reflects diffusely
+  bool radiosityEmitters = false;  // static emissive triangles or point/spot lights to shoot from
+  int surfaceDetailMaterials = 0;  // materials with textures, bumps or anisotropic gloss
+  // Radiosity patches, from the triangles' edges: at the scene's patch_size (1/16 of the
+  // diagonal when unset) and at the cheap hybrid's (1/kHybridPatchDivisor when unset).
+  int64_t estimatedPatches = 0;
+  int64_t estimatedCheapPatches = 0;
+};
+
+// Counts over the scene's own objects (not the light geometry appended after them).
+GeometrySummary summarizeGeometry(const v1::Scene& scene, const SceneGeometry& geometry);
+
+struct RenderPlan {
+  IntegratorKind integrator = IntegratorKind::kDistributed;
+  bool radiosity = false;             // the frame takes a radiosity solution as input
+  bool cheapRadiosity = false;        // with the cheap hybrid's defaults (auto, few samples)
+  std::vector<std::string> notes;     // one line per decision, with its reason
+  std::vector<std::string> channels;  // the EXR channels, as outputChannels
+  int movingObjects = 0;
+  bool cameraMoves = false;
+  bool lensSampling = false;
+  bool needsRadiosity = false;  // diffuse surfaces and lights: interreflection to model
+  int pointLights = 0, areaLights = 0;
+};
+
+// A pure function of its arguments.
+RenderPlan planFrame(const v1::Scene& scene, int frame, const GeometrySummary& geometry);
+
+// Channels a tile carries: "R","G","B","A" then the layers asked for in render.output.channels.
+std::vector<std::string> outputChannels(const v1::Scene& scene);
+
+}  // namespace tessera

@@ -8,35 +8,24 @@
 
 #include "renderer/scene_error.h"
 #include "renderer/scene_geometry.h"
+#include "renderer/util/embree_device.h"
 #include "renderer/util/embree_ray.h"
 
 namespace tessera {
 namespace {
 
-// Embree reports errors through a callback; it records them so the caller can throw.
-thread_local std::string gEmbreeError;
-void embreeErrorCallback(void*, RTCError code, const char* message) {
-  if (code == RTC_ERROR_NONE) return;
-  gEmbreeError = fmt::format("Embree error {}: {}", static_cast<int>(code),
-                             message ? message : "(no message)");
-}
-void throwOnEmbreeError(RTCDevice device, const char* what) {
-  RTCError err = rtcGetDeviceError(device);
-  if (err != RTC_ERROR_NONE || !gEmbreeError.empty()) {
-    std::string msg =
-        gEmbreeError.empty() ? fmt::format("Embree error {}", static_cast<int>(err)) : gEmbreeError;
-    gEmbreeError.clear();
-    throw SceneError(fmt::format("{} failed: {}", what, msg));
-  }
+// The device's first error, if any, as a SceneError naming the step.
+void throwOnEmbreeError(EmbreeDevice& device, const char* what) {
+  const std::string error = device.takeError();
+  if (!error.empty()) throw SceneError(fmt::format("{} failed: {}", what, error));
 }
 
 }  // namespace
 
-EmbreeScene::EmbreeScene(const std::vector<SceneObject>& objects) {
-  device_ = rtcNewDevice(nullptr);
-  if (!device_) throw SceneError("cannot create the Embree device");
-  rtcSetDeviceErrorFunction(device_, embreeErrorCallback, nullptr);
-  scene_ = rtcNewScene(device_);
+EmbreeScene::EmbreeScene(const std::vector<SceneObject>& objects)
+    : device_(std::make_unique<EmbreeDevice>()) {
+  if (!*device_) throw SceneError("cannot create the Embree device");
+  scene_ = rtcNewScene(device_->get());
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
   for (size_t i = 0; i < objects.size(); ++i) {
@@ -44,7 +33,7 @@ EmbreeScene::EmbreeScene(const std::vector<SceneObject>& objects) {
     RTCGeometry g = nullptr;
     if (rec.kind == SceneObject::Kind::kMesh) {
       if (rec.mesh.indices.empty()) continue;
-      g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+      g = rtcNewGeometry(device_->get(), RTC_GEOMETRY_TYPE_TRIANGLE);
       float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                                               rec.mesh.positions.size()));
@@ -59,8 +48,8 @@ EmbreeScene::EmbreeScene(const std::vector<SceneObject>& objects) {
       std::copy(rec.mesh.indices.begin(), rec.mesh.indices.end(), ib);
     } else {
       bool disk = rec.kind == SceneObject::Kind::kDisk;
-      g = rtcNewGeometry(
-          device_, disk ? RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT : RTC_GEOMETRY_TYPE_SPHERE_POINT);
+      g = rtcNewGeometry(device_->get(), disk ? RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT
+                                              : RTC_GEOMETRY_TYPE_SPHERE_POINT);
       float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
           g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
       vb[0] = rec.centre.x;
@@ -82,13 +71,13 @@ EmbreeScene::EmbreeScene(const std::vector<SceneObject>& objects) {
       continue;
     }
     // A moving object: its own scene, instanced with one transform per time step.
-    RTCScene inner = rtcNewScene(device_);
+    RTCScene inner = rtcNewScene(device_->get());
     rtcSetSceneFlags(inner, RTC_SCENE_FLAG_ROBUST);
     rtcAttachGeometry(inner, g);
     rtcReleaseGeometry(g);
     rtcCommitScene(inner);
     instanceScenes_.push_back(inner);
-    RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+    RTCGeometry inst = rtcNewGeometry(device_->get(), RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(inst, inner);
     rtcSetGeometryTimeStepCount(inst, static_cast<unsigned>(rec.steps.size()));
     for (size_t s = 0; s < rec.steps.size(); ++s) {
@@ -104,13 +93,23 @@ EmbreeScene::EmbreeScene(const std::vector<SceneObject>& objects) {
     rtcReleaseGeometry(inst);
   }
   rtcCommitScene(scene_);
-  throwOnEmbreeError(device_, "building the Embree scene");
+  try {
+    throwOnEmbreeError(*device_, "building the Embree scene");
+  } catch (...) {
+    releaseScenes();  // the destructor does not run for a constructor that throws
+    throw;
+  }
 }
 
 EmbreeScene::~EmbreeScene() {
+  releaseScenes();
+}
+
+void EmbreeScene::releaseScenes() {
   if (scene_) rtcReleaseScene(scene_);
+  scene_ = nullptr;
   for (RTCScene s : instanceScenes_) rtcReleaseScene(s);
-  if (device_) rtcReleaseDevice(device_);
+  instanceScenes_.clear();
 }
 
 std::optional<EmbreeHit> EmbreeScene::intersect(const Vec3& origin, const Vec3& dir, float tMax,

@@ -1,18 +1,19 @@
 #pragma once
 // The frame's Embree device and scene: static objects attached directly, each moving object as
-// an instance of its own scene with one transform per motion step. Embree's headers stay inside
-// embree_scene.cpp; callers see only hits and occlusion answers.
+// an instance of its own scene with one transform per motion step. Embree's headers stay out of
+// this header (its callers see only hits and occlusion answers).
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "renderer/util/math.h"
 
-struct RTCDeviceTy;  // Embree's RTCDevice and RTCScene handles
-struct RTCSceneTy;
+struct RTCSceneTy;  // Embree's RTCScene handle
 
 namespace tessera {
 
 struct SceneObject;
+class EmbreeDevice;
 
 struct EmbreeHit {
   unsigned object = 0;     // index into the objects the scene was built from
@@ -39,7 +40,8 @@ class EmbreeScene {
   RTCSceneTy* handle() const { return scene_; }
 
  private:
-  RTCDeviceTy* device_ = nullptr;
+  void releaseScenes();
+  std::unique_ptr<EmbreeDevice> device_;  // declared first: released after the scenes
   RTCSceneTy* scene_ = nullptr;
   std::vector<RTCSceneTy*> instanceScenes_;
 };

@@ -7,6 +7,7 @@
 
 #include "renderer/image_io/exr_file.h"
 #include "renderer/image_io/exr_memory.h"
+#include "renderer/image_io/exr_output_settings.h"
 #include "renderer/image_io/image_io_error.h"
 #include "renderer/image_io/png_preview.h"
 #include "renderer/image_io/tiled_frame_writer.h"
@@ -17,13 +18,7 @@ namespace tessera::scheduler {
 namespace {
 
 ExrWriteOptions frameWriteOptions(const JobRecord& job) {
-  const auto& output = job.spec.scene().render().output();
-  ExrWriteOptions options;
-  options.pixelType =
-      output.pixel_type() == v1::PIXEL_FLOAT ? ExrPixelType::Float : ExrPixelType::Half;
-  options.clampToHalf = output.clamp_to_half();
-  options.compression = ExrCompression::Zip;
-  return options;
+  return exrWriteOptions(job.spec.scene().render().output());
 }
 
 // A master killed while writing `finalPath` left "<name>.<pid>-<n>.partial.exr" or ".tmp" files

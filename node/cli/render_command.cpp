@@ -12,6 +12,7 @@
 #include "node/cli/render_options.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/image_io/exr_file.h"
+#include "renderer/image_io/exr_output_settings.h"
 #include "renderer/image_io/png_preview.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/radiosity_bridge.h"
@@ -141,10 +142,7 @@ int runRender(const RenderArgs& args) {
           findLimitViolation(scene, frames.front(), frames.back(), RenderLimits{}, "scene."))
     throw SceneError(args.scenePath + ": " + violation->field + ": " + violation->message);
   if (!args.inProcess && args.snapshotDir.empty()) return runOnLocalFarm(args, scene, frames);
-  ExrWriteOptions options;
-  options.pixelType = scene.render().output().pixel_type() == v1::PIXEL_FLOAT ? ExrPixelType::Float
-                                                                              : ExrPixelType::Half;
-  options.clampToHalf = scene.render().output().clamp_to_half();
+  const ExrWriteOptions options = exrWriteOptions(scene.render().output());
   for (int f : frames) {
     auto start = std::chrono::steady_clock::now();
     std::shared_ptr<const PreparedFrame> prepared;

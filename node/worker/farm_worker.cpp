@@ -19,6 +19,7 @@
 #include "node/worker/asset_cache.h"
 #include "node/worker/retry_pause.h"
 #include "renderer/image_io/exr_memory.h"
+#include "renderer/image_io/exr_output_settings.h"
 #include "tessera/v1/farm.grpc.pb.h"
 
 namespace tessera::node {
@@ -43,10 +44,10 @@ uint64_t physicalMemory() {
 }
 
 ExrWriteOptions tileWriteOptions(const v1::TaskAssignment& task, const v1::Scene& scene) {
-  ExrWriteOptions options;
+  // The scene's options; the tile's pixel type and compression are the master's choice.
+  ExrWriteOptions options = exrWriteOptions(scene.render().output());
   options.pixelType =
       task.pixel_type() == v1::PIXEL_FLOAT ? ExrPixelType::Float : ExrPixelType::Half;
-  options.clampToHalf = scene.render().output().clamp_to_half();
   switch (task.compression()) {
     case v1::TILE_COMPRESSION_PIZ:
       options.compression = ExrCompression::Piz;

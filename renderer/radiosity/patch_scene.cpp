@@ -4,28 +4,19 @@
 #include <string>
 
 #include "renderer/radiosity/radiosity_error.h"
+#include "renderer/util/embree_device.h"
 #include "renderer/util/embree_ray.h"
 
 namespace tessera::radiosity {
 
-namespace {
-void reportEmbreeError(void* userPtr, RTCError, const char* message) {
-  // Embree must not unwind through its callback; keep the first message and throw after.
-  auto* first = static_cast<std::string*>(userPtr);
-  if (first->empty()) *first = message ? message : "unknown Embree error";
-}
-}  // namespace
-
 PatchScene::PatchScene(const PatchMesh& mesh) : mesh_(mesh) {
-  device_ = rtcNewDevice(nullptr);
   if (!device_) throw RadiosityError("radiosity: cannot create the Embree device");
-  rtcSetDeviceErrorFunction(device_, reportEmbreeError, &embreeError_);
-  scene_ = rtcNewScene(device_);
+  scene_ = rtcNewScene(device_.get());
   // Robust mode keeps shared edges watertight, so hemicube rays do not leak out of closed rooms.
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
   if (!mesh.geometry.empty()) {
-    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    RTCGeometry geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* vertices = static_cast<float*>(
         rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                 3 * sizeof(float), mesh.vertexPositions.size()));
@@ -46,17 +37,15 @@ PatchScene::PatchScene(const PatchMesh& mesh) : mesh_(mesh) {
     rtcReleaseGeometry(geometry);
   }
   rtcCommitScene(scene_);
-  if (!embreeError_.empty()) {
-    std::string message = embreeError_;
-    rtcReleaseScene(scene_);
-    rtcReleaseDevice(device_);
-    throw RadiosityError("radiosity: Embree failed to build the patch scene: " + message);
+  const std::string error = device_.takeError();
+  if (!error.empty()) {
+    rtcReleaseScene(scene_);  // the destructor does not run for a constructor that throws
+    throw RadiosityError("radiosity: Embree failed to build the patch scene: " + error);
   }
 }
 
 PatchScene::~PatchScene() {
   if (scene_) rtcReleaseScene(scene_);
-  if (device_) rtcReleaseDevice(device_);
 }
 
 int PatchScene::firstHit(const Imath::V3f& origin, const Imath::V3f& dir, float tNear) const {

@@ -3,13 +3,13 @@
 // patch a ray sees first (hemicube pixels) and whether a segment is blocked (ray-cast
 // visibility). Counts every ray, for the benchmarks' rays per second.
 #include <Imath/ImathVec.h>
-#include <embree3/rtcore.h>
 
 #include <atomic>
 #include <cstdint>
 #include <string>
 
 #include "renderer/radiosity/patch_mesh.h"
+#include "renderer/util/embree_device.h"
 
 namespace tessera::radiosity {
 
@@ -41,10 +41,9 @@ class PatchScene {
  private:
   int sideOf(unsigned primitive, const Imath::V3f& dir) const;
   const PatchMesh& mesh_;
-  RTCDevice device_ = nullptr;
+  EmbreeDevice device_;  // declared first: released after the scene
   RTCScene scene_ = nullptr;
   mutable std::atomic<uint64_t> rays_{0};
-  std::string embreeError_;  // first message of Embree's error callback
 };
 
 }  // namespace tessera::radiosity

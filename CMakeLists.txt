@@ -31,6 +31,8 @@ find_package(fmt CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
+# libssl-dev: SHA-256 (tile spool, blob hashes), HMAC (worker sessions), RAND_bytes (lease ids).
+find_package(OpenSSL REQUIRED)
 # Debian 12's OpenImageIO config lists /usr/include/opencv4 even when OpenCV is not installed;
 # CMake refuses imported targets with missing include paths, so drop the ones that do not exist.
 get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)

@@ -6,7 +6,7 @@ list(FILTER _node_srcs EXCLUDE REGEX ".*/cli/main\\.cpp$")
 add_library(tessera_node STATIC ${_node_srcs})
 target_include_directories(tessera_node PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tessera_node PUBLIC tessera_renderer tessera_scheduler CLI11::CLI11
-                      spdlog::spdlog)
+                      spdlog::spdlog OpenSSL::Crypto)  # blob hashes, worker session HMAC
 if(TARGET tessera_grpc)
   target_link_libraries(tessera_node PUBLIC tessera_grpc)
 endif()

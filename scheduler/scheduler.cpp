@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "scheduler/output_pattern.h"
+#include "scheduler/secure_random.h"
 #include "scheduler/task_graph.h"
 
 namespace tessera::scheduler {
@@ -21,7 +22,7 @@ constexpr size_t kMaxEndedLeases = 100000;
 }  // namespace
 
 Scheduler::Scheduler(const Clock& clock, JobStore* store, SchedulerOptions options)
-    : clock_(clock), store_(store), options_(options), leaseRandom_(std::random_device{}()) {}
+    : clock_(clock), store_(store), options_(options) {}
 
 Scheduler::JobEntry& Scheduler::entry(const std::string& jobId) {
   auto it = jobs_.find(jobId);
@@ -156,7 +157,8 @@ void Scheduler::promoteDelayed(JobEntry& job, int64_t now) {
 }
 
 std::string Scheduler::newLeaseId(TaskId taskId) {
-  return fmt::format("l-{}-{:016x}", taskId, leaseRandom_());
+  // 128 random bits: a lease id is the proof of a lease, so it must not be guessable.
+  return fmt::format("l-{}-{}", taskId, secureRandomHex(16));
 }
 
 std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
@@ -356,6 +358,22 @@ HeartbeatResult Scheduler::heartbeat(const std::string& workerId,
     expiryQueue_.push({result.deadlineMs, leaseId});
   }
   return result;
+}
+
+Lease Scheduler::leaseInfo(const std::string& leaseId) {
+  std::lock_guard lock(mutex_);
+  const int64_t now = clock_.nowMs();
+  expireLocked(now);
+  return validLease(leaseId, now);
+}
+
+std::vector<Lease> Scheduler::leasesOf(const std::string& workerId) const {
+  std::lock_guard lock(mutex_);
+  const int64_t now = clock_.nowMs();
+  std::vector<Lease> held;
+  for (const auto& [id, lease] : leases_)
+    if (lease.workerId == workerId && lease.deadlineMs > now) held.push_back(lease);
+  return held;
 }
 
 Task Scheduler::checkLease(const std::string& leaseId) {

@@ -14,7 +14,6 @@
 #include <mutex>
 #include <optional>
 #include <queue>
-#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -96,6 +95,10 @@ class Scheduler {
 
   // The task a lease covers, if the lease is valid now. Throws LeaseRefused.
   Task checkLease(const std::string& leaseId);
+  // The lease itself (its worker and job), if valid now. Throws LeaseRefused.
+  Lease leaseInfo(const std::string& leaseId);
+  // The leases `workerId` holds that are valid now.
+  std::vector<Lease> leasesOf(const std::string& workerId) const;
 
   // Accepts the result of a leased task. `commitResult` (publishing the stored result) runs
   // under the scheduler's lock after the lease is checked, so a result is published only under
@@ -221,7 +224,6 @@ class Scheduler {
   TaskId nextTaskId_ = 1;
   uint64_t tilesAccepted_ = 0;
   int64_t lastTickMs_ = -1;  // last expireLeases() call, for stall detection
-  std::mt19937_64 leaseRandom_;
 };
 
 }  // namespace tessera::scheduler

@@ -31,4 +31,10 @@ void addCallToken(grpc::ClientContext& context, const std::string& token) {
   context.AddMetadata(kAuthorizationKey, "Bearer " + token);
 }
 
+void addWorkerSession(grpc::ClientContext& context, const std::string& workerId,
+                      const std::string& sessionKey) {
+  context.AddMetadata(kWorkerIdKey, workerId);
+  context.AddMetadata(kWorkerSessionKey, sessionKey);
+}
+
 }  // namespace tessera::node

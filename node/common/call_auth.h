@@ -8,6 +8,10 @@
 namespace tessera::node {
 
 inline constexpr const char* kAuthorizationKey = "authorization";
+// A registered worker's id and session key (node/master/worker_sessions.h), on every worker call
+// after RegisterWorker.
+inline constexpr const char* kWorkerIdKey = "tessera-worker-id";
+inline constexpr const char* kWorkerSessionKey = "tessera-worker-session";
 
 // OK when the call carries `token`; UNAUTHENTICATED (and nothing else happens) otherwise.
 grpc::Status authorizeCall(const grpc::ServerContext& context, const std::string& token,
@@ -15,5 +19,9 @@ grpc::Status authorizeCall(const grpc::ServerContext& context, const std::string
 
 // Adds the token to an outgoing call.
 void addCallToken(grpc::ClientContext& context, const std::string& token);
+
+// Adds a worker's session to an outgoing call.
+void addWorkerSession(grpc::ClientContext& context, const std::string& workerId,
+                      const std::string& sessionKey);
 
 }  // namespace tessera::node

@@ -8,6 +8,7 @@
 #include "node/common/invalid_job.h"
 #include "node/master/job_resolution.h"
 #include "renderer/util/confined_path.h"
+#include "scheduler/secure_random.h"
 
 namespace tessera::node {
 namespace {
@@ -91,12 +92,20 @@ std::string MasterCore::submit(const v1::JobSpec& spec) {
 }
 
 std::string MasterCore::registerWorker(const v1::RegisterWorkerRequest& request) {
-  // Ids stay unique across master restarts: the start time makes them so.
-  static const auto epoch = std::chrono::system_clock::now().time_since_epoch().count();
-  const std::string id = fmt::format("w-{:x}-{}", epoch & 0xffffff, nextWorker_++);
+  const std::string id = "w-" + scheduler::secureRandomHex(8);
   spdlog::info("worker {} registered: {} with {} threads, {} MiB", id, request.hostname(),
                request.threads(), request.memory_bytes() >> 20);
   return id;
+}
+
+bool MasterCore::jobNeedsBlob(const std::string& jobId, const std::string& contentHash) const {
+  std::lock_guard lock(mutex_);
+  auto files = jobFiles_.find(jobId);
+  if (files == jobFiles_.end()) return false;
+  if (files->second.sceneHash == contentHash) return true;
+  for (const auto& asset : files->second.assets)
+    if (asset.contentHash == contentHash) return true;
+  return false;
 }
 
 v1::TaskAssignment MasterCore::assignment(const scheduler::LeaseGrant& grant) const {

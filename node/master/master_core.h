@@ -1,7 +1,6 @@
 #pragma once
 // The master's state behind both gRPC services: the scheduler and its store, the tile spool,
 // intake and assembly, and the blobs workers fetch. No gRPC types here, so it is testable alone.
-#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -29,7 +28,10 @@ class MasterCore {
   // Validates, stores and schedules a job. Throws InvalidJob naming the field.
   std::string submit(const v1::JobSpec& spec);
 
+  // A new worker's id: random, so never one given out before, even by an earlier run.
   std::string registerWorker(const v1::RegisterWorkerRequest& request);
+  // True when the job's scene or one of its files is the blob `contentHash`.
+  bool jobNeedsBlob(const std::string& jobId, const std::string& contentHash) const;
   // What a worker needs to run the leased task.
   v1::TaskAssignment assignment(const scheduler::LeaseGrant& grant) const;
 
@@ -73,7 +75,6 @@ class MasterCore {
   mutable std::mutex mutex_;
   std::mutex endedJobsMutex_;  // a retry and the tidy of ended jobs, one at a time
   std::map<std::string, JobFiles> jobFiles_;
-  std::atomic<uint64_t> nextWorker_{1};
 };
 
 }  // namespace tessera::node

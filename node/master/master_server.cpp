@@ -5,6 +5,8 @@
 
 #include <stdexcept>
 
+#include "node/master/undecodable_request_interceptor.h"
+
 namespace tessera::node {
 
 MasterServer::MasterServer(MasterOptions options) {
@@ -29,6 +31,9 @@ MasterServer::MasterServer(MasterOptions options) {
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
   builder.RegisterService(jobService_.get());
   builder.RegisterService(taskService_.get());
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::make_unique<UndecodableRequestInterceptorFactory>());
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) throw std::runtime_error("master: cannot listen on " + address);
   server_->GetHealthCheckService()->SetServingStatus(true);

@@ -18,14 +18,65 @@ grpc::Status storeStatus(const scheduler::StoreError& error) {
   return {grpc::StatusCode::UNAVAILABLE, fmt::format("master: {}; retry later", error.what())};
 }
 
+// PERMISSION_DENIED unless the worker id a request names is the caller's own.
+grpc::Status requireOwnWorkerId(const std::string& claimed, const std::string& caller) {
+  if (claimed == caller) return grpc::Status::OK;
+  return {grpc::StatusCode::PERMISSION_DENIED,
+          fmt::format("worker_id: '{}' is not the calling worker ({})", claimed, caller)};
+}
+
+// PERMISSION_DENIED unless the lease is valid and held by `workerId`; nothing changes either
+// way. A lease never changes hands, so the answer still holds when the caller acts on it.
+grpc::Status requireOwnLease(scheduler::Scheduler& scheduler, const std::string& leaseId,
+                             const std::string& workerId) {
+  try {
+    if (scheduler.leaseInfo(leaseId).workerId != workerId)
+      return {grpc::StatusCode::PERMISSION_DENIED,
+              fmt::format("lease_id: lease {} is not held by worker {}", leaseId, workerId)};
+    return grpc::Status::OK;
+  } catch (const scheduler::LeaseRefused& refused) {
+    return leaseStatus(refused);
+  }
+}
+
+std::string metadataValue(const grpc::ServerContext& context, const char* key) {
+  const auto& metadata = context.client_metadata();
+  const auto it = metadata.find(key);
+  return it == metadata.end() ? std::string() : std::string(it->second.data(), it->second.size());
+}
+
 }  // namespace
+
+TaskService::TaskService(MasterCore& core)
+    : core_(core), sessions_(core.options().dataDirectory / "worker-session.key") {}
+
+grpc::Status TaskService::authorizeWorker(const grpc::ServerContext& context,
+                                          std::string* workerId) const {
+  if (auto status = authorizeCall(context, core_.options().workerToken, "worker"); !status.ok())
+    return status;
+  std::string claimed = metadataValue(context, kWorkerIdKey);
+  if (claimed.empty())
+    return {grpc::StatusCode::PERMISSION_DENIED,
+            fmt::format("no worker session: call RegisterWorker, then send its worker_id and "
+                        "session_key as '{}' and '{}' metadata",
+                        kWorkerIdKey, kWorkerSessionKey)};
+  if (!sessions_.valid(claimed, metadataValue(context, kWorkerSessionKey)))
+    return {grpc::StatusCode::PERMISSION_DENIED,
+            fmt::format("worker session: the key is not the one RegisterWorker gave worker '{}' "
+                        "(register again)",
+                        claimed)};
+  *workerId = std::move(claimed);
+  return grpc::Status::OK;
+}
 
 grpc::Status TaskService::RegisterWorker(grpc::ServerContext* context,
                                          const v1::RegisterWorkerRequest* request,
                                          v1::RegisterWorkerResponse* response) {
   if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
     return status;
-  response->set_worker_id(core_.registerWorker(*request));
+  const std::string id = core_.registerWorker(*request);
+  response->set_worker_id(id);
+  response->set_session_key(sessions_.keyOf(id));
   response->set_heartbeat_interval_ms(core_.options().heartbeatIntervalMs);
   response->set_max_chunk_bytes(core_.options().limits.maxChunkBytes);
   return grpc::Status::OK;
@@ -34,17 +85,16 @@ grpc::Status TaskService::RegisterWorker(grpc::ServerContext* context,
 grpc::Status TaskService::LeaseTask(grpc::ServerContext* context,
                                     const v1::LeaseTaskRequest* request,
                                     v1::LeaseTaskResponse* response) {
-  if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
-    return status;
-  if (request->worker_id().empty())
-    return {grpc::StatusCode::INVALID_ARGUMENT, "worker_id: required (call RegisterWorker)"};
+  std::string worker;
+  if (auto status = authorizeWorker(*context, &worker); !status.ok()) return status;
+  if (auto status = requireOwnWorkerId(request->worker_id(), worker); !status.ok()) return status;
   if (request->wait_ms() > 10000)
     return {grpc::StatusCode::INVALID_ARGUMENT, "wait_ms: at most 10000"};
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::milliseconds(request->wait_ms());
   auto& scheduler = core_.scheduler();
   while (true) {
-    if (auto grant = scheduler.lease(request->worker_id())) {
+    if (auto grant = scheduler.lease(worker)) {
       *response->mutable_task() = core_.assignment(*grant);
       return grpc::Status::OK;
     }
@@ -60,10 +110,12 @@ grpc::Status TaskService::LeaseTask(grpc::ServerContext* context,
 grpc::Status TaskService::Heartbeat(grpc::ServerContext* context,
                                     const v1::HeartbeatRequest* request,
                                     v1::HeartbeatResponse* response) {
-  if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
-    return status;
+  std::string worker;
+  if (auto status = authorizeWorker(*context, &worker); !status.ok()) return status;
+  if (auto status = requireOwnWorkerId(request->worker_id(), worker); !status.ok()) return status;
   const std::vector<std::string> leases(request->lease_ids().begin(), request->lease_ids().end());
-  const auto result = core_.scheduler().heartbeat(request->worker_id(), leases);
+  // Only the caller's own leases are extended; any other is reported as one to stop.
+  const auto result = core_.scheduler().heartbeat(worker, leases);
   for (const auto& id : result.stopLeaseIds) response->add_stop_lease_ids(id);
   response->set_deadline_unix_ms(result.deadlineMs);
   return grpc::Status::OK;
@@ -72,8 +124,8 @@ grpc::Status TaskService::Heartbeat(grpc::ServerContext* context,
 grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
                                        grpc::ServerReader<v1::UploadResultRequest>* reader,
                                        v1::UploadResultResponse* response) {
-  if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
-    return status;
+  std::string worker;
+  if (auto status = authorizeWorker(*context, &worker); !status.ok()) return status;
   const FarmLimits& limits = core_.options().limits;
   v1::UploadResultRequest message;
   if (!reader->Read(&message)) return {grpc::StatusCode::INVALID_ARGUMENT, "upload: empty stream"};
@@ -84,12 +136,9 @@ grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
     return {grpc::StatusCode::INVALID_ARGUMENT,
             fmt::format("total_bytes: {} is outside [1, {}]", message.total_bytes(),
                         limits.maxUploadBytes)};
-  // Refuse a dead lease before reading megabytes for nothing.
-  try {
-    core_.scheduler().checkLease(leaseId);
-  } catch (const scheduler::LeaseRefused& refused) {
-    return leaseStatus(refused);
-  }
+  // Refuse a dead lease, or another worker's, before reading megabytes for nothing.
+  if (auto status = requireOwnLease(core_.scheduler(), leaseId, worker); !status.ok())
+    return status;
   const uint64_t total = message.total_bytes();
   // The whole tile is held until it is checked and spooled; all uploads together stay within
   // the budget, and one that finds no room soon is told to come back (the worker sends again).
@@ -138,7 +187,10 @@ grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
 
 grpc::Status TaskService::FailTask(grpc::ServerContext* context, const v1::FailTaskRequest* request,
                                    v1::FailTaskResponse* response) {
-  if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
+  std::string worker;
+  if (auto status = authorizeWorker(*context, &worker); !status.ok()) return status;
+  if (auto status = requireOwnWorkerId(request->worker_id(), worker); !status.ok()) return status;
+  if (auto status = requireOwnLease(core_.scheduler(), request->lease_id(), worker); !status.ok())
     return status;
   try {
     spdlog::warn("worker {} failed lease {}: {}", request->worker_id(), request->lease_id(),
@@ -154,8 +206,17 @@ grpc::Status TaskService::FailTask(grpc::ServerContext* context, const v1::FailT
 
 grpc::Status TaskService::GetAsset(grpc::ServerContext* context, const v1::GetAssetRequest* request,
                                    grpc::ServerWriter<v1::GetAssetResponse>* writer) {
-  if (auto status = authorizeCall(*context, core_.options().workerToken, "worker"); !status.ok())
-    return status;
+  std::string worker;
+  if (auto status = authorizeWorker(*context, &worker); !status.ok()) return status;
+  if (auto status = requireOwnWorkerId(request->worker_id(), worker); !status.ok()) return status;
+  // Only what a job the caller is working on needs: the worker token alone reads nothing.
+  bool needed = false;
+  for (const auto& lease : core_.scheduler().leasesOf(worker))
+    needed = needed || core_.jobNeedsBlob(lease.jobId, request->content_hash());
+  if (!needed)
+    return {grpc::StatusCode::PERMISSION_DENIED,
+            fmt::format("content_hash: worker {} holds no lease of a job that needs blob {}",
+                        worker, request->content_hash())};
   // Streamed a piece at a time: a large asset is never held whole in the master's memory.
   v1::GetAssetResponse message;
   bool first = true;

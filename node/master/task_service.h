@@ -1,14 +1,18 @@
 #pragma once
 // The worker side of the master: registration, pull leasing, heartbeats, chunked result upload,
-// failure reports and content-hashed blobs (worker token).
+// failure reports and content-hashed blobs (worker token). Every call after RegisterWorker must
+// carry the caller's worker session; a worker acts only as itself, on its own leases, and reads
+// only the blobs of jobs it holds a lease of.
 #include "node/master/master_core.h"
+#include "node/master/worker_sessions.h"
 #include "tessera/v1/farm.grpc.pb.h"
 
 namespace tessera::node {
 
 class TaskService final : public v1::TaskService::Service {
  public:
-  explicit TaskService(MasterCore& core) : core_(core) {}
+  // The session secret lives in the master's data directory.
+  explicit TaskService(MasterCore& core);
 
   grpc::Status RegisterWorker(grpc::ServerContext* context,
                               const v1::RegisterWorkerRequest* request,
@@ -26,7 +30,11 @@ class TaskService final : public v1::TaskService::Service {
                         grpc::ServerWriter<v1::GetAssetResponse>* writer) override;
 
  private:
+  // The worker token and a valid worker session; `workerId` is then the caller's.
+  grpc::Status authorizeWorker(const grpc::ServerContext& context, std::string* workerId) const;
+
   MasterCore& core_;
+  WorkerSessions sessions_;
 };
 
 }  // namespace tessera::node

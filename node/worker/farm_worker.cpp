@@ -94,6 +94,7 @@ struct FarmWorker::Impl {
   std::unique_ptr<v1::TaskService::Stub> stub;
   std::unique_ptr<AssetCache> cache;
   std::string workerId;
+  std::string sessionKey;  // proves this worker is workerId on every call after RegisterWorker
   uint32_t heartbeatMs = 2000;
   uint32_t chunkBytes = kChunkBytes;
 
@@ -127,6 +128,7 @@ struct FarmWorker::Impl {
   std::unique_ptr<grpc::ClientContext> context(std::chrono::milliseconds timeout) {
     auto context = std::make_unique<grpc::ClientContext>();
     addCallToken(*context, options.token);
+    if (!sessionKey.empty()) addWorkerSession(*context, workerId, sessionKey);
     context->set_deadline(std::chrono::system_clock::now() + timeout);
     return context;
   }
@@ -138,9 +140,11 @@ struct FarmWorker::Impl {
                                             : std::thread::hardware_concurrency());
     request.set_memory_bytes(physicalMemory());
     v1::RegisterWorkerResponse response;
+    sessionKey.clear();
     auto call = context(std::chrono::seconds(10));
     check(stub->RegisterWorker(call.get(), request, &response), "RegisterWorker");
     workerId = response.worker_id();
+    sessionKey = response.session_key();
     heartbeatMs = std::max(100u, response.heartbeat_interval_ms());
     chunkBytes = std::clamp(response.max_chunk_bytes(), 1024u, kChunkBytes);
     spdlog::info("worker {} registered with {}", workerId, options.masterAddress);

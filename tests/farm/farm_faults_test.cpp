@@ -27,11 +27,13 @@ class RawWorker {
     v1::RegisterWorkerResponse response;
     EXPECT_TRUE(stub_->RegisterWorker(&context, request, &response).ok());
     id_ = response.worker_id();
+    key_ = response.session_key();
   }
 
   v1::TaskAssignment lease() {
     grpc::ClientContext context;
     addCallToken(context, farm_.options.workerToken);
+    addWorkerSession(context, id_, key_);
     v1::LeaseTaskRequest request;
     request.set_worker_id(id_);
     request.set_wait_ms(5000);
@@ -44,6 +46,7 @@ class RawWorker {
   grpc::Status upload(const std::string& leaseId, const std::string& bytes, size_t chunk = 4096) {
     grpc::ClientContext context;
     addCallToken(context, farm_.options.workerToken);
+    addWorkerSession(context, id_, key_);
     v1::UploadResultResponse response;
     auto writer = stub_->UploadResult(&context, &response);
     v1::UploadResultRequest message;
@@ -62,6 +65,7 @@ class RawWorker {
   FarmHarness& farm_;
   std::unique_ptr<v1::TaskService::Stub> stub_;
   std::string id_;
+  std::string key_;
 };
 
 ImageBuffer patternTile(const v1::TaskAssignment& task, int width, int height,

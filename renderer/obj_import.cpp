@@ -138,6 +138,8 @@ ObjModel importObj(const std::filesystem::path& path, const std::filesystem::pat
   bool anyUvs = !attrib.texcoords.empty();
   std::map<std::tuple<int, int, int>, uint32_t> vertexOf;
   size_t nv = attrib.vertices.size() / 3;
+  const size_t nn = attrib.normals.size() / 3;
+  const size_t nt = attrib.texcoords.size() / 2;
   for (const auto& shape : shapes) {
     const auto& mesh = shape.mesh;
     size_t offset = 0;
@@ -152,6 +154,14 @@ ObjModel importObj(const std::filesystem::path& path, const std::filesystem::pat
         if (idx.vertex_index < 0 || static_cast<size_t>(idx.vertex_index) >= nv)
           throw SceneError(fmt::format("{}: shape '{}' face {} refers to vertex {} of {}",
                                        path.string(), shape.name, f, idx.vertex_index + 1, nv));
+        // tinyobjloader checks neither normal nor texture indices.
+        if (idx.normal_index >= 0 && static_cast<size_t>(idx.normal_index) >= nn)
+          throw SceneError(fmt::format("{}: shape '{}' face {} refers to normal {} of {}",
+                                       path.string(), shape.name, f, idx.normal_index + 1, nn));
+        if (idx.texcoord_index >= 0 && static_cast<size_t>(idx.texcoord_index) >= nt)
+          throw SceneError(
+              fmt::format("{}: shape '{}' face {} refers to texture coordinate {} of {}",
+                          path.string(), shape.name, f, idx.texcoord_index + 1, nt));
         auto key = std::make_tuple(idx.vertex_index, idx.normal_index, idx.texcoord_index);
         auto it = vertexOf.find(key);
         if (it == vertexOf.end()) {

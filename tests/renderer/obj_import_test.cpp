@@ -87,6 +87,25 @@ TEST(ObjImport, MissingFileAndBadFaceIndexAreClearErrors) {
   fs::remove_all(dir);
 }
 
+// Found by tests/fuzz/fuzz_obj_mtl: tinyobjloader checks neither normal nor texture indices, and
+// the import read past the end of its lists.
+TEST(ObjImport, NormalAndTextureIndicesBeyondTheirListsAreClearErrors) {
+  fs::path dir = fs::temp_directory_path() / ("tessera_badidx_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "uv.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/3\n";
+  std::ofstream(dir / "n.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//7\n";
+  for (const auto& [file, what] :
+       {std::pair{"uv.obj", "texture coordinate 3 of 1"}, std::pair{"n.obj", "normal 7 of 1"}}) {
+    try {
+      importObj(dir / file);
+      ADD_FAILURE() << file << ": an index beyond its list was accepted";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
+  fs::remove_all(dir);
+}
+
 TEST(ObjImport, MtlIllumModesMapToMirrorAndGlass) {
   const float kd[3] = {0.5f, 0.5f, 0.5f}, ks[3] = {1, 1, 1}, tf[3] = {1, 1, 1}, ke[3] = {0, 0, 0};
   v1::Material mirror = materialFromMtl("m", kd, ks, tf, ke, 10, 1, 1, 3);

@@ -156,6 +156,42 @@ TEST(FarmMemory, AnUnchangedAssetIsNotReadAgainWhenItsSceneIsSubmittedAgain) {
   EXPECT_EQ(textureHash(third), contentHash(std::string(4000, 'v')));
 }
 
+// Whether this process holds `file` open (the master reading an asset).
+bool fileIsOpen(const std::filesystem::path& file) {
+  std::error_code error;
+  for (const auto& fd : std::filesystem::directory_iterator("/proc/self/fd", error)) {
+    std::error_code unreadable;
+    if (std::filesystem::read_symlink(fd.path(), unreadable) == file) return true;
+  }
+  return false;
+}
+
+TEST(FarmMemory, ALargeAssetBeingHashedDoesNotHoldUpOtherJobsAssignments) {
+  FarmHarness farm;
+  scheduler::ManualClock clock;
+  MasterCore core(farm.options, clock);
+  core.submit(testing::smallJob("other.exr"));
+  const auto grant = core.scheduler().lease("w");
+  ASSERT_TRUE(grant);
+  const auto huge = farm.options.assetRoot / "huge.png";
+  std::ofstream(huge) << "x";
+  std::filesystem::resize_file(huge, 512u << 20);  // sparse: costs hashing, not disk
+  v1::JobSpec big = testing::smallJob("big.exr");
+  big.mutable_scene()->mutable_materials(0)->set_map_kd("huge.png");
+  std::thread submitter([&] { core.submit(big); });
+  const auto resolved = std::filesystem::canonical(huge);
+  const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fileIsOpen(resolved) && std::chrono::steady_clock::now() < giveUp)
+    std::this_thread::yield();
+  ASSERT_TRUE(fileIsOpen(resolved)) << "the submit never read the texture";
+  // While the texture is being read and hashed, another job's assignment is answered.
+  const v1::TaskAssignment task = core.assignment(*grant);
+  EXPECT_TRUE(fileIsOpen(resolved)) << "the assignment waited for the hashing to end";
+  EXPECT_FALSE(task.scene_hash().empty());
+  submitter.join();
+  EXPECT_EQ(core.scheduler().list(true).size(), 2u);
+}
+
 TEST(FarmMemory, EndedJobsLetGoOfTheirScenesAndOnlyTheNewestAreRemembered) {
   FarmHarness farm;
   farm.options.keepEndedJobs = 1;

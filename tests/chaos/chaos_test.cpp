@@ -74,6 +74,11 @@ v1::JobSpec chaosJob(const std::string& output, int frames) {
   spec.set_frame_end(frames);
   spec.set_output_pattern(output);
   spec.set_write_preview(true);
+  // A lease lost with its worker (killed, stopped past its lease, cut off) is charged to the
+  // task, by design: a tile that kills its worker must fail in the end. At this run's fault
+  // rate a task loses 4 leases in a row often enough to fail a 300 s run (seed 7 did), so the
+  // job gets the most attempts a spec may ask for: the run tests loss, not that budget.
+  spec.set_max_attempts(20);
   return spec;
 }
 

@@ -247,7 +247,10 @@ TEST(FarmRecovery, ACancelledJobLeavesNoSpool) {
   client.cancel(id);
   farm.stopWorkers();
   EXPECT_EQ(client.status(id).state(), v1::JOB_CANCELLED);
-  EXPECT_FALSE(std::filesystem::exists(farm.options.dataDirectory / "spool" / id));
+  // An upload refused by the cancel may have made the job's spool directory meanwhile; the
+  // housekeeper removes it within a second.
+  EXPECT_TRUE(eventually(
+      [&] { return !std::filesystem::exists(farm.options.dataDirectory / "spool" / id); }));
 }
 
 }  // namespace

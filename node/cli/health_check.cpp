@@ -2,14 +2,9 @@
 
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/wire_format_lite.h>
-#include <grpcpp/generic/generic_stub.h>
-#include <grpcpp/grpcpp.h>
-
-#include <condition_variable>
-#include <mutex>
-#include <vector>
 
 #include "node/common/credentials.h"
+#include "node/common/generic_unary_call.h"
 
 namespace tessera::node {
 namespace {
@@ -60,24 +55,11 @@ HealthAnswer checkHealth(const std::string& address, const std::string& service,
                          std::chrono::milliseconds timeout) {
   auto channel = grpc::CreateChannel(address, channelCredentials(rootCertificate));
   grpc::GenericStub stub(channel);
-  const std::string requestBytes = encodeRequest(service);
-  grpc::Slice slice(requestBytes);
-  grpc::ByteBuffer request(&slice, 1), response;
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + timeout);
-  std::mutex mutex;
-  std::condition_variable done;
-  bool finished = false;
-  grpc::Status status;
-  stub.UnaryCall(&context, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &response,
-                 [&](grpc::Status result) {
-                   std::lock_guard lock(mutex);
-                   status = std::move(result);
-                   finished = true;
-                   done.notify_all();
-                 });
-  std::unique_lock lock(mutex);
-  done.wait(lock, [&] { return finished; });
+  const GenericReply reply =
+      genericUnaryCall(stub, context, "/grpc.health.v1.Health/Check", encodeRequest(service));
+  const grpc::Status& status = reply.status;
   if (status.error_code() == grpc::StatusCode::NOT_FOUND)
     return {HealthStatus::ServiceUnknown, status.error_message()};
   if (!status.ok())
@@ -85,12 +67,8 @@ HealthAnswer checkHealth(const std::string& address, const std::string& service,
             status.error_message().empty()
                 ? "gRPC status " + std::to_string(static_cast<int>(status.error_code()))
                 : status.error_message()};
-  std::vector<grpc::Slice> slices;
-  if (!response.Dump(&slices).ok()) return {HealthStatus::Unknown, "undecodable response"};
-  std::string bytes;
-  for (const auto& part : slices)
-    bytes.append(reinterpret_cast<const char*>(part.begin()), part.size());
-  return {decodeResponse(bytes), ""};
+  if (!reply.bytes) return {HealthStatus::Unknown, "undecodable response"};
+  return {decodeResponse(*reply.bytes), ""};
 }
 
 const char* healthStatusName(HealthStatus status) {

@@ -1,22 +1,20 @@
 #pragma once
 // A master and worker threads in one process over real gRPC on 127.0.0.1, with a test double
 // renderer whose pixels are a pure function of (frame, x, y, channel), exact in half precision.
-#include <grpcpp/generic/generic_stub.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
-#include <mutex>
 #include <thread>
 #include <vector>
 
 #include "node/cli/farm_client.h"
+#include "node/common/generic_unary_call.h"
 #include "node/master/master_server.h"
 #include "node/worker/farm_worker.h"
 #include "node/worker/tile_backend.h"
@@ -118,31 +116,14 @@ inline std::filesystem::path scratch(const std::string& name) {
 inline std::string healthCheck(const std::string& address) {
   auto channel = grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
   grpc::GenericStub stub(channel);
-  grpc::Slice empty("");  // HealthCheckRequest{service: ""} is the empty message
-  grpc::ByteBuffer request(&empty, 1), response;
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
   context.set_wait_for_ready(true);
-  std::mutex mutex;
-  std::condition_variable done;
-  bool finished = false;
-  grpc::Status status;
-  stub.UnaryCall(&context, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &response,
-                 [&](grpc::Status result) {
-                   std::lock_guard lock(mutex);
-                   status = result;
-                   finished = true;
-                   done.notify_all();
-                 });
-  std::unique_lock lock(mutex);
-  done.wait(lock, [&] { return finished; });
-  if (!status.ok()) return "error: " + status.error_message();
-  std::vector<grpc::Slice> slices;
-  if (!response.Dump(&slices).ok()) return "error: undecodable response";
-  std::string bytes;
-  for (const auto& slice : slices)
-    bytes.append(reinterpret_cast<const char*>(slice.begin()), slice.size());
-  return bytes;
+  // HealthCheckRequest{service: ""} is the empty message.
+  const GenericReply reply = genericUnaryCall(stub, context, "/grpc.health.v1.Health/Check", "");
+  if (!reply.status.ok()) return "error: " + reply.status.error_message();
+  if (!reply.bytes) return "error: undecodable response";
+  return *reply.bytes;
 }
 
 class FarmHarness {

@@ -4,9 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
-#include <condition_variable>
 #include <fstream>
-#include <mutex>
 #include <set>
 
 #include "farm_fixture.h"
@@ -187,25 +185,10 @@ grpc::Status rawCall(const std::string& address, const std::string& method,
                      const std::string& token, const std::string& bytes) {
   auto channel = grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
   grpc::GenericStub stub(channel);
-  grpc::Slice slice(bytes);
-  grpc::ByteBuffer request(&slice, 1), response;
   grpc::ClientContext context;
   addCallToken(context, token);
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
-  std::mutex mutex;
-  std::condition_variable done;
-  bool finished = false;
-  grpc::Status status;
-  stub.UnaryCall(&context, method, grpc::StubOptions(), &request, &response,
-                 [&](grpc::Status result) {
-                   std::lock_guard lock(mutex);
-                   status = result;
-                   finished = true;
-                   done.notify_all();
-                 });
-  std::unique_lock lock(mutex);
-  done.wait(lock, [&] { return finished; });
-  return status;
+  return genericUnaryCall(stub, context, method, bytes).status;
 }
 
 TEST(WorkerIdentity, UndecodableRequestsAreInvalidArgumentWithAMessage) {

@@ -8,7 +8,8 @@ target_include_directories(tessera_node PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tessera_node PUBLIC tessera_renderer tessera_scheduler CLI11::CLI11
                       spdlog::spdlog OpenSSL::Crypto)  # blob hashes, worker session HMAC
 if(TARGET tessera_grpc)
-  target_link_libraries(tessera_node PUBLIC tessera_grpc)
+  # grpc++_reflection (Debian's libgrpc++-dev): the master serves gRPC server reflection.
+  target_link_libraries(tessera_node PUBLIC tessera_grpc gRPC::grpc++_reflection)
 endif()
 add_executable(tessera cli/main.cpp)
 target_link_libraries(tessera PRIVATE tessera_node)

@@ -38,6 +38,7 @@ class JobStore {
   virtual void insertJob(const JobRecord& job, const std::vector<Task>& tasks) = 0;
   virtual void updateJobState(const std::string& jobId, v1::JobState state,
                               const std::string& error) = 0;
+  virtual void updateJobPriority(const std::string& jobId, uint32_t priority) = 0;
   virtual void updateTask(const Task& task) = 0;
   virtual void insertLease(const Lease& lease) = 0;
   virtual void deleteLease(const std::string& leaseId) = 0;

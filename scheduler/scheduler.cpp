@@ -169,7 +169,7 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   JobEntry* best = nullptr;
   for (const auto& jobId : jobOrder_) {
     JobEntry& job = jobs_[jobId];
-    if (isFinal(job.record.state)) continue;
+    if (isFinal(job.record.state) || job.record.state == v1::JOB_PAUSED) continue;
     if (job.blocklist.count(workerId) && !liftBlocklistIfEveryWorkerIsOnIt(job, now)) continue;
     promoteDelayed(job, now);
     if (job.ready.empty()) continue;
@@ -211,6 +211,7 @@ Lease Scheduler::grantLease(Task& task, JobEntry& job, const std::string& worker
     job.tilesDoneAtFirstLease = job.tilesDone;
   }
   if (store_) store_->insertLease(lease);
+  beginAttempt(lease);
   return lease;
 }
 
@@ -225,8 +226,8 @@ std::optional<LeaseGrant> Scheduler::backupLease(const std::string& workerId, in
     if (now - grantedMs < options_.backupMinAgeMs) return std::nullopt;
     const Lease& held = leases_.at(leaseId);
     JobEntry& job = jobs_.at(held.jobId);
-    if (held.workerId == workerId || job.blocklist.count(workerId) ||
-        static_cast<double>(now - grantedMs) < job.meanTaskMs)
+    if (held.workerId == workerId || job.record.state == v1::JOB_PAUSED ||
+        job.blocklist.count(workerId) || static_cast<double>(now - grantedMs) < job.meanTaskMs)
       continue;
     Task& task = tasks_.at(held.taskId);
     StoreBatch batch(store_);
@@ -279,6 +280,7 @@ void Scheduler::releaseLease(const std::string& leaseId, const std::string& reas
   if (job != jobs_.end()) job->second.running--;
   if (endedLeases_.size() >= kMaxEndedLeases) endedLeases_.clear();
   endedLeases_[leaseId] = reason;
+  endAttempt(it->second, reason);
   const TaskId taskId = it->second.taskId;
   backupCandidates_.erase({it->second.grantedMs, leaseId});
   leases_.erase(it);
@@ -433,6 +435,7 @@ bool Scheduler::failLocked(Task& task, const std::string& workerId, const std::s
   JobEntry& job = entry(task.jobId);
   task.attempts++;
   task.lastError = error;
+  noteAttemptError(task, workerId, error);
   if (!workerId.empty() && ++job.failuresByWorker[workerId] >= options_.blocklistAfterFailures)
     job.blocklist.insert(workerId);
   if (isFinal(job.record.state)) return false;
@@ -634,6 +637,7 @@ std::vector<std::string> Scheduler::forgetEndedJobs(size_t keep) {
     if (doomed.count(it->second.jobId)) {
       dependents_.erase(it->first);
       pendingDependencies_.erase(it->first);
+      attempts_.erase(it->first);
       it = tasks_.erase(it);
     } else {
       ++it;

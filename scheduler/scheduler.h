@@ -25,6 +25,7 @@
 #include "scheduler/job_store.h"
 #include "scheduler/lease.h"
 #include "scheduler/task.h"
+#include "scheduler/task_attempt.h"
 
 namespace tessera::scheduler {
 
@@ -62,6 +63,38 @@ struct JobNotFound : std::runtime_error {
 // Only a failed or cancelled job can be retried.
 struct JobNotRetryable : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+
+// A job-control request that names a field wrongly (a frame the job lacks, a tile beyond the
+// frame, a priority out of range); the message names the field.
+struct InvalidControl : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+// A job-control request the job's state does not allow now (requeue of a failed job, of a frame
+// being assembled).
+struct ControlRefused : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// What Scheduler::requeue renders again: a whole frame, one tile of it, or one tile task.
+struct RequeueTarget {
+  std::optional<int> frame;
+  std::optional<uint32_t> tile;  // index within the frame, row by row
+  std::optional<TaskId> taskId;
+};
+
+// A task with its place in the frame and the attempts this master has seen.
+struct TaskView {
+  Task task;
+  uint32_t tile = 0;  // index within the frame (tile tasks)
+  std::vector<TaskAttempt> history;
+};
+
+// What one worker holds and has delivered, as the scheduler knows it.
+struct WorkerActivity {
+  std::vector<TaskView> leased;  // without history
+  uint64_t tilesDone = 0;
 };
 
 struct LeaseGrant {
@@ -138,6 +171,24 @@ class Scheduler {
   // call. Returns the ids forgotten.
   std::vector<std::string> forgetEndedJobs(size_t keep);
 
+  // Job control (job_control.cpp). Each throws JobNotFound for an unknown job.
+  // Pause: leased tasks finish and are kept; no task of the job is leased (nor backed up)
+  // until resume. Stored, so a restarted master keeps it paused. Pausing an ended job changes
+  // nothing.
+  v1::JobStatus pause(const std::string& jobId);
+  v1::JobStatus resume(const std::string& jobId);
+  // Renders finished tiles again (first in the queue, attempts reset) and assembles their
+  // frame again; tiles queued or running already are left alone. Returns how many went back.
+  // Throws InvalidControl (no such frame, tile or task) or ControlRefused (a failed or
+  // cancelled job, or the frame is being assembled right now).
+  int requeue(const std::string& jobId, const RequeueTarget& target);
+  // Throws InvalidControl unless 1 <= priority <= 100.
+  v1::JobStatus setPriority(const std::string& jobId, uint32_t priority);
+  // The job's tasks in graph order, optionally of one frame (InvalidControl when it has none).
+  std::vector<TaskView> tasksOf(const std::string& jobId, std::optional<int> frame) const;
+  // Per worker id: its valid leases and the tiles it delivered since this master started.
+  std::map<std::string, WorkerActivity> workerActivity() const;
+
   JobRecord job(const std::string& jobId) const;         // throws JobNotFound
   v1::JobStatus status(const std::string& jobId) const;  // throws JobNotFound
   std::vector<v1::JobStatus> list(bool includeFinished) const;
@@ -199,6 +250,12 @@ class Scheduler {
   v1::JobStatus statusLocked(const JobEntry& job) const;
   std::string newLeaseId(TaskId taskId);
   void notifyChange();
+  // Job-control bookkeeping (job_control.cpp).
+  uint32_t tileIndexLocked(const Task& task) const;
+  std::vector<TaskId> requeueTilesLocked(const JobEntry& job, const RequeueTarget& target) const;
+  void beginAttempt(const Lease& lease);
+  void endAttempt(const Lease& lease, const std::string& reason);
+  void noteAttemptError(const Task& task, const std::string& workerId, const std::string& error);
 
   const Clock& clock_;
   JobStore* store_;
@@ -224,6 +281,8 @@ class Scheduler {
   TaskId nextTaskId_ = 1;
   uint64_t tilesAccepted_ = 0;
   int64_t lastTickMs_ = -1;  // last expireLeases() call, for stall detection
+  std::unordered_map<TaskId, std::vector<TaskAttempt>> attempts_;  // recent, per task
+  std::unordered_map<std::string, uint64_t> tilesByWorker_;
 };
 
 }  // namespace tessera::scheduler

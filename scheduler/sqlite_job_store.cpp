@@ -84,6 +84,7 @@ SqliteJobStore::SqliteJobStore(const std::filesystem::path& path) : path_(path.s
       " worker_id TEXT, deadline_ms INTEGER)");
   insertJob_ = prepare("INSERT INTO jobs VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   updateJob_ = prepare("UPDATE jobs SET state=?, error=? WHERE id=?");
+  updateJobPriority_ = prepare("UPDATE jobs SET priority=? WHERE id=?");
   insertTask_ = prepare("INSERT INTO tasks VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   updateTask_ =
       prepare("UPDATE tasks SET state=?, attempts=?, not_before=?, last_error=? WHERE id=?");
@@ -101,8 +102,8 @@ SqliteJobStore::~SqliteJobStore() {
   } catch (const StoreError&) {
     // Nothing to do in a destructor; what was not committed is re-done after a restart.
   }
-  for (auto* statement : {insertJob_, updateJob_, insertTask_, updateTask_, insertLease_,
-                          deleteLease_, deleteJob_, deleteTasks_, deleteJobLeases_})
+  for (auto* statement : {insertJob_, updateJob_, updateJobPriority_, insertTask_, updateTask_,
+                          insertLease_, deleteLease_, deleteJob_, deleteTasks_, deleteJobLeases_})
     sqlite3_finalize(statement);
   sqlite3_close(db_);
 }
@@ -257,6 +258,14 @@ void SqliteJobStore::updateJobState(const std::string& jobId, v1::JobState state
     bindText(updateJob_, 2, error);
     bindText(updateJob_, 3, jobId);
     step(updateJob_, "update job");
+  });
+}
+
+void SqliteJobStore::updateJobPriority(const std::string& jobId, uint32_t priority) {
+  record([this, jobId, priority] {
+    sqlite3_bind_int64(updateJobPriority_, 1, priority);
+    bindText(updateJobPriority_, 2, jobId);
+    step(updateJobPriority_, "update job priority");
   });
 }
 

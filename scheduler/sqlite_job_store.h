@@ -29,6 +29,7 @@ class SqliteJobStore final : public JobStore {
   void insertJob(const JobRecord& job, const std::vector<Task>& tasks) override;
   void updateJobState(const std::string& jobId, v1::JobState state,
                       const std::string& error) override;
+  void updateJobPriority(const std::string& jobId, uint32_t priority) override;
   void updateTask(const Task& task) override;
   void insertLease(const Lease& lease) override;
   void deleteLease(const std::string& leaseId) override;
@@ -50,6 +51,7 @@ class SqliteJobStore final : public JobStore {
   sqlite3* db_ = nullptr;
   sqlite3_stmt* insertJob_ = nullptr;
   sqlite3_stmt* updateJob_ = nullptr;
+  sqlite3_stmt* updateJobPriority_ = nullptr;
   sqlite3_stmt* insertTask_ = nullptr;
   sqlite3_stmt* updateTask_ = nullptr;
   sqlite3_stmt* insertLease_ = nullptr;

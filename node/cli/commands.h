@@ -9,6 +9,8 @@ void registerRenderCommand(CLI::App& app, int& exitCode);   // render_command.cp
 void registerCompareCommand(CLI::App& app, int& exitCode);  // compare_command.cpp
 void registerPlanCommand(CLI::App& app, int& exitCode);     // plan_command.cpp
 void registerFarmCommands(CLI::App& app, int& exitCode);    // farm_commands.cpp
+// job_control_commands.cpp: pause, resume, requeue, priority, workers
+void registerJobControlCommands(CLI::App& app, int& exitCode);
 // tradeoff_command.cpp
 void registerTradeoffCommand(CLI::App& app, int& exitCode);
 void registerHealthCommand(CLI::App& app, int& exitCode);  // health_command.cpp

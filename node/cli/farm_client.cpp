@@ -95,6 +95,67 @@ v1::JobStatus FarmClient::retry(const std::string& jobId) {
   return response.status();
 }
 
+v1::JobStatus FarmClient::pause(const std::string& jobId) {
+  v1::PauseJobRequest request;
+  request.set_job_id(jobId);
+  v1::PauseJobResponse response;
+  auto call = context();
+  check(stub_->PauseJob(call.get(), request, &response), "PauseJob");
+  return response.status();
+}
+
+v1::JobStatus FarmClient::resume(const std::string& jobId) {
+  v1::ResumeJobRequest request;
+  request.set_job_id(jobId);
+  v1::ResumeJobResponse response;
+  auto call = context();
+  check(stub_->ResumeJob(call.get(), request, &response), "ResumeJob");
+  return response.status();
+}
+
+v1::RequeueResponse FarmClient::requeue(const std::string& jobId, std::optional<int> frame,
+                                        std::optional<uint32_t> tile,
+                                        std::optional<uint64_t> taskId) {
+  v1::RequeueRequest request;
+  request.set_job_id(jobId);
+  if (frame) request.set_frame(*frame);
+  if (tile) request.set_tile(*tile);
+  if (taskId) request.set_task_id(*taskId);
+  v1::RequeueResponse response;
+  auto call = context();
+  check(stub_->Requeue(call.get(), request, &response), "Requeue");
+  return response;
+}
+
+v1::JobStatus FarmClient::setPriority(const std::string& jobId, uint32_t priority) {
+  v1::SetPriorityRequest request;
+  request.set_job_id(jobId);
+  request.set_priority(priority);
+  v1::SetPriorityResponse response;
+  auto call = context();
+  check(stub_->SetPriority(call.get(), request, &response), "SetPriority");
+  return response.status();
+}
+
+v1::ListTasksResponse FarmClient::tasks(const std::string& jobId, std::optional<int> frame,
+                                        bool onlyTroubled) {
+  v1::ListTasksRequest request;
+  request.set_job_id(jobId);
+  if (frame) request.set_frame(*frame);
+  request.set_only_troubled(onlyTroubled);
+  v1::ListTasksResponse response;
+  auto call = context();
+  check(stub_->ListTasks(call.get(), request, &response), "ListTasks");
+  return response;
+}
+
+v1::ListWorkersResponse FarmClient::workers() {
+  v1::ListWorkersResponse response;
+  auto call = context();
+  check(stub_->ListWorkers(call.get(), v1::ListWorkersRequest(), &response), "ListWorkers");
+  return response;
+}
+
 v1::JobStatus FarmClient::watch(const std::string& jobId, uint32_t minIntervalMs,
                                 const std::function<void(const v1::JobStatus&)>& onEvent) {
   v1::WatchJobRequest request;

@@ -1,12 +1,13 @@
 #pragma once
-// The client side of the job API, as `tessera submit|status|watch|cancel|retry` and the local farm
-// use it. Errors come back as FarmCallError carrying the gRPC status.
+// The client side of the job API, as `tessera submit|status|watch|cancel|retry`, the job-control
+// verbs and the local farm use it. Errors come back as FarmCallError carrying the gRPC status.
 #include <grpcpp/grpcpp.h>
 
 #include <chrono>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,6 +37,15 @@ class FarmClient {
   std::vector<v1::JobStatus> list(bool includeFinished);
   v1::JobStatus cancel(const std::string& jobId);
   v1::JobStatus retry(const std::string& jobId);
+  v1::JobStatus pause(const std::string& jobId);
+  v1::JobStatus resume(const std::string& jobId);
+  // Exactly one of: a frame, a frame and a tile index, a task id. Returns the tiles requeued.
+  v1::RequeueResponse requeue(const std::string& jobId, std::optional<int> frame,
+                              std::optional<uint32_t> tile, std::optional<uint64_t> taskId);
+  v1::JobStatus setPriority(const std::string& jobId, uint32_t priority);
+  v1::ListTasksResponse tasks(const std::string& jobId, std::optional<int> frame,
+                              bool onlyTroubled);
+  v1::ListWorkersResponse workers();
   // Calls `onEvent` for every progress event; returns the final status.
   v1::JobStatus watch(const std::string& jobId, uint32_t minIntervalMs,
                       const std::function<void(const v1::JobStatus&)>& onEvent);

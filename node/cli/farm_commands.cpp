@@ -1,5 +1,5 @@
 // The cluster verbs: `tessera master`, `tessera worker`, `tessera
-// submit|status|watch|cancel|retry`.
+// submit|status|watch|cancel|retry` (job control: job_control_commands.cpp).
 #include <fmt/format.h>
 #include <grpcpp/grpcpp.h>
 #include <pthread.h>
@@ -12,10 +12,13 @@
 #include <memory>
 #include <thread>
 
+#include "node/cli/client_options.h"
 #include "node/cli/commands.h"
 #include "node/cli/farm_client.h"
 #include "node/cli/frame_spec.h"
+#include "node/cli/json_output.h"
 #include "node/cli/render_options.h"
+#include "node/cli/task_listing.h"
 #include "node/master/master_server.h"
 #include "node/worker/farm_worker.h"
 #include "node/worker/worker_health.h"
@@ -167,40 +170,14 @@ void registerWorker(CLI::App& app, int& exitCode) {
   });
 }
 
-struct ClientArgs {
-  std::string master = "127.0.0.1:7070";
-  std::string token;
-  std::string tlsCa;
-  double timeoutSeconds = 30;
-};
-
-void addClientOptions(CLI::App* cmd, ClientArgs& args) {
-  cmd->add_option("--master", args.master, "Master HOST:PORT")->capture_default_str();
-  cmd->add_option("--token", args.token, "Client token")
-      ->envname("TESSERA_CLIENT_TOKEN")
-      ->required();
-  cmd->add_option("--tls-ca", args.tlsCa, "PEM root certificate: connect with TLS")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--timeout", args.timeoutSeconds,
-                  "Seconds a call (or a silent watch) may take before it fails")
-      ->check(CLI::Range(0.1, 86400.0))
-      ->capture_default_str();
-}
-
-FarmClient makeClient(const ClientArgs& args) {
-  FarmClient client(args.master, args.token, args.tlsCa);
-  client.setCallTimeout(
-      std::chrono::milliseconds(static_cast<int64_t>(args.timeoutSeconds * 1000)));
-  return client;
-}
-
 int exitCodeOf(const v1::JobStatus& status) {
   return status.state() == v1::JOB_DONE ? 0 : 1;
 }
 
-v1::JobStatus watchAndPrint(FarmClient& client, const std::string& jobId) {
-  return client.watch(jobId, 1000, [](const v1::JobStatus& status) {
-    std::printf("%s\n", describeStatus(status).c_str());
+// One line per event: the described status, or with `json` the JobStatus as JSON.
+v1::JobStatus watchAndPrint(FarmClient& client, const std::string& jobId, bool json = false) {
+  return client.watch(jobId, 1000, [json](const v1::JobStatus& status) {
+    std::printf("%s\n", json ? toJson(status).c_str() : describeStatus(status).c_str());
     std::fflush(stdout);
   });
 }
@@ -217,6 +194,7 @@ struct SubmitArgs {
   uint32_t priority = 1;
   std::string compression = "zip";
   bool watch = false;
+  bool json = false;
   bool noPreview = false;
 };
 
@@ -242,6 +220,7 @@ void registerSubmit(CLI::App& app, int& exitCode) {
       ->check(CLI::IsMember({"zip", "piz", "none"}))
       ->capture_default_str();
   cmd->add_flag("--watch", args->watch, "Follow the job until it ends");
+  cmd->add_flag("--json", args->json, "With --watch: every event as one line of JSON (JobStatus)");
   cmd->add_flag("--no-preview", args->noPreview, "Do not write PNG previews");
   cmd->callback([args, &exitCode] {
     v1::JobSpec spec;
@@ -275,7 +254,7 @@ void registerSubmit(CLI::App& app, int& exitCode) {
     const std::string id = client.submit(spec);
     std::printf("%s\n", id.c_str());
     std::fflush(stdout);
-    exitCode = args->watch ? exitCodeOf(watchAndPrint(client, id)) : 0;
+    exitCode = args->watch ? exitCodeOf(watchAndPrint(client, id, args->json)) : 0;
   });
 }
 
@@ -283,17 +262,36 @@ void registerStatus(CLI::App& app, int& exitCode) {
   auto args = std::make_shared<ClientArgs>();
   auto jobId = std::make_shared<std::string>();
   auto all = std::make_shared<bool>(false);
+  auto json = std::make_shared<bool>(false);
+  auto tasks = std::make_shared<bool>(false);
+  auto troubled = std::make_shared<bool>(false);
+  auto frame = std::make_shared<std::optional<int>>();
   CLI::App* cmd = app.add_subcommand("status", "Show one job, or every unfinished job");
   addClientOptions(cmd, *args);
   cmd->add_option("job", *jobId, "Job id (default: list jobs)");
   cmd->add_flag("--all", *all, "Also list finished jobs");
-  cmd->callback([args, jobId, all, &exitCode] {
+  cmd->add_flag(
+      "--json", *json,
+      "JSON: the JobStatus (with --tasks the ListTasksResponse), or one JobStatus a line");
+  cmd->add_flag("--tasks", *tasks,
+                "With a job: every task with its state, attempts, history and stored errors");
+  cmd->add_flag("--troubled", *troubled, "With --tasks: only tasks that failed or were retried");
+  cmd->add_option("--frame", *frame, "With --tasks: only this frame's tasks");
+  cmd->callback([args, jobId, all, json, tasks, troubled, frame, &exitCode] {
+    if ((*tasks || *troubled || *frame) && jobId->empty())
+      throw CLI::ValidationError("--tasks", "give the job whose tasks to show");
+    if ((*troubled || *frame) && !*tasks)
+      throw CLI::ValidationError("--troubled/--frame", "only with --tasks");
     FarmClient client = makeClient(*args);
-    if (!jobId->empty()) {
-      std::printf("%s\n", describeStatus(client.status(*jobId)).c_str());
+    if (*tasks) {
+      const v1::ListTasksResponse listing = client.tasks(*jobId, *frame, *troubled);
+      std::printf("%s\n", *json ? toJson(listing).c_str() : describeTasks(listing).c_str());
+    } else if (!jobId->empty()) {
+      const v1::JobStatus status = client.status(*jobId);
+      std::printf("%s\n", *json ? toJson(status).c_str() : describeStatus(status).c_str());
     } else {
       for (const auto& status : client.list(*all))
-        std::printf("%s\n", describeStatus(status).c_str());
+        std::printf("%s\n", *json ? toJson(status).c_str() : describeStatus(status).c_str());
     }
     exitCode = 0;
   });
@@ -302,12 +300,14 @@ void registerStatus(CLI::App& app, int& exitCode) {
 void registerWatch(CLI::App& app, int& exitCode) {
   auto args = std::make_shared<ClientArgs>();
   auto jobId = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("watch", "Follow a job's progress until it ends");
   addClientOptions(cmd, *args);
   cmd->add_option("job", *jobId, "Job id")->required();
-  cmd->callback([args, jobId, &exitCode] {
+  cmd->add_flag("--json", *json, "Every event as one line of JSON (JobStatus)");
+  cmd->callback([args, jobId, json, &exitCode] {
     FarmClient client = makeClient(*args);
-    exitCode = exitCodeOf(watchAndPrint(client, *jobId));
+    exitCode = exitCodeOf(watchAndPrint(client, *jobId, *json));
   });
 }
 

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   tessera::node::registerCompareCommand(app, exitCode);
   tessera::node::registerPlanCommand(app, exitCode);
   tessera::node::registerFarmCommands(app, exitCode);
+  tessera::node::registerJobControlCommands(app, exitCode);
   tessera::node::registerTradeoffCommand(app, exitCode);
   tessera::node::registerHealthCommand(app, exitCode);
   try {

@@ -1,5 +1,6 @@
 #pragma once
-// The client side of the master: submit, inspect, follow, cancel and retry jobs (client token).
+// The client side of the master: submit, inspect, follow, cancel and retry jobs (client token),
+// and control them (job_control_service.cpp).
 #include "node/master/master_core.h"
 #include "tessera/v1/farm.grpc.pb.h"
 
@@ -21,6 +22,18 @@ class JobService final : public v1::JobService::Service {
                         grpc::ServerWriter<v1::WatchJobResponse>* writer) override;
   grpc::Status RetryJob(grpc::ServerContext* context, const v1::RetryJobRequest* request,
                         v1::RetryJobResponse* response) override;
+  grpc::Status PauseJob(grpc::ServerContext* context, const v1::PauseJobRequest* request,
+                        v1::PauseJobResponse* response) override;
+  grpc::Status ResumeJob(grpc::ServerContext* context, const v1::ResumeJobRequest* request,
+                         v1::ResumeJobResponse* response) override;
+  grpc::Status Requeue(grpc::ServerContext* context, const v1::RequeueRequest* request,
+                       v1::RequeueResponse* response) override;
+  grpc::Status SetPriority(grpc::ServerContext* context, const v1::SetPriorityRequest* request,
+                           v1::SetPriorityResponse* response) override;
+  grpc::Status ListTasks(grpc::ServerContext* context, const v1::ListTasksRequest* request,
+                         v1::ListTasksResponse* response) override;
+  grpc::Status ListWorkers(grpc::ServerContext* context, const v1::ListWorkersRequest* request,
+                           v1::ListWorkersResponse* response) override;
 
  private:
   MasterCore& core_;

@@ -33,6 +33,7 @@ MasterOptions withDefaults(MasterOptions options) {
 
 MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
     : options_(withDefaults(std::move(options))),
+      clock_(clock),
       store_(databasePath(options_)),
       scheduler_(clock, &store_, options_.scheduling),
       spool_(options_.dataDirectory / "spool", options_.spoolFileOps
@@ -95,6 +96,7 @@ std::string MasterCore::registerWorker(const v1::RegisterWorkerRequest& request)
   const std::string id = "w-" + scheduler::secureRandomHex(8);
   spdlog::info("worker {} registered: {} with {} threads, {} MiB", id, request.hostname(),
                request.threads(), request.memory_bytes() >> 20);
+  workers_.registered(id, request, clock_.nowMs());
   return id;
 }
 
@@ -162,25 +164,36 @@ bool MasterCore::assembleNextFrame() {
 v1::JobStatus MasterCore::retry(const std::string& jobId) {
   // Files first, so that no task is leased without its scene; the ended-job tidy waits meanwhile.
   std::lock_guard retrying(endedJobsMutex_);
-  const scheduler::JobRecord job = scheduler_.job(jobId);  // throws JobNotFound
-  bool published = false;
-  {
-    std::lock_guard lock(mutex_);
-    published = jobFiles_.count(jobId) > 0;
-  }
-  if (!published) {
-    try {
-      JobFiles files = publishJobFiles(job);
-      std::lock_guard lock(mutex_);
-      jobFiles_[jobId] = std::move(files);
-    } catch (const std::exception& error) {
-      spdlog::error("retrying job {}: {}", jobId, error.what());
-    }
-  }
+  publishJobFilesIfReleased(scheduler_.job(jobId));  // throws JobNotFound
   const v1::JobStatus status = scheduler_.retry(jobId);
   spdlog::info("job {} retried ({} of {} tiles done)", jobId, status.tiles_done(),
                status.tiles_total());
   return status;
+}
+
+int MasterCore::requeue(const std::string& jobId, const scheduler::RequeueTarget& target) {
+  // As for a retry: a done job let go of its files, and its tasks must not be leased without.
+  std::lock_guard requeueing(endedJobsMutex_);
+  const scheduler::JobRecord job = scheduler_.job(jobId);  // throws JobNotFound
+  if (job.state == v1::JOB_DONE) publishJobFilesIfReleased(job);
+  const int requeued = scheduler_.requeue(jobId, target);
+  spdlog::info("job {}: {} tile(s) requeued", jobId, requeued);
+  return requeued;
+}
+
+void MasterCore::publishJobFilesIfReleased(const scheduler::JobRecord& job) {
+  {
+    std::lock_guard lock(mutex_);
+    if (jobFiles_.count(job.id) > 0) return;
+  }
+  try {
+    JobFiles files = publishJobFiles(job);
+    std::lock_guard lock(mutex_);
+    jobFiles_[job.id] = std::move(files);
+  } catch (const std::exception& error) {
+    // Its tiles will fail and say why; the job's attempt limit decides.
+    spdlog::error("publishing the files of job {} again: {}", job.id, error.what());
+  }
 }
 
 void MasterCore::forgetOldJobs() {

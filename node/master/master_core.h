@@ -11,6 +11,7 @@
 #include "node/master/byte_budget.h"
 #include "node/master/master_options.h"
 #include "node/master/scene_assets.h"
+#include "node/master/worker_registry.h"
 #include "scheduler/frame_assembler.h"
 #include "scheduler/scheduler.h"
 #include "scheduler/sqlite_job_store.h"
@@ -40,6 +41,8 @@ class MasterCore {
 
   // Puts a failed or cancelled job back to work (Scheduler::retry).
   v1::JobStatus retry(const std::string& jobId);
+  // Renders tiles again (Scheduler::requeue); a done job's files are published again first.
+  int requeue(const std::string& jobId, const scheduler::RequeueTarget& target);
   // Removes the spooled tiles of jobs that ended (or are no longer known) and lets go of their
   // scene and asset blobs (a retry publishes them again).
   void releaseEndedJobs();
@@ -53,6 +56,8 @@ class MasterCore {
   const AssetScanCache& assetScans() const { return scanCache_; }
   // Bytes of uploads held in memory, across all workers (FarmLimits::maxInFlightUploadBytes).
   ByteBudget& uploadBudget() { return uploadBudget_; }
+  WorkerRegistry& workers() { return workers_; }
+  int64_t nowMs() const { return clock_.nowMs(); }
   const MasterOptions& options() const { return options_; }
 
  private:
@@ -62,8 +67,10 @@ class MasterCore {
   };
   JobFiles publishJobFiles(const scheduler::JobRecord& job);
   void dropJobFiles(const std::string& jobId);
+  void publishJobFilesIfReleased(const scheduler::JobRecord& job);
 
   MasterOptions options_;
+  const scheduler::Clock& clock_;
   scheduler::SqliteJobStore store_;
   scheduler::Scheduler scheduler_;
   scheduler::TileSpool spool_;
@@ -72,6 +79,7 @@ class MasterCore {
   BlobStore blobs_;
   AssetScanCache scanCache_;
   ByteBudget uploadBudget_;
+  WorkerRegistry workers_;
   mutable std::mutex mutex_;
   std::mutex endedJobsMutex_;  // a retry and the tidy of ended jobs, one at a time
   std::map<std::string, JobFiles> jobFiles_;

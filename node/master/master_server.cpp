@@ -1,5 +1,6 @@
 #include "node/master/master_server.h"
 
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
@@ -21,6 +22,9 @@ MasterServer::MasterServer(MasterOptions options) {
   jobService_ = std::make_unique<JobService>(*core_);
   taskService_ = std::make_unique<TaskService>(*core_);
   grpc::EnableDefaultHealthCheckService(true);
+  // Server reflection, so that grpcurl and grpc_cli can list and call the API without the
+  // .proto files. It describes the schema only; every call still needs its token.
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   builder.AddListeningPort(address, credentials, &port_);
   // A scene up to FarmLimits::maxSceneBytes fits in one SubmitJob (gRPC's default is 4 MiB).

@@ -65,6 +65,7 @@ grpc::Status TaskService::authorizeWorker(const grpc::ServerContext& context,
             fmt::format("worker session: the key is not the one RegisterWorker gave worker '{}' "
                         "(register again)",
                         claimed)};
+  core_.workers().contact(claimed, core_.nowMs());
   *workerId = std::move(claimed);
   return grpc::Status::OK;
 }

@@ -87,6 +87,10 @@ class CountingStore final : public JobStore {
     ++rows;
     inner_.updateJobState(id, state, error);
   }
+  void updateJobPriority(const std::string& id, uint32_t priority) override {
+    ++rows;
+    inner_.updateJobPriority(id, priority);
+  }
   void updateTask(const scheduler::Task& task) override {
     ++rows;
     inner_.updateTask(task);

@@ -96,6 +96,60 @@ class AuthMatrix : public ::testing::Test {
            v1::RetryJobResponse response;
            return jobs->RetryJob(&context, request, &response);
          }},
+        {"PauseJob",
+         [&](const Caller& c, const std::string&) {
+           grpc::ClientContext context;
+           testing::prepare(context, c);
+           v1::PauseJobRequest request;
+           request.set_job_id(jobId);
+           v1::PauseJobResponse response;
+           return jobs->PauseJob(&context, request, &response);
+         }},
+        {"ResumeJob",
+         [&](const Caller& c, const std::string&) {
+           grpc::ClientContext context;
+           testing::prepare(context, c);
+           v1::ResumeJobRequest request;
+           request.set_job_id(jobId);
+           v1::ResumeJobResponse response;
+           return jobs->ResumeJob(&context, request, &response);
+         }},
+        {"Requeue",
+         [&](const Caller& c, const std::string&) {
+           grpc::ClientContext context;
+           testing::prepare(context, c);
+           v1::RequeueRequest request;
+           request.set_job_id(jobId);
+           request.set_frame(1);
+           v1::RequeueResponse response;
+           return jobs->Requeue(&context, request, &response);
+         }},
+        {"SetPriority",
+         [&](const Caller& c, const std::string&) {
+           grpc::ClientContext context;
+           testing::prepare(context, c);
+           v1::SetPriorityRequest request;
+           request.set_job_id(jobId);
+           request.set_priority(50);
+           v1::SetPriorityResponse response;
+           return jobs->SetPriority(&context, request, &response);
+         }},
+        {"ListTasks",
+         [&](const Caller& c, const std::string&) {
+           grpc::ClientContext context;
+           testing::prepare(context, c);
+           v1::ListTasksRequest request;
+           request.set_job_id(jobId);
+           v1::ListTasksResponse response;
+           return jobs->ListTasks(&context, request, &response);
+         }},
+        {"ListWorkers",
+         [&](const Caller& c, const std::string&) {
+           grpc::ClientContext context;
+           testing::prepare(context, c);
+           v1::ListWorkersResponse response;
+           return jobs->ListWorkers(&context, v1::ListWorkersRequest(), &response);
+         }},
     };
   }
 
@@ -133,6 +187,8 @@ class AuthMatrix : public ::testing::Test {
   void expectNothingChanged() {
     const v1::JobStatus status = farm.client().status(jobId);
     EXPECT_NE(status.state(), v1::JOB_CANCELLED);
+    EXPECT_NE(status.state(), v1::JOB_PAUSED);
+    EXPECT_EQ(status.priority(), 1u);
     EXPECT_EQ(status.tiles_done(), 0u);
     EXPECT_EQ(status.tasks_running(), 1u);
     EXPECT_EQ(farm.client().list(true).size(), 1u);

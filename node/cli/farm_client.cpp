@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -154,6 +155,78 @@ v1::ListWorkersResponse FarmClient::workers() {
   auto call = context();
   check(stub_->ListWorkers(call.get(), v1::ListWorkersRequest(), &response), "ListWorkers");
   return response;
+}
+
+std::vector<v1::OutputFile> FarmClient::listOutputs(const std::string& jobId) {
+  v1::ListOutputsRequest request;
+  request.set_job_id(jobId);
+  v1::ListOutputsResponse response;
+  auto call = context();
+  check(stub_->ListOutputs(call.get(), request, &response), "ListOutputs");
+  return {response.files().begin(), response.files().end()};
+}
+
+uint64_t FarmClient::fetchOutput(const std::string& jobId, const std::string& path, uint64_t offset,
+                                 const std::function<void(const std::string&)>& onChunk) {
+  v1::FetchOutputRequest request;
+  request.set_job_id(jobId);
+  request.set_path(path);
+  request.set_offset(offset);
+  auto call = context();
+  // A frame streams for longer than a status call takes.
+  call->set_deadline(std::chrono::system_clock::now() +
+                     std::max<std::chrono::milliseconds>(callTimeout_, std::chrono::minutes(10)));
+  auto reader = stub_->FetchOutput(call.get(), request);
+  v1::FetchOutputResponse message;
+  uint64_t total = 0;
+  bool first = true;
+  try {
+    while (reader->Read(&message)) {
+      if (first) total = message.total_bytes();
+      first = false;
+      onChunk(message.chunk());
+    }
+  } catch (...) {
+    call->TryCancel();  // the file could not be written: stop the stream
+    reader->Finish();
+    throw;
+  }
+  check(reader->Finish(), "FetchOutput");
+  return total;
+}
+
+std::vector<std::string> FarmClient::findMissingAssets(const std::vector<std::string>& hashes) {
+  v1::FindMissingAssetsRequest request;
+  for (const auto& hash : hashes) request.add_content_hashes(hash);
+  v1::FindMissingAssetsResponse response;
+  auto call = context();
+  check(stub_->FindMissingAssets(call.get(), request, &response), "FindMissingAssets");
+  return {response.missing().begin(), response.missing().end()};
+}
+
+void FarmClient::uploadAsset(const std::string& contentHash, const std::filesystem::path& file,
+                             uint64_t size) {
+  std::ifstream stream(file, std::ios::binary);
+  if (!stream) throw std::runtime_error(fmt::format("{}: cannot read", file.string()));
+  auto call = context();
+  call->set_deadline(std::chrono::system_clock::now() +
+                     std::max<std::chrono::milliseconds>(callTimeout_, std::chrono::minutes(10)));
+  v1::UploadAssetResponse response;
+  auto writer = stub_->UploadAsset(call.get(), &response);
+  v1::UploadAssetRequest message;
+  message.set_content_hash(contentHash);
+  message.set_total_bytes(size);
+  std::string buffer(kChunkBytes, '\0');
+  bool first = true;
+  while (stream || first) {
+    stream.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    message.set_chunk(buffer.data(), static_cast<size_t>(stream.gcount()));
+    if (!writer->Write(message)) break;  // refused: Finish says why
+    message.Clear();
+    first = false;
+  }
+  writer->WritesDone();
+  check(writer->Finish(), "UploadAsset");
 }
 
 v1::JobStatus FarmClient::watch(const std::string& jobId, uint32_t minIntervalMs,

@@ -46,6 +46,17 @@ class FarmClient {
   v1::ListTasksResponse tasks(const std::string& jobId, std::optional<int> frame,
                               bool onlyTroubled);
   v1::ListWorkersResponse workers();
+  // The job's finished frames and previews (path, size, content hash).
+  std::vector<v1::OutputFile> listOutputs(const std::string& jobId);
+  // Streams one of them from `offset`, calling `onChunk` for each piece; returns the file's
+  // whole size as the master announced it.
+  uint64_t fetchOutput(const std::string& jobId, const std::string& path, uint64_t offset,
+                       const std::function<void(const std::string&)>& onChunk);
+  // Of these content hashes, those the master's asset store lacks.
+  std::vector<std::string> findMissingAssets(const std::vector<std::string>& hashes);
+  // Streams `file` (of `size` bytes, hashing to `contentHash`) into the asset store in chunks.
+  void uploadAsset(const std::string& contentHash, const std::filesystem::path& file,
+                   uint64_t size);
   // Calls `onEvent` for every progress event; returns the final status.
   v1::JobStatus watch(const std::string& jobId, uint32_t minIntervalMs,
                       const std::function<void(const v1::JobStatus&)>& onEvent);

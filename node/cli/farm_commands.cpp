@@ -1,5 +1,5 @@
 // The cluster verbs: `tessera master`, `tessera worker`, `tessera
-// submit|status|watch|cancel|retry` (job control: job_control_commands.cpp).
+// submit|status|watch|cancel|retry|fetch` (job control: job_control_commands.cpp).
 #include <fmt/format.h>
 #include <grpcpp/grpcpp.h>
 #include <pthread.h>
@@ -12,11 +12,13 @@
 #include <memory>
 #include <thread>
 
+#include "node/cli/asset_upload.h"
 #include "node/cli/client_options.h"
 #include "node/cli/commands.h"
 #include "node/cli/farm_client.h"
 #include "node/cli/frame_spec.h"
 #include "node/cli/json_output.h"
+#include "node/cli/output_fetch.h"
 #include "node/cli/render_options.h"
 #include "node/cli/task_listing.h"
 #include "node/master/master_server.h"
@@ -182,6 +184,30 @@ v1::JobStatus watchAndPrint(FarmClient& client, const std::string& jobId, bool j
   });
 }
 
+void printFetchReport(const FetchReport& report) {
+  std::printf("%d fetched, %d already present (%llu bytes in %llu chunks)\n", report.fetched,
+              report.skipped, static_cast<unsigned long long>(report.bytesReceived),
+              static_cast<unsigned long long>(report.chunks));
+  std::fflush(stdout);
+}
+
+void registerFetch(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<ClientArgs>();
+  auto jobId = std::make_shared<std::string>();
+  auto directory = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(
+      "fetch", "Copy a job's finished frames and previews from the master, verified by hash");
+  addClientOptions(cmd, *args);
+  cmd->add_option("job", *jobId, "Job id")->required();
+  cmd->add_option("-o,--output", *directory, "Directory to write them into (their output paths)")
+      ->required();
+  cmd->callback([args, jobId, directory, &exitCode] {
+    FarmClient client = makeClient(*args);
+    printFetchReport(fetchJobOutputs(client, *jobId, *directory));
+    exitCode = 0;
+  });
+}
+
 struct SubmitArgs {
   ClientArgs client;
   std::string scene;
@@ -196,6 +222,7 @@ struct SubmitArgs {
   bool watch = false;
   bool json = false;
   bool noPreview = false;
+  std::string fetch;  // with --watch: where the finished frames go
 };
 
 void registerSubmit(CLI::App& app, int& exitCode) {
@@ -207,7 +234,9 @@ void registerSubmit(CLI::App& app, int& exitCode) {
                   "Output pattern relative to the master's output root (shot.####.exr)")
       ->required();
   cmd->add_option("--asset-root", args->assetRoot,
-                  "The scene's asset directory, relative to the master's asset root");
+                  "Take the scene's files from this directory on the master, relative to its "
+                  "asset root ('.': the root), instead of uploading them from the scene's "
+                  "directory");
   cmd->add_option("--name", args->name, "Job name (default: the scene file name)");
   cmd->add_option("--frames", args->frames,
                   "Frames: 1-100, 1-100x5 (every 5th), 1,5,9, 1-10,20-30x2");
@@ -222,7 +251,11 @@ void registerSubmit(CLI::App& app, int& exitCode) {
   cmd->add_flag("--watch", args->watch, "Follow the job until it ends");
   cmd->add_flag("--json", args->json, "With --watch: every event as one line of JSON (JobStatus)");
   cmd->add_flag("--no-preview", args->noPreview, "Do not write PNG previews");
+  cmd->add_option("--fetch", args->fetch,
+                  "With --watch: copy the finished frames and previews into this directory");
   cmd->callback([args, &exitCode] {
+    if (!args->fetch.empty() && !args->watch)
+      throw CLI::ValidationError("--fetch", "needs --watch (the frames are fetched once done)");
     v1::JobSpec spec;
     *spec.mutable_scene() = loadSceneFile(args->scene);
     try {
@@ -251,10 +284,30 @@ void registerSubmit(CLI::App& app, int& exitCode) {
                                                        : v1::TILE_COMPRESSION_ZIP);
     spec.set_write_preview(!args->noPreview);
     FarmClient client = makeClient(args->client);
+    if (args->assetRoot.empty()) {
+      // The scene's files go up from here, only those the master lacks.
+      UploadReport uploaded;
+      for (auto& asset :
+           uploadSceneAssets(client, spec.scene(),
+                             std::filesystem::absolute(args->scene).parent_path(), &uploaded))
+        *spec.add_uploaded_assets() = std::move(asset);
+      if (uploaded.files > 0)
+        std::fprintf(stderr,
+                     "%d scene file(s): %d uploaded (%llu bytes), %d already on the master\n",
+                     uploaded.files, uploaded.uploaded,
+                     static_cast<unsigned long long>(uploaded.bytesUploaded),
+                     uploaded.files - uploaded.uploaded);
+    }
     const std::string id = client.submit(spec);
     std::printf("%s\n", id.c_str());
     std::fflush(stdout);
-    exitCode = args->watch ? exitCodeOf(watchAndPrint(client, id, args->json)) : 0;
+    if (!args->watch) {
+      exitCode = 0;
+      return;
+    }
+    exitCode = exitCodeOf(watchAndPrint(client, id, args->json));
+    if (exitCode == 0 && !args->fetch.empty())
+      printFetchReport(fetchJobOutputs(client, id, args->fetch));
   });
 }
 
@@ -351,6 +404,7 @@ void registerFarmCommands(CLI::App& app, int& exitCode) {
   registerWatch(app, exitCode);
   registerCancel(app, exitCode);
   registerRetry(app, exitCode);
+  registerFetch(app, exitCode);
 }
 
 }  // namespace tessera::node

@@ -23,6 +23,9 @@ struct FarmLimits {
   uint64_t maxInFlightUploadBytes = 512ull << 20;
   // Jobs in one ListJobs answer.
   uint32_t maxJobsPerPage = 500;
+  // Files clients upload for their jobs: one file, and the master's whole asset store.
+  uint64_t maxAssetBytes = 1ull << 30;
+  uint64_t maxAssetStoreBytes = 64ull << 30;
 };
 
 // The largest gRPC message either side accepts: a whole scene plus room for the rest of the

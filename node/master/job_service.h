@@ -34,6 +34,18 @@ class JobService final : public v1::JobService::Service {
                          v1::ListTasksResponse* response) override;
   grpc::Status ListWorkers(grpc::ServerContext* context, const v1::ListWorkersRequest* request,
                            v1::ListWorkersResponse* response) override;
+  // Frames out (output_service.cpp).
+  grpc::Status ListOutputs(grpc::ServerContext* context, const v1::ListOutputsRequest* request,
+                           v1::ListOutputsResponse* response) override;
+  grpc::Status FetchOutput(grpc::ServerContext* context, const v1::FetchOutputRequest* request,
+                           grpc::ServerWriter<v1::FetchOutputResponse>* writer) override;
+  // Assets in (asset_upload_service.cpp).
+  grpc::Status FindMissingAssets(grpc::ServerContext* context,
+                                 const v1::FindMissingAssetsRequest* request,
+                                 v1::FindMissingAssetsResponse* response) override;
+  grpc::Status UploadAsset(grpc::ServerContext* context,
+                           grpc::ServerReader<v1::UploadAssetRequest>* reader,
+                           v1::UploadAssetResponse* response) override;
 
  private:
   MasterCore& core_;

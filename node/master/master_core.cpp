@@ -41,7 +41,10 @@ MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
                                                    : std::make_shared<scheduler::FileOps>()),
       intake_(scheduler_, spool_),
       assembler_(options_.outputRoot, spool_),
-      uploadBudget_(options_.limits.maxInFlightUploadBytes) {
+      uploadBudget_(options_.limits.maxInFlightUploadBytes),
+      outputs_(options_.outputRoot),
+      assetStore_(options_.dataDirectory / "assets", options_.limits.maxAssetBytes,
+                  options_.limits.maxAssetStoreBytes) {
   std::filesystem::create_directories(options_.outputRoot);
   scheduler_.restore();
   if (const int removed = spool_.removeTemporaries())
@@ -62,9 +65,28 @@ MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
   }
 }
 
+std::filesystem::path MasterCore::assetRootOf(const scheduler::JobRecord& job) const {
+  if (job.spec.uploaded_assets_size() == 0)
+    return confinedPath(options_.assetRoot, job.spec.asset_root(), "spec.asset_root");
+  if (!job.spec.asset_root().empty())
+    throw InvalidJob("spec.asset_root", "must be empty when spec.uploaded_assets is given");
+  constexpr int kMaxUploadedAssets = 10000;
+  if (job.spec.uploaded_assets_size() > kMaxUploadedAssets)
+    throw InvalidJob(
+        "spec.uploaded_assets",
+        fmt::format("{} files, at most {}", job.spec.uploaded_assets_size(), kMaxUploadedAssets));
+  try {
+    return assetStore_.layout(job.spec.uploaded_assets());
+  } catch (const UploadRefused& refused) {
+    const std::string message = refused.what();
+    const auto colon = message.find(": ");
+    throw InvalidJob(message.substr(0, colon), message.substr(colon + 2));
+  }
+}
+
 MasterCore::JobFiles MasterCore::publishJobFiles(const scheduler::JobRecord& job) {
   JobFiles files;
-  const auto assetRoot = confinedPath(options_.assetRoot, job.spec.asset_root(), "spec.asset_root");
+  const auto assetRoot = assetRootOf(job);
   files.assets = collectSceneAssets(job.spec.scene(), assetRoot, &scanCache_);
   for (const auto& asset : files.assets) blobs_.addFile(asset.contentHash, assetRoot, asset.path);
   files.sceneHash = blobs_.addBytes(job.spec.scene().SerializeAsString());

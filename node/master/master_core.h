@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "node/common/blob_store.h"
+#include "node/master/asset_store.h"
 #include "node/master/byte_budget.h"
+#include "node/master/job_outputs.h"
 #include "node/master/master_options.h"
 #include "node/master/scene_assets.h"
 #include "node/master/worker_registry.h"
@@ -57,6 +59,9 @@ class MasterCore {
   // Bytes of uploads held in memory, across all workers (FarmLimits::maxInFlightUploadBytes).
   ByteBudget& uploadBudget() { return uploadBudget_; }
   WorkerRegistry& workers() { return workers_; }
+  JobOutputs& outputs() { return outputs_; }
+  // Files clients uploaded, by content hash (data directory, assets/).
+  AssetStore& assetStore() { return assetStore_; }
   int64_t nowMs() const { return clock_.nowMs(); }
   const MasterOptions& options() const { return options_; }
 
@@ -66,6 +71,8 @@ class MasterCore {
     std::vector<SceneAsset> assets;
   };
   JobFiles publishJobFiles(const scheduler::JobRecord& job);
+  // Where the job's scene files are: its uploaded files laid out, or its asset_root.
+  std::filesystem::path assetRootOf(const scheduler::JobRecord& job) const;
   void dropJobFiles(const std::string& jobId);
   void publishJobFilesIfReleased(const scheduler::JobRecord& job);
 
@@ -80,6 +87,8 @@ class MasterCore {
   AssetScanCache scanCache_;
   ByteBudget uploadBudget_;
   WorkerRegistry workers_;
+  JobOutputs outputs_;
+  AssetStore assetStore_;
   mutable std::mutex mutex_;
   std::mutex endedJobsMutex_;  // a retry and the tidy of ended jobs, one at a time
   std::map<std::string, JobFiles> jobFiles_;

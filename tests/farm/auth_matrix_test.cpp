@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "farm_fixture.h"
+#include "node/common/content_hash.h"
 #include "worker_calls.h"
 
 namespace tessera::node {
@@ -150,6 +151,50 @@ class AuthMatrix : public ::testing::Test {
            v1::ListWorkersResponse response;
            return jobs->ListWorkers(&context, v1::ListWorkersRequest(), &response);
          }},
+        {"ListOutputs",
+         [&](const Caller& c, const std::string&) {
+           grpc::ClientContext context;
+           testing::prepare(context, c);
+           v1::ListOutputsRequest request;
+           request.set_job_id(jobId);
+           v1::ListOutputsResponse response;
+           return jobs->ListOutputs(&context, request, &response);
+         }},
+        {"FetchOutput (stream)",
+         [&](const Caller& c, const std::string&) {
+           grpc::ClientContext context;
+           testing::prepare(context, c);
+           v1::FetchOutputRequest request;
+           request.set_job_id(jobId);
+           request.set_path("matrix.exr");
+           auto reader = jobs->FetchOutput(&context, request);
+           v1::FetchOutputResponse chunk;
+           if (reader->Read(&chunk)) context.TryCancel();
+           return reader->Finish();
+         }},
+        {"FindMissingAssets",
+         [&](const Caller& c, const std::string&) {
+           grpc::ClientContext context;
+           testing::prepare(context, c);
+           v1::FindMissingAssetsRequest request;
+           request.add_content_hashes(std::string(64, 'a'));
+           v1::FindMissingAssetsResponse response;
+           return jobs->FindMissingAssets(&context, request, &response);
+         }},
+        {"UploadAsset (stream)",
+         [&](const Caller& c, const std::string&) {
+           grpc::ClientContext context;
+           testing::prepare(context, c);
+           v1::UploadAssetResponse response;
+           auto writer = jobs->UploadAsset(&context, &response);
+           v1::UploadAssetRequest message;
+           message.set_content_hash(contentHash("intruder"));
+           message.set_total_bytes(8);
+           message.set_chunk("intruder");
+           writer->Write(message);
+           writer->WritesDone();
+           return writer->Finish();
+         }},
     };
   }
 
@@ -192,6 +237,7 @@ class AuthMatrix : public ::testing::Test {
     EXPECT_EQ(status.tiles_done(), 0u);
     EXPECT_EQ(status.tasks_running(), 1u);
     EXPECT_EQ(farm.client().list(true).size(), 1u);
+    EXPECT_FALSE(farm.master->core().assetStore().has(contentHash("intruder")));
   }
 
   testing::FarmHarness farm;

@@ -329,13 +329,16 @@ void Scheduler::expireLocked(int64_t now) {
 }
 
 void Scheduler::expireLeases() {
-  std::lock_guard lock(mutex_);
-  const int64_t now = clock_.nowMs();
-  expireLocked(now);
-  lastTickMs_ = now;
+  {
+    std::lock_guard lock(mutex_);
+    const int64_t now = clock_.nowMs();
+    expireLocked(now);
+    lastTickMs_ = now;
+  }
   if (!store_) return;
-  // Commits the lease grants, which no answer waits for. A failure is retried on the next call;
-  // the answers that needed the pending batches reported it.
+  // Commits the lease grants, which no answer waits for, outside the lock so that operations can
+  // join the commit. A failure is retried on the next call; the answers that needed the pending
+  // batches reported it.
   try {
     store_->sync();
   } catch (const StoreError& error) {

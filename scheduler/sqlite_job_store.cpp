@@ -53,7 +53,8 @@ void bindText(sqlite3_stmt* statement, int index, const std::string& text) {
 
 }  // namespace
 
-SqliteJobStore::SqliteJobStore(const std::filesystem::path& path) : path_(path.string()) {
+SqliteJobStore::SqliteJobStore(const std::filesystem::path& path, Options options)
+    : path_(path.string()), options_(options) {
   if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
     std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
@@ -137,57 +138,77 @@ void SqliteJobStore::beginBatch() {
   ++batchDepth_;
 }
 
-// Nested batches end with the outermost one.
 void SqliteJobStore::commitBatch() {
   std::lock_guard lock(pendingMutex_);
   if (--batchDepth_ > 0) return;
-  endedWrites_ = pending_.size();
-  ++endedBatches_;
+  endBatchLocked();
 }
 
 void SqliteJobStore::record(Write write) {
   std::lock_guard lock(pendingMutex_);
   pending_.push_back(std::move(write));
   if (batchDepth_ > 0) return;
+  endBatchLocked();
+}
+
+void SqliteJobStore::endBatchLocked() {
   endedWrites_ = pending_.size();
   ++endedBatches_;
+  if (leaderGathering_) batchEnded_.notify_one();
 }
 
 void SqliteJobStore::sync() {
-  uint64_t ticket;
-  {
-    std::lock_guard lock(pendingMutex_);
-    ticket = endedBatches_;
+  std::unique_lock lock(pendingMutex_);
+  const uint64_t ticket = endedBatches_;
+  while (durableBatches_ < ticket) {
+    if (committing_) {  // a leader is committing: its commit or the next one holds this batch
+      durableChanged_.wait(lock);
+      continue;
+    }
+    lead(lock);
   }
-  std::lock_guard commit(commitMutex_);
-  if (durableBatches_ >= ticket) return;  // the sync before this one committed them
-  std::vector<Write> writes;
-  uint64_t upTo;
-  bool insertsJob;
-  {
-    std::lock_guard lock(pendingMutex_);
-    writes.assign(std::make_move_iterator(pending_.begin()),
-                  std::make_move_iterator(pending_.begin() + endedWrites_));
-    pending_.erase(pending_.begin(), pending_.begin() + endedWrites_);
-    endedWrites_ = 0;
-    upTo = endedBatches_;
-    insertsJob = pendingJobInserts_ > 0;
-    pendingJobInserts_ = 0;
+}
+
+void SqliteJobStore::lead(std::unique_lock<std::mutex>& lock) {
+  committing_ = true;
+  // The followers the last commit answered are usually on their way back with their next
+  // result; waking takes longer than a commit, so without this wait each commit would carry one.
+  if (options_.gatherLimit.count() > 0 && lastGroupBatches_ > 1) {
+    leaderGathering_ = true;
+    batchEnded_.wait_for(lock, options_.gatherLimit,
+                         [&] { return endedBatches_ - durableBatches_ >= lastGroupBatches_; });
+    leaderGathering_ = false;
   }
+  std::vector<Write> writes(std::make_move_iterator(pending_.begin()),
+                            std::make_move_iterator(pending_.begin() + endedWrites_));
+  pending_.erase(pending_.begin(), pending_.begin() + endedWrites_);
+  endedWrites_ = 0;
+  const uint64_t upTo = endedBatches_;
+  const bool insertsJob = pendingJobInserts_ > 0;
+  pendingJobInserts_ = 0;
+  lock.unlock();
   try {
+    std::lock_guard commit(commitMutex_);
     apply(writes, insertsJob);
   } catch (const StoreError& error) {
     // Nothing of the transaction reached the disk: keep its batches, in order, for the next sync.
+    lock.lock();
     const size_t batches = upTo - durableBatches_;
-    std::lock_guard lock(pendingMutex_);
     pending_.insert(pending_.begin(), std::make_move_iterator(writes.begin()),
                     std::make_move_iterator(writes.end()));
     endedWrites_ += writes.size();
     if (insertsJob) ++pendingJobInserts_;
+    committing_ = false;
+    lastGroupBatches_ = 0;
+    durableChanged_.notify_all();
     throw StoreError(fmt::format("{} (is the disk of {} full?); {} changes kept to retry",
                                  error.what(), path_, batches));
   }
+  lock.lock();
+  lastGroupBatches_ = upTo - durableBatches_;
   durableBatches_ = upTo;
+  committing_ = false;
+  durableChanged_.notify_all();
 }
 
 void SqliteJobStore::apply(std::vector<Write>& writes, bool fsync) {

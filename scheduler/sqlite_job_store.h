@@ -2,7 +2,11 @@
 // JobStore on SQLite in WAL mode with group commit: writes are queued in memory by batch, and
 // sync() applies every ended batch in one transaction. Concurrent syncs queue behind the one
 // committing and find their batches committed by it, so N concurrent results cost one commit.
+// A leader whose last commit answered several callers first waits, at most gatherLimit, for as
+// many batches to end again: they are usually those callers' next results, on their way.
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -19,8 +23,15 @@ namespace tessera::scheduler {
 
 class SqliteJobStore final : public JobStore {
  public:
+  struct Options {
+    // The longest a leading sync waits for the next group. Short against a worker's round trip;
+    // spent only while the load that filled the last commit lasts or just after it stopped.
+    // Zero: a sync commits what has ended when it leads (for comparison in benchmarks).
+    std::chrono::microseconds gatherLimit{500};
+  };
   // Opens or creates the database; ":memory:" for a throwaway store. Throws StoreError.
-  explicit SqliteJobStore(const std::filesystem::path& path);
+  explicit SqliteJobStore(const std::filesystem::path& path) : SqliteJobStore(path, Options{}) {}
+  SqliteJobStore(const std::filesystem::path& path, Options options);
   ~SqliteJobStore() override;
 
   void beginBatch() override;
@@ -42,12 +53,15 @@ class SqliteJobStore final : public JobStore {
  private:
   using Write = std::function<void()>;
   void record(Write write);
+  void endBatchLocked();
+  void lead(std::unique_lock<std::mutex>& lock);
   void apply(std::vector<Write>& writes, bool fsync);
   void exec(const char* sql);
   sqlite3_stmt* prepare(const char* sql);
   void step(sqlite3_stmt* statement, const char* what);
 
   std::string path_;
+  Options options_;
   sqlite3* db_ = nullptr;
   sqlite3_stmt* insertJob_ = nullptr;
   sqlite3_stmt* updateJob_ = nullptr;
@@ -60,15 +74,20 @@ class SqliteJobStore final : public JobStore {
   sqlite3_stmt* deleteTasks_ = nullptr;
   sqlite3_stmt* deleteJobLeases_ = nullptr;
 
-  std::mutex pendingMutex_;  // guards the queue below
+  std::mutex pendingMutex_;  // guards the queue and the commit bookkeeping below
   std::vector<Write> pending_;
   size_t endedWrites_ = 0;  // pending_[0, endedWrites_) belong to ended batches
   uint64_t endedBatches_ = 0;
   int pendingJobInserts_ = 0;  // pending batches that insert a job: their commit is fsynced
   int batchDepth_ = 0;
 
-  std::mutex commitMutex_;  // one commit at a time; guards db_ and the statements
   uint64_t durableBatches_ = 0;
+  bool committing_ = false;  // a leader is committing; the other syncs wait for durableChanged_
+  bool leaderGathering_ = false;
+  uint64_t lastGroupBatches_ = 0;  // batches the last commit made durable
+  std::condition_variable durableChanged_, batchEnded_;
+
+  std::mutex commitMutex_;  // guards db_ and the statements
   std::atomic<uint64_t> commits_{0}, rows_{0};
 };
 

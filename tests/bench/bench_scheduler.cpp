@@ -80,17 +80,24 @@ BENCHMARK(BM_LeaseAndComplete)
     ->Iterations(20000)
     ->Unit(benchmark::kMicrosecond);
 
-// state.range(0): threads completing concurrently, as the master's upload handlers do; 1 is one
-// commit per accepted result. 1000 workers split between the threads; SQLite (WAL) on disk.
+// state.range(0): threads completing concurrently, as the master's upload handlers do.
+// state.range(1): 0 = no store, 1 = SQLite (WAL, on disk) where a sync commits whatever has
+// ended when its turn comes, 2 = SQLite where the leading sync gathers the next group first
+// (the default). 1000 workers split between the threads.
 void BM_ConcurrentCompletions(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
+  const int storeKind = static_cast<int>(state.range(1));
   const int workers = 1000;
   const auto directory = std::filesystem::temp_directory_path() /
                          ("tessera-bench-group-commit-" + std::to_string(getpid()));
   std::filesystem::remove_all(directory);
   std::filesystem::create_directories(directory);
   ManualClock clock;
-  auto store = std::make_unique<SqliteJobStore>(directory / "jobs.db");
+  std::unique_ptr<SqliteJobStore> store;
+  if (storeKind > 0)
+    store = std::make_unique<SqliteJobStore>(
+        directory / "jobs.db", SqliteJobStore::Options{.gatherLimit = std::chrono::microseconds(
+                                                           storeKind == 2 ? 500 : 0)});
   Scheduler scheduler(clock, store.get());
   for (int j = 0; j < 4; ++j) scheduler.submit(bigJob(8));
   std::vector<std::string> workerIds, held(workers);
@@ -103,7 +110,7 @@ void BM_ConcurrentCompletions(benchmark::State& state) {
   bool ranOut = false;
   timespec cpuBefore{}, cpuAfter{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpuBefore);
-  const uint64_t commitsBefore = store->commits();
+  const uint64_t commitsBefore = store ? store->commits() : 0;
   for (auto _ : state) {
     std::vector<std::thread> pool;
     std::atomic<bool> empty{false};
@@ -131,17 +138,15 @@ void BM_ConcurrentCompletions(benchmark::State& state) {
   // Wall rate (the benchmark runs on real time), CPU rate of all threads, and grouping.
   state.counters["tasks_per_s"] = benchmark::Counter(completed, benchmark::Counter::kIsRate);
   state.counters["tasks_per_cpu_s"] = static_cast<double>(completed) / cpuSeconds;
-  state.counters["tasks_per_commit"] =
-      static_cast<double>(completed) / static_cast<double>(store->commits() - commitsBefore);
+  if (store)
+    state.counters["tasks_per_commit"] =
+        static_cast<double>(completed) / static_cast<double>(store->commits() - commitsBefore);
   store.reset();
   std::filesystem::remove_all(directory);
 }
 
 BENCHMARK(BM_ConcurrentCompletions)
-    ->Arg(1)
-    ->Arg(4)
-    ->Arg(16)
-    ->Arg(64)
+    ->ArgsProduct({{1, 4, 16, 64}, {0, 1, 2}})
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

@@ -5,7 +5,6 @@
 
 #include <stdexcept>
 
-#include "renderer/image_io/exr_file.h"
 #include "renderer/image_io/exr_memory.h"
 #include "renderer/image_io/exr_output_settings.h"
 #include "renderer/image_io/image_io_error.h"
@@ -84,9 +83,10 @@ std::string FrameAssembler::assemble(const JobRecord& job, const Task& assembly,
   }
   writer.finish();
   if (job.spec.write_preview()) {
-    // The preview is made from the file as written, so it shows exactly what was delivered.
-    writePngPreview(confinedOutputPath(outputRoot_, previewPath(relative), "preview"),
-                    readExrFile(target).image);
+    // The preview is made from the file as written, so it shows exactly what was delivered; it
+    // is read a strip at a time, so the frame is never held whole.
+    writePngPreviewFromExr(confinedOutputPath(outputRoot_, previewPath(relative), "preview"),
+                           target);
   }
   return relative;
 }

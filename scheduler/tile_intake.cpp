@@ -8,34 +8,45 @@
 
 namespace tessera::scheduler {
 
+ExrTileExpectation tileExpectation(const Task& task, const JobRecord& job) {
+  ExrTileExpectation expected;
+  expected.dataWindow =
+      Imath::Box2i(Imath::V2i(task.x0, task.y0),
+                   Imath::V2i(task.x0 + task.width() - 1, task.y0 + task.height() - 1));
+  expected.channels = job.channels;
+  switch (job.spec.compression()) {
+    case v1::TILE_COMPRESSION_PIZ:
+      expected.compression = ExrCompression::Piz;
+      break;
+    case v1::TILE_COMPRESSION_NONE:
+      expected.compression = ExrCompression::None;
+      break;
+    default:
+      expected.compression = ExrCompression::Zip;
+      break;
+  }
+  const auto& output = job.spec.scene().render().output();
+  // Half may legitimately become float when a value does not fit, unless clamping was asked.
+  const bool wantFloat = output.pixel_type() == v1::PIXEL_FLOAT;
+  expected.halfAllowed = !wantFloat;
+  expected.floatAllowed = wantFloat || !output.clamp_to_half();
+  return expected;
+}
+
 void validateTile(const Task& task, const JobRecord& job, std::string_view exrBytes) {
+  // The header is checked against the task before anything is decoded, so a small hostile
+  // header cannot make the master allocate for a large image.
   ExrImage tile;
   try {
-    tile = decodeExr(exrBytes);
+    tile = decodeExrTile(exrBytes, tileExpectation(task, job));
   } catch (const ImageIoError& error) {
-    throw TileRejected(
-        fmt::format("tile of task {} is not a valid EXR: {}", task.id, error.what()));
+    throw TileRejected(fmt::format("tile of task {} is refused: {}", task.id, error.what()));
   }
-  if (tile.image.width != task.width() || tile.image.height != task.height())
-    throw TileRejected(fmt::format("tile of task {} is {}x{} pixels, expected {}x{}", task.id,
-                                   tile.image.width, tile.image.height, task.width(),
-                                   task.height()));
-  if (tile.origin.x != task.x0 || tile.origin.y != task.y0)
-    throw TileRejected(fmt::format("tile of task {} starts at ({}, {}), expected ({}, {})", task.id,
-                                   tile.origin.x, tile.origin.y, task.x0, task.y0));
+  // The header matched as a set; the writer's order must be the job's too.
   if (tile.image.channels != job.channels)
     throw TileRejected(fmt::format("tile of task {} has channels [{}], expected [{}]", task.id,
                                    fmt::join(tile.image.channels, ", "),
                                    fmt::join(job.channels, ", ")));
-  const auto& output = job.spec.scene().render().output();
-  const bool wantFloat = output.pixel_type() == v1::PIXEL_FLOAT;
-  // Half may legitimately become float when a value does not fit, unless clamping was asked.
-  const bool typeOk = wantFloat
-                          ? tile.storedType == ExrPixelType::Float
-                          : (tile.storedType == ExrPixelType::Half || !output.clamp_to_half());
-  if (!typeOk)
-    throw TileRejected(fmt::format("tile of task {} stores {} pixels, expected {}", task.id,
-                                   toString(tile.storedType), wantFloat ? "float" : "half"));
 }
 
 void TileIntake::accept(const std::string& leaseId, std::string_view exrBytes) {

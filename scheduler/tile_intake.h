@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "renderer/image_io/exr_image.h"
 #include "scheduler/scheduler.h"
 #include "scheduler/tile_spool.h"
 
@@ -29,7 +30,12 @@ class TileIntake {
   const TileSpool& spool_;
 };
 
-// The checks alone: throws TileRejected describing the first mismatch.
+// What the tile of `task` must be: its rectangle, the job's channels, tile compression and
+// pixel type.
+ExrTileExpectation tileExpectation(const Task& task, const JobRecord& job);
+
+// The checks alone: throws TileRejected describing the first mismatch, naming the EXR header
+// field (dataWindow, channels, compression, tiles, version) when the header is what differs.
 void validateTile(const Task& task, const JobRecord& job, std::string_view exrBytes);
 
 }  // namespace tessera::scheduler

@@ -109,7 +109,7 @@ int runOnLocalFarm(const RenderArgs& args, const v1::Scene& scene, const std::ve
     std::string out = framePath(args.output, f);
     if (!args.preview.empty()) {
       std::string png = framePath(args.preview, f);
-      writePngPreview(png, readExrFile(out).image, displayMapping(args));
+      writePngPreviewFromExr(png, out, displayMapping(args));
       if (!args.quiet) spdlog::info("frame {}: wrote preview {}", f, png);
     }
     if (!args.quiet) spdlog::info("frame {}: wrote {}", f, out);

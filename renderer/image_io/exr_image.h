@@ -4,6 +4,9 @@
 #include <Imath/ImathBox.h>
 #include <Imath/ImathVec.h>
 
+#include <string>
+#include <vector>
+
 #include "renderer/image_io/exr_write_options.h"
 #include "renderer/util/image_buffer.h"
 
@@ -25,6 +28,17 @@ struct ExrImage {
 struct ExrReadLimits {
   long long maxSamples = 1LL << 30;
   int maxChannels = 256;
+};
+
+// What a receiver knows a tile must be (the farm master: its task's rectangle, the job's
+// channels and tile compression), so a header that differs is refused before OpenEXR allocates
+// anything for it.
+struct ExrTileExpectation {
+  Imath::Box2i dataWindow;
+  std::vector<std::string> channels;  // as a set: the order travels in an attribute
+  ExrCompression compression = ExrCompression::Zip;
+  bool halfAllowed = true;
+  bool floatAllowed = true;
 };
 
 }  // namespace tessera

@@ -10,9 +10,8 @@
 #include "renderer/image_io/image_io_error.h"
 
 namespace tessera {
-namespace {
 
-Imf::Compression toImf(ExrCompression compression) {
+Imf::Compression toImfCompression(ExrCompression compression) {
   switch (compression) {
     case ExrCompression::Zip:
       return Imf::ZIP_COMPRESSION;
@@ -23,8 +22,6 @@ Imf::Compression toImf(ExrCompression compression) {
   }
   return Imf::ZIP_COMPRESSION;
 }
-
-}  // namespace
 
 void validateForExr(const ImageBuffer& image, std::string_view target) {
   if (image.width <= 0 || image.height <= 0)
@@ -48,7 +45,7 @@ Imf::Header makeExrHeader(const Imath::Box2i& displayWindow, const Imath::Box2i&
                           const std::vector<std::string>& channels, ExrPixelType type,
                           ExrCompression compression) {
   Imf::Header header(displayWindow, dataWindow, 1.0f, Imath::V2f(0, 0), 1.0f, Imf::INCREASING_Y,
-                     toImf(compression));
+                     toImfCompression(compression));
   const Imf::PixelType imfType = type == ExrPixelType::Half ? Imf::HALF : Imf::FLOAT;
   for (const std::string& name : channels) header.channels().insert(name, Imf::Channel(imfType));
   header.insert(kExrChannelOrderAttribute, Imf::StringVectorAttribute(channels));

@@ -20,6 +20,8 @@ inline constexpr const char* kExrChannelOrderAttribute = "tessera.channelOrder";
 // count, or channel names that are empty or repeated.
 void validateForExr(const ImageBuffer& image, std::string_view target);
 
+Imf::Compression toImfCompression(ExrCompression compression);
+
 Imf::Header makeExrHeader(const Imath::Box2i& displayWindow, const Imath::Box2i& dataWindow,
                           const std::vector<std::string>& channels, ExrPixelType type,
                           ExrCompression compression);

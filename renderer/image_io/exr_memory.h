@@ -29,4 +29,9 @@ EncodedExr encodeExr(const ImageBuffer& image, Imath::V2i origin,
 // from other writers get OpenEXR's structural checks only.
 ExrImage decodeExr(std::string_view bytes, const ExrReadLimits& limits = kTileReadLimits);
 
+// decodeExr for a tile whose shape the receiver knows: the header must match `expected`
+// (checkExrTileHeader) before anything is decoded, and the pixels may not exceed its rectangle.
+// Throws ImageIoError ("EXR tile: <field>: ...").
+ExrImage decodeExrTile(std::string_view bytes, const ExrTileExpectation& expected);
+
 }  // namespace tessera

@@ -1,110 +1,130 @@
 #include "renderer/image_io/png_preview.h"
 
 #include <fmt/format.h>
-#include <png.h>
 
-#include <csetjmp>
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
+#include <span>
 #include <vector>
 
 #include "renderer/image_io/atomic_output_path.h"
+#include "renderer/image_io/exr_strip_reader.h"
 #include "renderer/image_io/image_io_error.h"
+#include "renderer/image_io/png_row_writer.h"
 
 namespace tessera {
 namespace {
 
-// libpng reports errors by longjmp; nothing with a destructor may live between its setjmp and
-// the libpng calls, so the state it touches is plain data and C++ errors become png_error().
-struct PngSink {
-  std::string* bytes;
-  char error[256];
+// The temporary file of an AtomicOutputPath, written through stdio and closed with its errors
+// checked.
+class PreviewFile {
+ public:
+  explicit PreviewFile(const std::filesystem::path& path)
+      : target_(path.string()), output_(path, ".tmp.png") {
+    file_ = std::fopen(output_.temporary().c_str(), "wb");
+    if (!file_)
+      throw ImageIoError(fmt::format("{}: cannot create {}: {}", target_,
+                                     output_.temporary().string(), std::strerror(errno)));
+  }
+  ~PreviewFile() {
+    if (file_) std::fclose(file_);
+  }
+  PreviewFile(const PreviewFile&) = delete;
+  PreviewFile& operator=(const PreviewFile&) = delete;
+
+  PngRowWriter::Sink sink() {
+    return [this](std::string_view bytes) {
+      return std::fwrite(bytes.data(), 1, bytes.size(), file_) == bytes.size();
+    };
+  }
+  const std::string& target() const { return target_; }
+
+  void commit() {
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (!closed) throw ImageIoError(fmt::format("{}: writing failed (disk full?)", target_));
+    output_.commit();
+  }
+
+ private:
+  std::string target_;
+  AtomicOutputPath output_;
+  std::FILE* file_ = nullptr;
 };
-
-void onPngError(png_structp png, png_const_charp message) {
-  auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
-  std::snprintf(sink->error, sizeof sink->error, "%s", message);
-  png_longjmp(png, 1);
-}
-
-void onPngWarning(png_structp, png_const_charp) {}
-
-void onPngWrite(png_structp png, png_bytep data, png_size_t length) {
-  auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
-  bool failed = false;
-  try {
-    sink->bytes->append(reinterpret_cast<const char*>(data), length);
-  } catch (...) {
-    failed = true;
-  }
-  if (failed) png_error(png, "out of memory");
-}
-
-void onPngFlush(png_structp) {}
-
-// Returns false with sink->error set when libpng fails.
-bool writePngRows(PngSink* sink, const Image8& image, png_bytepp rows, bool srgb, double gamma) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, sink, onPngError, onPngWarning);
-  if (!png) return false;
-  png_infop info = png_create_info_struct(png);
-  if (!info || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, info ? &info : nullptr);
-    return false;
-  }
-  png_set_write_fn(png, sink, onPngWrite, onPngFlush);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
-               static_cast<png_uint_32>(image.height), 8,
-               image.channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  if (srgb)
-    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
-  else
-    png_set_gAMA(png, info, 1.0 / gamma);
-  png_set_rows(png, info, rows);
-  png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
-  png_destroy_write_struct(&png, &info);
-  return true;
-}
 
 }  // namespace
 
 std::string encodePng(const Image8& image, const DisplayMapping& mapping) {
-  if (image.width <= 0 || image.height <= 0 || (image.channels != 3 && image.channels != 4) ||
-      image.pixels.size() != static_cast<size_t>(image.width) * image.height * image.channels)
+  if (image.pixels.size() !=
+      static_cast<size_t>(std::max(image.width, 0)) * std::max(image.height, 0) * image.channels)
     throw ImageIoError(fmt::format("PNG: cannot encode a {}x{} image with {} channels and {} bytes",
                                    image.width, image.height, image.channels, image.pixels.size()));
-  if (mapping.transfer == TransferFunction::Gamma && !(mapping.gamma > 0.0f))
-    throw ImageIoError(fmt::format("PNG: gamma must be positive, got {}", mapping.gamma));
-  std::vector<png_bytep> rows(static_cast<size_t>(image.height));
+  std::string bytes;
+  PngRowWriter writer(image.width, image.height, image.channels, mapping,
+                      [&](std::string_view more) {
+                        bytes.append(more);
+                        return true;
+                      });
   const size_t stride = static_cast<size_t>(image.width) * image.channels;
   for (int y = 0; y < image.height; ++y)
-    rows[y] = const_cast<png_bytep>(image.pixels.data() + y * stride);  // libpng only reads
-  std::string bytes;
-  PngSink sink{&bytes, {}};
-  if (!writePngRows(&sink, image, rows.data(), mapping.transfer == TransferFunction::Srgb,
-                    mapping.gamma))
-    throw ImageIoError(fmt::format("PNG: libpng failed: {}", sink.error));
+    writer.writeRow(std::span(image.pixels).subspan(y * stride, stride));
+  writer.finish();
   return bytes;
 }
 
 void writePngPreview(const std::filesystem::path& path, const ImageBuffer& image,
                      const DisplayMapping& mapping, bool withAlpha) {
-  const std::string target = path.string();
   validateOutputDirectory(path);
-  std::string bytes;
+  PreviewFile file(path);
   try {
-    bytes = encodePng(quantize(image, mapping, withAlpha), mapping);
+    const Image8 quantized = quantize(image, mapping, withAlpha);
+    PngRowWriter writer(quantized.width, quantized.height, quantized.channels, mapping,
+                        file.sink());
+    const size_t stride = static_cast<size_t>(quantized.width) * quantized.channels;
+    for (int y = 0; y < quantized.height; ++y)
+      writer.writeRow(std::span(quantized.pixels).subspan(y * stride, stride));
+    writer.finish();
   } catch (const ImageIoError& e) {
-    throw ImageIoError(fmt::format("{}: {}", target, e.what()));
+    throw ImageIoError(fmt::format("{}: {}", file.target(), e.what()));
   }
-  AtomicOutputPath output(path, ".tmp.png");
-  {
-    std::ofstream stream(output.temporary(), std::ios::binary | std::ios::trunc);
-    stream.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    stream.close();
-    if (!stream) throw ImageIoError(fmt::format("{}: writing failed", target));
+  file.commit();
+}
+
+PngPreviewReport writePngPreviewFromExr(const std::filesystem::path& path,
+                                        const std::filesystem::path& exr,
+                                        const DisplayMapping& mapping, bool withAlpha,
+                                        int stripRows) {
+  if (stripRows <= 0)
+    throw ImageIoError(fmt::format("{}: strip of {} rows", path.string(), stripRows));
+  validateOutputDirectory(path);
+  ExrStripReader reader(exr);
+  PreviewFile file(path);
+  PngPreviewReport report;
+  try {
+    PreviewRows rows(reader.width(), reader.channels(), mapping, withAlpha);
+    PngRowWriter writer(reader.width(), reader.height(), rows.outputChannels(), mapping,
+                        file.sink());
+    ImageBuffer strip;
+    std::vector<uint8_t> row(static_cast<size_t>(reader.width()) * rows.outputChannels());
+    const size_t inRow = static_cast<size_t>(reader.width()) * reader.channels().size();
+    for (int top = 0; top < reader.height(); top += stripRows) {
+      const int count = std::min(stripRows, reader.height() - top);
+      reader.read(top, count, strip);
+      for (int y = 0; y < count; ++y) {
+        rows.next(std::span(strip.pixels).subspan(y * inRow, inRow), row);
+        writer.writeRow(row);
+      }
+      ++report.strips;
+    }
+    writer.finish();
+    report.stripBytes = strip.pixels.capacity() * sizeof(float);
+  } catch (const ImageIoError& e) {
+    throw ImageIoError(fmt::format("{}: {}", file.target(), e.what()));
   }
-  output.commit();
+  file.commit();
+  return report;
 }
 
 }  // namespace tessera

@@ -31,35 +31,6 @@ uint8_t toByte(float level) {
   return static_cast<uint8_t>(std::clamp(level, 0.0f, 255.0f));
 }
 
-void floydSteinberg(std::span<const float> levels, int width, int height, int channels,
-                    std::vector<uint8_t>& out) {
-  const size_t rowValues = static_cast<size_t>(width) * channels;
-  // Error carried into the current and the next row, one guard pixel on each side.
-  std::vector<float> current(rowValues + 2 * channels, 0.0f), next(current.size(), 0.0f);
-  for (int y = 0; y < height; ++y) {
-    const bool leftToRight = y % 2 == 0;
-    const int step = leftToRight ? 1 : -1;
-    for (int i = 0; i < width; ++i) {
-      const int x = leftToRight ? i : width - 1 - i;
-      for (int c = 0; c < channels; ++c) {
-        const size_t at =
-            static_cast<size_t>(y) * rowValues + static_cast<size_t>(x) * channels + c;
-        const size_t e = static_cast<size_t>(x + 1) * channels + c;  // index with the guard
-        const float wanted = levels[at] + current[e];
-        const float chosen = std::clamp(std::round(wanted), 0.0f, 255.0f);
-        out[at] = static_cast<uint8_t>(chosen);
-        const float error = wanted - chosen;
-        current[e + step * channels] += error * (7.0f / 16.0f);
-        next[e - step * channels] += error * (3.0f / 16.0f);
-        next[e] += error * (5.0f / 16.0f);
-        next[e + step * channels] += error * (1.0f / 16.0f);
-      }
-    }
-    std::swap(current, next);
-    std::fill(next.begin(), next.end(), 0.0f);
-  }
-}
-
 }  // namespace
 
 float srgbEncode(float linear) {
@@ -76,29 +47,109 @@ float displayEncode(float linear, const DisplayMapping& mapping) {
   return std::clamp(encoded, 0.0f, 1.0f);
 }
 
+RowQuantizer::RowQuantizer(int width, int channels, Dither dither)
+    : width_(width), channels_(channels), dither_(dither) {
+  if (dither == Dither::FloydSteinberg) {
+    current_.assign((static_cast<size_t>(width) + 2) * channels, 0.0f);
+    next_.assign(current_.size(), 0.0f);
+  }
+}
+
+void RowQuantizer::quantizeRow(std::span<const float> levels, std::span<uint8_t> out) {
+  const int y = y_++;
+  switch (dither_) {
+    case Dither::None:
+      for (size_t i = 0; i < levels.size(); ++i) out[i] = toByte(std::round(levels[i]));
+      return;
+    case Dither::Ordered:
+      for (int x = 0; x < width_; ++x) {
+        // Thresholds (k + 0.5) / 64: a constant level n + f rounds up in ~64 f of 64 cells.
+        const float threshold = (kBayer8[y % 8][x % 8] + 0.5f) / 64.0f;
+        for (int c = 0; c < channels_; ++c) {
+          const size_t at = static_cast<size_t>(x) * channels_ + c;
+          out[at] = toByte(std::floor(levels[at] + threshold));
+        }
+      }
+      return;
+    case Dither::FloydSteinberg: {
+      // Serpentine: even rows left to right, odd rows right to left.
+      const bool leftToRight = y % 2 == 0;
+      const int step = leftToRight ? 1 : -1;
+      for (int i = 0; i < width_; ++i) {
+        const int x = leftToRight ? i : width_ - 1 - i;
+        for (int c = 0; c < channels_; ++c) {
+          const size_t at = static_cast<size_t>(x) * channels_ + c;
+          const size_t e = static_cast<size_t>(x + 1) * channels_ + c;  // index with the guard
+          const float wanted = levels[at] + current_[e];
+          const float chosen = std::clamp(std::round(wanted), 0.0f, 255.0f);
+          out[at] = static_cast<uint8_t>(chosen);
+          const float error = wanted - chosen;
+          current_[e + step * channels_] += error * (7.0f / 16.0f);
+          next_[e - step * channels_] += error * (3.0f / 16.0f);
+          next_[e] += error * (5.0f / 16.0f);
+          next_[e + step * channels_] += error * (1.0f / 16.0f);
+        }
+      }
+      std::swap(current_, next_);
+      std::fill(next_.begin(), next_.end(), 0.0f);
+      return;
+    }
+  }
+}
+
 std::vector<uint8_t> quantizeLevels(std::span<const float> levels, int width, int height,
                                     int channels, Dither dither) {
   std::vector<uint8_t> out(levels.size());
-  switch (dither) {
-    case Dither::None:
-      for (size_t i = 0; i < levels.size(); ++i) out[i] = toByte(std::round(levels[i]));
-      break;
-    case Dither::Ordered:
-      for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-          // Thresholds (k + 0.5) / 64: a constant level n + f rounds up in ~64 f of 64 cells.
-          const float threshold = (kBayer8[y % 8][x % 8] + 0.5f) / 64.0f;
-          for (int c = 0; c < channels; ++c) {
-            const size_t at = (static_cast<size_t>(y) * width + x) * channels + c;
-            out[at] = toByte(std::floor(levels[at] + threshold));
-          }
-        }
-      break;
-    case Dither::FloydSteinberg:
-      floydSteinberg(levels, width, height, channels, out);
-      break;
-  }
+  RowQuantizer rows(width, channels, dither);
+  const size_t rowValues = static_cast<size_t>(width) * channels;
+  for (int y = 0; y < height; ++y)
+    rows.quantizeRow(levels.subspan(y * rowValues, rowValues),
+                     std::span(out).subspan(y * rowValues, rowValues));
   return out;
+}
+
+PreviewRows::PreviewRows(int width, const std::vector<std::string>& channels,
+                         const DisplayMapping& mapping, bool withAlpha)
+    : width_(width),
+      inputChannels_(static_cast<int>(channels.size())),
+      mapping_(mapping),
+      withAlpha_(withAlpha),
+      quantizer_(width, withAlpha ? 4 : 3, mapping.dither),
+      levels_(static_cast<size_t>(width) * (withAlpha ? 4 : 3)) {
+  const auto indexOf = [&](const char* name) {
+    for (size_t i = 0; i < channels.size(); ++i)
+      if (channels[i] == name) return static_cast<int>(i);
+    return -1;
+  };
+  r_ = indexOf("R"), g_ = indexOf("G"), b_ = indexOf("B"), a_ = indexOf("A");
+  if (r_ < 0 || g_ < 0 || b_ < 0) {
+    const int y = indexOf("Y");
+    if (y < 0)
+      throw ImageIoError(fmt::format("preview: image has channels {} but needs R, G, B or Y",
+                                     fmt::join(channels, ",")));
+    r_ = g_ = b_ = y;
+  }
+}
+
+void PreviewRows::next(std::span<const float> row, std::span<uint8_t> out) {
+  const int channels = outputChannels();
+  const int rgb[3] = {r_, g_, b_};
+  for (int x = 0; x < width_; ++x) {
+    const float* in = row.data() + static_cast<size_t>(x) * inputChannels_;
+    float* level = levels_.data() + static_cast<size_t>(x) * channels;
+    float alpha = 1.0f;
+    if (withAlpha_) {
+      alpha = a_ >= 0 && std::isfinite(in[a_]) ? std::clamp(in[a_], 0.0f, 1.0f) : 1.0f;
+      // Alpha is linear coverage: rounded, never transfer-encoded or dithered away from 0/255.
+      level[3] = std::round(alpha * 255.0f);
+    }
+    const float unpremultiply = withAlpha_ && alpha > 0.0f ? 1.0f / alpha : 1.0f;
+    for (int c = 0; c < 3; ++c)
+      level[c] = alpha > 0.0f ? 255.0f * displayEncode(in[rgb[c]] * unpremultiply, mapping_) : 0.0f;
+  }
+  quantizer_.quantizeRow(levels_, out);
+  if (withAlpha_)  // the alpha levels are already whole numbers; keep them out of the dither
+    for (int x = 0; x < width_; ++x) out[x * 4 + 3] = static_cast<uint8_t>(levels_[x * 4 + 3]);
 }
 
 Image8 quantize(const ImageBuffer& image, const DisplayMapping& mapping, bool withAlpha) {
@@ -107,37 +158,14 @@ Image8 quantize(const ImageBuffer& image, const DisplayMapping& mapping, bool wi
     throw ImageIoError(fmt::format("preview: {}x{} image with {} channels has {} values",
                                    image.width, image.height, image.channelCount(),
                                    image.pixels.size()));
-  int r = image.channelIndex("R"), g = image.channelIndex("G"), b = image.channelIndex("B");
-  if (r < 0 || g < 0 || b < 0) {
-    const int y = image.channelIndex("Y");
-    if (y < 0)
-      throw ImageIoError(fmt::format("preview: image has channels {} but needs R, G, B or Y",
-                                     fmt::join(image.channels, ",")));
-    r = g = b = y;
-  }
-  const int a = image.channelIndex("A");
-  const int channels = withAlpha ? 4 : 3;
-  const size_t pixelCount = static_cast<size_t>(image.width) * image.height;
-  std::vector<float> levels(pixelCount * channels);
-  for (size_t p = 0; p < pixelCount; ++p) {
-    const float* in = image.pixels.data() + p * image.channelCount();
-    float* out = levels.data() + p * channels;
-    float alpha = 1.0f;
-    if (withAlpha) {
-      alpha = a >= 0 && std::isfinite(in[a]) ? std::clamp(in[a], 0.0f, 1.0f) : 1.0f;
-      // Alpha is linear coverage: rounded, never transfer-encoded or dithered away from 0/255.
-      out[3] = std::round(alpha * 255.0f);
-    }
-    const float unpremultiply = withAlpha && alpha > 0.0f ? 1.0f / alpha : 1.0f;
-    const int rgb[3] = {r, g, b};
-    for (int c = 0; c < 3; ++c)
-      out[c] = alpha > 0.0f ? 255.0f * displayEncode(in[rgb[c]] * unpremultiply, mapping) : 0.0f;
-  }
-  Image8 result{image.width, image.height, channels, {}};
-  result.pixels = quantizeLevels(levels, image.width, image.height, channels, mapping.dither);
-  if (withAlpha)  // the alpha levels are already whole numbers; keep them out of the dither
-    for (size_t p = 0; p < pixelCount; ++p)
-      result.pixels[p * 4 + 3] = static_cast<uint8_t>(levels[p * 4 + 3]);
+  PreviewRows rows(image.width, image.channels, mapping, withAlpha);
+  Image8 result{image.width, image.height, rows.outputChannels(), {}};
+  result.pixels.resize(static_cast<size_t>(image.width) * image.height * result.channels);
+  const size_t inRow = static_cast<size_t>(image.width) * image.channelCount();
+  const size_t outRow = static_cast<size_t>(image.width) * result.channels;
+  for (int y = 0; y < image.height; ++y)
+    rows.next(std::span(image.pixels).subspan(y * inRow, inRow),
+              std::span(result.pixels).subspan(y * outRow, outRow));
   return result;
 }
 

@@ -3,8 +3,13 @@
 // optional exposure, a transfer function for the display (sRGB or a plain gamma), then
 // quantisation to 256 levels with a dither pattern (ordered Bayer 8x8, or Floyd-Steinberg error
 // diffusion) so smooth gradients do not band. Pure functions: no files.
+//
+// Both dithers work a row at a time, top to bottom: the ordered one depends only on a pixel's
+// coordinates, and Floyd-Steinberg carries error only into the next row. So an image quantised
+// in strips of any height (RowQuantizer) gives exactly the bytes of the whole image at once.
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "renderer/util/image_buffer.h"
@@ -39,6 +44,43 @@ float displayEncode(float linear, const DisplayMapping& mapping);
 // Floyd-Steinberg runs serpentine (alternate rows right to left) and per channel.
 std::vector<uint8_t> quantizeLevels(std::span<const float> levels, int width, int height,
                                     int channels, Dither dither);
+
+// Quantises level rows ([0, 255], `channels` values per pixel) top to bottom, keeping only the
+// one row of error Floyd-Steinberg carries forward.
+class RowQuantizer {
+ public:
+  RowQuantizer(int width, int channels, Dither dither);
+  // Quantises the next row (`width` x `channels` levels) into `out` (as many bytes).
+  void quantizeRow(std::span<const float> levels, std::span<uint8_t> out);
+  int nextRow() const { return y_; }
+
+ private:
+  int width_, channels_;
+  Dither dither_;
+  int y_ = 0;
+  // Floyd-Steinberg error carried into the current and the next row, with a guard pixel each side.
+  std::vector<float> current_, next_;
+};
+
+// The preview bytes of an image's rows (display mapping, dither), one row at a time, top to
+// bottom. The same bytes as quantize() gives for the whole image.
+class PreviewRows {
+ public:
+  // Throws ImageIoError when `channels` have neither R, G, B nor Y.
+  PreviewRows(int width, const std::vector<std::string>& channels, const DisplayMapping& mapping,
+              bool withAlpha);
+  int outputChannels() const { return withAlpha_ ? 4 : 3; }
+  // `row`: `width` pixels of the channels given; `out`: width x outputChannels() bytes.
+  void next(std::span<const float> row, std::span<uint8_t> out);
+
+ private:
+  int width_, inputChannels_;
+  int r_ = -1, g_ = -1, b_ = -1, a_ = -1;
+  DisplayMapping mapping_;
+  bool withAlpha_;
+  RowQuantizer quantizer_;
+  std::vector<float> levels_;
+};
 
 // Maps an image's R, G, B (or a single Y, shown grey) to 8 bits. With `withAlpha`, A (1 if
 // absent) is stored straight: colour is un-premultiplied first, as PNG expects. Throws

@@ -6,6 +6,7 @@
 #include "node/common/call_auth.h"
 #include "renderer/image_io/exr_memory.h"
 #include "tessera/v1/farm.grpc.pb.h"
+#include "tests/support/oversized_exr.h"
 
 namespace tessera::node {
 namespace {
@@ -113,19 +114,22 @@ TEST(FarmFaults, BadResultsAreRefusedWithAClearStatusAndTheTaskIsRequeued) {
          return encodeExr(patternTile(task, 16, 16, {"R", "G", "B", "A"}), {task.x0(), task.y0()})
              .bytes;
        },
-       "16x16 pixels, expected 32x32"},
+       "EXR tile: dataWindow: ("},
       {"wrong channels",
        [](const v1::TaskAssignment& task) {
          return encodeExr(patternTile(task, 32, 32, {"R", "G", "B"}), {task.x0(), task.y0()}).bytes;
        },
        "expected [R, G, B, A]"},
+      {"header claiming a huge image",
+       [](const v1::TaskAssignment&) { return tessera::testing::oversizedExr(4096, 4096); },
+       "EXR tile: dataWindow: (0, 0) - (4095, 4095)"},
       {"corrupt",
        [](const v1::TaskAssignment& task) {
          std::string bytes = goodTile(task);
          bytes[bytes.size() - 100] ^= 0x21;
          return bytes;
        },
-       "not a valid EXR"},
+       "is refused: EXR tile: "},
   };
   for (size_t accepted = 0; accepted < cases.size(); ++accepted) {
     const Case& bad = cases[accepted];
@@ -148,7 +152,7 @@ TEST(FarmFaults, BadResultsAreRefusedWithAClearStatusAndTheTaskIsRequeued) {
   const grpc::Status stale = worker.upload("l-999-0000000000000000", "whatever");
   EXPECT_EQ(stale.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
   EXPECT_NE(stale.error_message().find("unknown"), std::string::npos);
-  EXPECT_EQ(farm.client().status(id).tiles_done(), 3u);
+  EXPECT_EQ(farm.client().status(id).tiles_done(), 4u);
   EXPECT_FALSE(std::filesystem::exists(farm.options.outputRoot / "bad.exr"));
 }
 

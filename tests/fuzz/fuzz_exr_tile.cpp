@@ -1,5 +1,7 @@
-// Fuzz target: the EXR decoder the master runs on every uploaded tile (OpenEXR behind
-// decodeExr, with the tile intake's limits). Bad input must end in ImageIoError.
+// Fuzz target: the tile intake's decoder, what the master runs on every uploaded tile
+// (decodeExrTile: the header checked against the task's rectangle, channels and compression,
+// then OpenEXR). The expectation is the seeds' shape (24 x 16 at (0, 0), R, G, B, A), under each
+// tile compression a job may ask for. Bad input must end in ImageIoError.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -9,10 +11,17 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
-  try {
-    const tessera::ExrImage image = tessera::decodeExr(bytes, tessera::kTileReadLimits);
-    (void)image;
-  } catch (const tessera::ImageIoError&) {
+  tessera::ExrTileExpectation expected;
+  expected.dataWindow = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(23, 15));
+  expected.channels = {"R", "G", "B", "A"};
+  for (const auto compression : {tessera::ExrCompression::Zip, tessera::ExrCompression::Piz,
+                                 tessera::ExrCompression::None}) {
+    expected.compression = compression;
+    try {
+      const tessera::ExrImage image = tessera::decodeExrTile(bytes, expected);
+      (void)image;
+    } catch (const tessera::ImageIoError&) {
+    }
   }
   return 0;
 }

@@ -8,7 +8,9 @@
 #include <fstream>
 #include <iterator>
 
+#include "renderer/image_io/exr_file.h"
 #include "renderer/image_io/image_io_error.h"
+#include "renderer/image_io/tiled_frame_writer.h"
 #include "tests/image_io/test_support.h"
 
 namespace tessera {
@@ -143,6 +145,77 @@ TEST_F(PngPreviewTest, BadInputIsRefusedWithTheReason) {
     EXPECT_NE(std::string(e.what()).find("depth.png"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(entries().empty());
+}
+
+std::string fileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// A frame as the master assembles it: a tiled EXR written tile by tile. Smooth ramps with a
+// little noise, so error diffusion carries error across every row (and every strip boundary).
+std::filesystem::path tiledFrame(const std::filesystem::path& path, int width, int height,
+                                 int tileSize) {
+  TiledFrameSpec spec{width, height, tileSize, {"R", "G", "B", "A"}, {}};
+  TiledFrameWriter writer(path, spec);
+  const ImageBuffer noise = testing::randomImage(tileSize, tileSize, {"N"}, 0.01f);
+  for (int y0 = 0; y0 < height; y0 += tileSize)
+    for (int x0 = 0; x0 < width; x0 += tileSize) {
+      ImageBuffer tile(std::min(tileSize, width - x0), std::min(tileSize, height - y0),
+                       spec.channels);
+      for (int y = 0; y < tile.height; ++y)
+        for (int x = 0; x < tile.width; ++x) {
+          const float n = noise.at(x, y, 0);
+          tile.at(x, y, 0) = float(x0 + x) / width + n;
+          tile.at(x, y, 1) = float(y0 + y) / height - n;
+          tile.at(x, y, 2) = 0.25f + 0.5f * float((x0 + x) * (y0 + y)) / (width * height);
+          tile.at(x, y, 3) = (x0 + x + y0 + y) % 13 == 0 ? 0.5f : 1.0f;
+        }
+      writer.writeTile(tile, {x0, y0});
+    }
+  writer.finish();
+  return path;
+}
+
+TEST_F(PngPreviewTest, PreviewFromTheExrIsByteIdenticalWhateverTheStripHeight) {
+  const auto exr = tiledFrame(dir_ / "frame.exr", 203, 157, 32);
+  const ImageBuffer whole = readExrFile(exr).image;
+  for (const Dither dither : {Dither::FloydSteinberg, Dither::Ordered, Dither::None})
+    for (const bool withAlpha : {false, true}) {
+      const DisplayMapping mapping{.dither = dither};
+      writePngPreview(dir_ / "reference.png", whole, mapping, withAlpha);
+      const std::string reference = fileBytes(dir_ / "reference.png");
+      ASSERT_TRUE(decodePng(reference).ok);
+      for (const int stripRows : {1, 2, 7, 32, 33, 64, 156, 157, 1000}) {
+        SCOPED_TRACE(::testing::Message() << "dither " << static_cast<int>(dither) << ", alpha "
+                                          << withAlpha << ", strips of " << stripRows);
+        const auto report =
+            writePngPreviewFromExr(dir_ / "strips.png", exr, mapping, withAlpha, stripRows);
+        EXPECT_EQ(report.strips, (157 + stripRows - 1) / stripRows);
+        EXPECT_TRUE(fileBytes(dir_ / "strips.png") == reference);  // no dump of PNG bytes
+      }
+    }
+  EXPECT_EQ(entries(), (std::vector<std::string>{"frame.exr", "reference.png", "strips.png"}));
+}
+
+TEST_F(PngPreviewTest, PreviewFromTheExrIsRefusedWithTheReason) {
+  try {
+    writePngPreviewFromExr(dir_ / "p.png", dir_ / "missing.exr");
+    FAIL() << "no error";
+  } catch (const ImageIoError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.exr: no such file"), std::string::npos)
+        << e.what();
+  }
+  const auto exr = dir_ / "depth.exr";
+  writeExrFile(exr, ImageBuffer(3, 2, {"Z"}));
+  try {
+    writePngPreviewFromExr(dir_ / "p.png", exr);
+    FAIL() << "no error";
+  } catch (const ImageIoError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs R, G, B or Y"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(writePngPreviewFromExr(dir_ / "p.png", exr, {}, false, 0), ImageIoError);
+  EXPECT_EQ(entries(), std::vector<std::string>{"depth.exr"});
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "scheduler/manual_clock.h"
 #include "test_job.h"
+#include "tests/support/oversized_exr.h"
 #include "tile_fixture.h"
 
 namespace tessera::scheduler {
@@ -111,21 +112,23 @@ TEST_F(TileIntakeTest, AFailedSpoolWriteKeepsTheLeaseSoTheTileCanBeSentAgain) {
 TEST_F(TileIntakeTest, WrongSizeIsRefused) {
   Task smaller = grant.task;
   smaller.x1 -= 1;
-  expectRefusedAndRequeued(testing::tileBytes(smaller), "expected 32x32");
+  expectRefusedAndRequeued(testing::tileBytes(smaller),
+                           "dataWindow: (0, 0) - (30, 31), expected (0, 0) - (31, 31)");
 }
 
 TEST_F(TileIntakeTest, WrongOriginIsRefused) {
   Task moved = grant.task;
   moved.x0 += 32;
   moved.x1 += 32;
-  expectRefusedAndRequeued(testing::tileBytes(moved), "starts at");
+  expectRefusedAndRequeued(testing::tileBytes(moved),
+                           "dataWindow: (32, 0) - (63, 31), expected (0, 0) - (31, 31)");
 }
 
 TEST_F(TileIntakeTest, WrongChannelsAreRefused) {
   const std::string bytes =
       encodeExr(testing::tileImage(grant.task, {"R", "G", "B"}), {grant.task.x0, grant.task.y0})
           .bytes;
-  expectRefusedAndRequeued(bytes, "channels [R, G, B], expected [R, G, B, A]");
+  expectRefusedAndRequeued(bytes, "channels: [B, G, R], expected [R, G, B, A]");
 }
 
 TEST_F(TileIntakeTest, WrongPixelTypeIsRefused) {
@@ -139,22 +142,29 @@ TEST_F(TileIntakeTest, WrongPixelTypeIsRefused) {
   grant = *scheduler.lease("w1");
   const std::string bytes =
       encodeExr(testing::tileImage(grant.task), {grant.task.x0, grant.task.y0}, asFloat).bytes;
-  expectRefusedAndRequeued(bytes, "stores float pixels, expected half");
+  expectRefusedAndRequeued(bytes, "channels: 'A' stores float, expected half");
 }
 
 TEST_F(TileIntakeTest, CorruptExrIsRefused) {
   std::string bytes = testing::tileBytes(grant.task);
   bytes[bytes.size() / 2] ^= 0x5a;
-  expectRefusedAndRequeued(bytes, "not a valid EXR");
+  expectRefusedAndRequeued(bytes, "is refused: EXR tile: ");
 }
 
 TEST_F(TileIntakeTest, TruncatedExrIsRefused) {
   const std::string bytes = testing::tileBytes(grant.task);
-  expectRefusedAndRequeued(bytes.substr(0, bytes.size() - 10), "not a valid EXR");
+  expectRefusedAndRequeued(bytes.substr(0, bytes.size() - 10), "is refused: EXR tile: ");
+}
+
+TEST_F(TileIntakeTest, AHeaderClaimingAHugeImageIsRefusedNamingItsDataWindow) {
+  // 43 kB of valid, ZIP-compressed EXR that decodes to 64 MiB of floats: refused on its header.
+  expectRefusedAndRequeued(
+      tessera::testing::oversizedExr(4096, 4096),
+      "EXR tile: dataWindow: (0, 0) - (4095, 4095), expected (0, 0) - (31, 31)");
 }
 
 TEST_F(TileIntakeTest, GarbageIsRefused) {
-  expectRefusedAndRequeued("definitely not an exr", "not a valid EXR");
+  expectRefusedAndRequeued("definitely not an exr", "is refused: EXR tile: ");
 }
 
 }  // namespace

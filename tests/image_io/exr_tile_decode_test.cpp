@@ -1,0 +1,133 @@
+// decodeExrTile: a tile's header is checked against what the receiver expects before anything is
+// decoded, and a header that differs is refused naming its field.
+#include <OpenEXR/ImfTiledOutputFile.h>
+#include <gtest/gtest.h>
+
+#include "renderer/image_io/exr_memory.h"
+#include "renderer/image_io/exr_memory_stream.h"
+#include "renderer/image_io/image_io_error.h"
+#include "tests/image_io/allocation_counter.h"
+#include "tests/image_io/test_support.h"
+#include "tests/support/oversized_exr.h"
+
+namespace tessera {
+namespace {
+
+const std::vector<std::string> kRgba = {"R", "G", "B", "A"};
+
+ExrTileExpectation expectTile(int x0, int y0, int width, int height) {
+  ExrTileExpectation expected;
+  expected.dataWindow = Imath::Box2i({x0, y0}, {x0 + width - 1, y0 + height - 1});
+  expected.channels = kRgba;
+  return expected;
+}
+
+std::string refusal(const std::string& bytes, const ExrTileExpectation& expected) {
+  try {
+    decodeExrTile(bytes, expected);
+  } catch (const ImageIoError& e) {
+    return e.what();
+  }
+  return "(decoded)";
+}
+
+std::string tiledExr(int width, int height) {
+  const Imath::Box2i window({0, 0}, {width - 1, height - 1});
+  Imf::Header header(window, window);
+  for (const auto& name : kRgba) header.channels().insert(name, Imf::Channel(Imf::HALF));
+  header.setTileDescription(Imf::TileDescription(8, 8));
+  std::vector<Imath::half> pixels(static_cast<size_t>(width) * height * 4);
+  Imf::FrameBuffer frame;
+  for (size_t c = 0; c < 4; ++c)
+    frame.insert(kRgba[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(pixels.data() + c),
+                                      4 * sizeof(Imath::half), 4 * sizeof(Imath::half) * width));
+  MemoryOStream stream;
+  {
+    Imf::TiledOutputFile file(stream, header);
+    file.setFrameBuffer(frame);
+    file.writeTiles(0, file.numXTiles() - 1, 0, file.numYTiles() - 1);
+  }
+  return stream.take();
+}
+
+TEST(ExrTileDecodeTest, TheExpectedTileDecodesToWhatDecodeExrGives) {
+  const std::string bytes =
+      encodeExr(testing::randomImage(24, 16, kRgba), {32, 16}, {.pixelType = ExrPixelType::Float})
+          .bytes;
+  const ExrImage tile = decodeExrTile(bytes, expectTile(32, 16, 24, 16));
+  const ExrImage reference = decodeExr(bytes);
+  EXPECT_EQ(tile.origin, reference.origin);
+  EXPECT_EQ(tile.image.channels, kRgba);
+  EXPECT_EQ(tile.image.pixels, reference.image.pixels);
+}
+
+TEST(ExrTileDecodeTest, EveryHeaderFieldThatDiffersIsNamed) {
+  const ImageBuffer image = testing::randomImage(24, 16, kRgba);
+  const ExrTileExpectation expected = expectTile(0, 0, 24, 16);
+  const std::string good = encodeExr(image, {0, 0}).bytes;
+  ASSERT_EQ(refusal(good, expected), "(decoded)");
+
+  EXPECT_EQ(refusal(encodeExr(image, {32, 16}).bytes, expected),
+            "EXR tile: dataWindow: (32, 16) - (55, 31), expected (0, 0) - (23, 15)");
+  EXPECT_EQ(refusal(encodeExr(testing::randomImage(23, 16, kRgba), {0, 0}).bytes, expected),
+            "EXR tile: dataWindow: (0, 0) - (22, 15), expected (0, 0) - (23, 15)");
+  EXPECT_EQ(
+      refusal(encodeExr(testing::randomImage(24, 16, {"R", "G", "B"}), {0, 0}).bytes, expected),
+      "EXR tile: channels: [B, G, R], expected [R, G, B, A]");
+  EXPECT_EQ(
+      refusal(encodeExr(testing::randomImage(24, 16, {"R", "G", "B", "A", "Z"}), {0, 0}).bytes,
+              expected),
+      "EXR tile: channels: [A, B, G, R, Z], expected [R, G, B, A]");
+  EXPECT_EQ(refusal(encodeExr(image, {0, 0}, {.compression = ExrCompression::Piz}).bytes, expected),
+            "EXR tile: compression: piz, expected zip");
+  ExrTileExpectation halfOnly = expected;
+  halfOnly.floatAllowed = false;
+  EXPECT_EQ(refusal(encodeExr(image, {0, 0}, {.pixelType = ExrPixelType::Float}).bytes, halfOnly),
+            "EXR tile: channels: 'A' stores float, expected half");
+  ExrTileExpectation floatOnly = expected;
+  floatOnly.halfAllowed = false;
+  EXPECT_EQ(refusal(good, floatOnly), "EXR tile: channels: 'A' stores half, expected float");
+  EXPECT_EQ(refusal(tiledExr(24, 16), expected),
+            "EXR tile: tiles: the image is stored in tiles, expected scanlines");
+  // The version field's flags (byte 5 holds bits 8-15): deep data, several parts.
+  std::string deep = good, multiPart = good;
+  deep[5] |= 0x08;
+  multiPart[5] |= 0x10;
+  EXPECT_EQ(refusal(deep, expected).rfind("EXR tile: version: flags 0x800 mark a deep", 0), 0u)
+      << refusal(deep, expected);
+  EXPECT_EQ(refusal(multiPart, expected).rfind("EXR tile: version: flags 0x1000", 0), 0u)
+      << refusal(multiPart, expected);
+}
+
+TEST(ExrTileDecodeTest, AHeaderClaimingAHugeImageIsRefusedBeforeItsPixelsCostAnything) {
+  // 4096 x 4096 in one channel: within decodeExr's tile limits (16 Mi samples), about 50 kB of
+  // upload, 64 MiB of floats once decoded.
+  const std::string bytes = testing::oversizedExr(4096, 4096);
+  EXPECT_LT(bytes.size(), 100'000u);
+
+  testing::resetPeakHeapBytes();
+  size_t before = testing::liveHeapBytes();
+  EXPECT_EQ(refusal(bytes, expectTile(0, 0, 32, 32)),
+            "EXR tile: dataWindow: (0, 0) - (4095, 4095), expected (0, 0) - (31, 31)");
+  const size_t refusedPeak = testing::peakHeapBytes() - before;
+  EXPECT_LT(refusedPeak, size_t{256} << 10) << refusedPeak << " bytes";
+
+  // What trusting the header costs: decodeExr with the limits the intake used to apply.
+  testing::resetPeakHeapBytes();
+  before = testing::liveHeapBytes();
+  EXPECT_EQ(decodeExr(bytes, kTileReadLimits).image.width, 4096);
+  const size_t decodedPeak = testing::peakHeapBytes() - before;
+  EXPECT_GT(decodedPeak, size_t{64} << 20) << decodedPeak << " bytes";
+  std::printf("a %zu-byte upload: refused at %zu bytes of heap, decoded at %zu\n", bytes.size(),
+              refusedPeak, decodedPeak);
+}
+
+TEST(ExrTileDecodeTest, AnEmptyExpectationIsRefused) {
+  ExrTileExpectation none = expectTile(0, 0, 24, 16);
+  none.channels.clear();
+  EXPECT_THROW(decodeExrTile(encodeExr(testing::randomImage(24, 16, kRgba), {0, 0}).bytes, none),
+               ImageIoError);
+}
+
+}  // namespace
+}  // namespace tessera

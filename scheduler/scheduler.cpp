@@ -323,9 +323,36 @@ void Scheduler::expireLocked(int64_t now) {
     const Lease lease = it->second;
     releaseLease(leaseId, "expired");
     if (otherLeaseHolds(lease.taskId)) continue;  // its backup carries on
+    if (chargedExpiries_.size() >= kMaxEndedLeases) chargedExpiries_.clear();
+    chargedExpiries_[leaseId] = {lease.taskId, lease.workerId};
     failLocked(tasks_.at(lease.taskId), lease.workerId,
                fmt::format("lease {} of worker {} expired", leaseId, lease.workerId), false);
   }
+}
+
+bool Scheduler::forgiveExpiryLocked(const std::string& leaseId, const std::string& workerId) {
+  auto charged = chargedExpiries_.find(leaseId);
+  if (charged == chargedExpiries_.end() || charged->second.workerId != workerId) return false;
+  const TaskId taskId = charged->second.taskId;
+  chargedExpiries_.erase(charged);
+  auto task = tasks_.find(taskId);
+  if (task == tasks_.end() || task->second.attempts == 0) return false;
+  JobEntry& job = entry(task->second.jobId);
+  if (isFinal(job.record.state)) return false;  // too late: `tessera retry` gives attempts back
+  task->second.attempts--;
+  auto failures = job.failuresByWorker.find(workerId);
+  if (failures != job.failuresByWorker.end() &&
+      --failures->second < options_.blocklistAfterFailures)
+    job.blocklist.erase(workerId);
+  // Queued with the next commit: losing this to a crash only leaves the attempt charged.
+  StoreBatch batch(store_);
+  if (store_) store_->updateTask(task->second);
+  return true;
+}
+
+bool Scheduler::forgiveExpiry(const std::string& leaseId, const std::string& workerId) {
+  std::lock_guard lock(mutex_);
+  return forgiveExpiryLocked(leaseId, workerId);
 }
 
 void Scheduler::expireLeases() {
@@ -356,6 +383,7 @@ HeartbeatResult Scheduler::heartbeat(const std::string& workerId,
   for (const auto& leaseId : leaseIds) {
     auto it = leases_.find(leaseId);
     if (it == leases_.end() || it->second.workerId != workerId) {
+      forgiveExpiryLocked(leaseId, workerId);
       result.stopLeaseIds.push_back(leaseId);
       continue;
     }

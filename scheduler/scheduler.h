@@ -124,7 +124,17 @@ class Scheduler {
   // grant a backup lease on a long-running task (see SchedulerOptions::backupMinAgeMs).
   std::optional<LeaseGrant> lease(const std::string& workerId);
 
+  // Extends `workerId`'s valid leases; the others are listed to stop. A lease that expired while
+  // its worker was alive after all (cut off by the network, stopped) is forgiven: see
+  // forgiveExpiry().
   HeartbeatResult heartbeat(const std::string& workerId, const std::vector<std::string>& leaseIds);
+
+  // `workerId` shows that it was alive while its lease `leaseId` expired (it names the lease in
+  // a heartbeat or sends its result): the attempt that expiry charged to the task, and the
+  // failure counted against the worker, are given back, once. A worker that died (a crash, a
+  // SIGKILL) never names its leases again, so a task that kills its workers still runs out of
+  // attempts. Returns true when something was given back.
+  bool forgiveExpiry(const std::string& leaseId, const std::string& workerId);
 
   // The task a lease covers, if the lease is valid now. Throws LeaseRefused.
   Task checkLease(const std::string& leaseId);
@@ -243,6 +253,7 @@ class Scheduler {
   void releaseLease(const std::string& leaseId, const std::string& reason);
   bool failLocked(Task& task, const std::string& workerId, const std::string& error,
                   bool withBackoff);
+  bool forgiveExpiryLocked(const std::string& leaseId, const std::string& workerId);
   void markDone(Task& task, JobEntry& job);
   void endJob(JobEntry& job, v1::JobState state, const std::string& error);
   // True (and the assembly no longer counted as running) when its job has ended.
@@ -274,6 +285,12 @@ class Scheduler {
   std::set<std::pair<int64_t, std::string>> backupCandidates_;
   std::unordered_map<std::string, int64_t> lastSeen_;         // worker id -> last lease call
   std::unordered_map<std::string, std::string> endedLeases_;  // lease id -> why, for messages
+  struct ChargedExpiry {
+    TaskId taskId;
+    std::string workerId;
+  };
+  // Expired leases whose task was charged an attempt, until their worker shows it was alive.
+  std::unordered_map<std::string, ChargedExpiry> chargedExpiries_;
   using Expiry = std::pair<int64_t, std::string>;
   std::priority_queue<Expiry, std::vector<Expiry>, std::greater<Expiry>> expiryQueue_;
   std::deque<TaskId> assemblyReady_;

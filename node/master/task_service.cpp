@@ -137,9 +137,12 @@ grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
     return {grpc::StatusCode::INVALID_ARGUMENT,
             fmt::format("total_bytes: {} is outside [1, {}]", message.total_bytes(),
                         limits.maxUploadBytes)};
-  // Refuse a dead lease, or another worker's, before reading megabytes for nothing.
-  if (auto status = requireOwnLease(core_.scheduler(), leaseId, worker); !status.ok())
+  // Refuse a dead lease, or another worker's, before reading megabytes for nothing. A result
+  // under the caller's own expired lease shows it was alive: that expiry is not charged.
+  if (auto status = requireOwnLease(core_.scheduler(), leaseId, worker); !status.ok()) {
+    core_.scheduler().forgiveExpiry(leaseId, worker);
     return status;
+  }
   const uint64_t total = message.total_bytes();
   // The whole tile is held until it is checked and spooled; all uploads together stay within
   // the budget, and one that finds no room soon is told to come back (the worker sends again).

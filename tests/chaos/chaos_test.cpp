@@ -12,8 +12,11 @@
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -158,8 +161,11 @@ v1::JobStatus waitForEnd(const ProcessFarm& farm, const std::string& id,
 class SpoolDisk {
  public:
   explicit SpoolDisk(std::filesystem::path directory) : directory_(std::move(directory)) {
-    mounted_ = ::geteuid() == 0 &&
-               ::mount("tessera-chaos", directory_.c_str(), "tmpfs", 0, "size=8m") == 0;
+    if (::geteuid() != 0) return;
+    mounted_ = ::mount("tessera-chaos", directory_.c_str(), "tmpfs", 0, "size=8m") == 0;
+    if (!mounted_)
+      std::printf("chaos: cannot mount a tmpfs on the spool (%s): disk faults skipped\n",
+                  std::strerror(errno));
   }
   ~SpoolDisk() {
     if (mounted_) ::umount2(directory_.c_str(), MNT_DETACH);

@@ -154,5 +154,81 @@ TEST(SchedulerStall, AWorkerThatStopsBeatingWhileTheMasterRunsStillLosesItsLease
   EXPECT_THROW(scheduler.complete(grant->lease.id), LeaseRefused);
 }
 
+// A worker cut off by the network (or stopped) past its lease: the housekeeper keeps ticking, so
+// the lease expires and its task is charged; the worker, alive all along, names the lease when it
+// comes back.
+class SchedulerExpiry : public ::testing::Test {
+ protected:
+  SchedulerExpiry() {
+    SchedulerOptions options = recoveryOptions();
+    options.stallThresholdMs = 2000;
+    scheduler = std::make_unique<Scheduler>(clock, nullptr, options);
+  }
+  // Ticks the housekeeper until `grant`'s lease has expired.
+  void cutOff(const LeaseGrant& grant) {
+    for (int i = 0; i < 110; ++i) {  // 11 s of ticks, no heartbeat
+      clock.advanceMs(100);
+      scheduler->expireLeases();
+    }
+    ASSERT_THROW(scheduler->checkLease(grant.lease.id), LeaseRefused);
+  }
+
+  ManualClock clock;
+  std::unique_ptr<Scheduler> scheduler;
+};
+
+TEST_F(SchedulerExpiry, ALeaseLostWhileItsWorkerWasAliveIsForgivenWhenTheWorkerBeatsAgain) {
+  const std::string id = scheduler->submit(testing::smallJob(1, 1, 2));  // 2 attempts per task
+  scheduler->expireLeases();
+  // Five cuts in a row on the same task (a retry goes first), each longer than a lease: more
+  // than its attempts.
+  TaskId cutTask = 0;
+  for (int cut = 0; cut < 5; ++cut) {
+    const auto grant = scheduler->lease("w1");
+    ASSERT_TRUE(grant) << "cut " << cut;
+    if (cut == 0) cutTask = grant->task.id;
+    ASSERT_EQ(grant->task.id, cutTask) << "cut " << cut;
+    cutOff(*grant);
+    ASSERT_EQ(scheduler->task(grant->task.id).attempts, 1) << "cut " << cut;
+    const HeartbeatResult beat = scheduler->heartbeat("w1", {grant->lease.id});
+    EXPECT_EQ(beat.stopLeaseIds, std::vector<std::string>{grant->lease.id});  // it stops
+    EXPECT_EQ(scheduler->task(grant->task.id).attempts, 0) << "cut " << cut;
+    scheduler->heartbeat("w1", {grant->lease.id});  // forgiven once, not twice
+    EXPECT_EQ(scheduler->task(grant->task.id).attempts, 0) << "cut " << cut;
+    ASSERT_EQ(scheduler->status(id).state(), v1::JOB_RUNNING) << "cut " << cut;
+  }
+  while (auto grant = scheduler->lease("w1")) scheduler->complete(grant->lease.id);
+  EXPECT_EQ(scheduler->status(id).tiles_done(), scheduler->status(id).tiles_total());
+}
+
+TEST_F(SchedulerExpiry, AResultSentUnderTheExpiredLeaseIsForgivenToo) {
+  scheduler->submit(testing::smallJob(1, 1, 2));
+  const auto grant = scheduler->lease("w1");
+  cutOff(*grant);
+  EXPECT_FALSE(scheduler->forgiveExpiry(grant->lease.id, "w2"));  // not w2's lease
+  EXPECT_EQ(scheduler->task(grant->task.id).attempts, 1);
+  EXPECT_TRUE(scheduler->forgiveExpiry(grant->lease.id, "w1"));
+  EXPECT_EQ(scheduler->task(grant->task.id).attempts, 0);
+  EXPECT_FALSE(scheduler->forgiveExpiry(grant->lease.id, "w1"));
+}
+
+TEST_F(SchedulerExpiry, WorkersThatNeverComeBackStillUseUpTheTasksAttempts) {
+  // A tile that crashes every worker: each one's lease expires and nobody names it again.
+  const std::string id = scheduler->submit(testing::smallJob(1, 1, 2));
+  const auto first = scheduler->lease("w1");
+  cutOff(*first);
+  // Another worker naming w1's lease gives nothing back.
+  scheduler->heartbeat("w2", {first->lease.id});
+  EXPECT_EQ(scheduler->task(first->task.id).attempts, 1);
+  std::optional<LeaseGrant> second;
+  while ((second = scheduler->lease("w2")) && second->task.id != first->task.id)
+    scheduler->complete(second->lease.id);
+  ASSERT_TRUE(second);
+  cutOff(*second);
+  EXPECT_EQ(scheduler->status(id).state(), v1::JOB_FAILED);
+  // Too late once the job has failed: `tessera retry` is the way back.
+  EXPECT_FALSE(scheduler->forgiveExpiry(second->lease.id, "w2"));
+}
+
 }  // namespace
 }  // namespace tessera::scheduler

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <map>
 #include <set>
 #include <string>
 
@@ -62,6 +63,61 @@ std::string compressionName(Imf::Compression compression) {
     default:
       return fmt::format("unknown ({})", static_cast<int>(compression));
   }
+}
+
+// How many bytes OpenEXR itself reads for a value of `type` whose size field says `size`, or -1
+// for types it reads by the size field (string, opaque types, ...). The stream is at the value;
+// reads stay within `size` plus what a damaged value makes them run over (the caller refuses
+// that).
+template <typename LittleEndian>
+int64_t valueBytes(Imf::IStream& in, const std::string& type, int size,
+                   const LittleEndian& littleEndian) {
+  static const std::map<std::string, int> kFixed = {{"box2i", 16},      {"box2f", 16},
+                                                    {"compression", 1}, {"lineOrder", 1},
+                                                    {"envmap", 1},      {"deepImageState", 1},
+                                                    {"float", 4},       {"int", 4},
+                                                    {"double", 8},      {"v2i", 8},
+                                                    {"v2f", 8},         {"v2d", 16},
+                                                    {"v3i", 12},        {"v3f", 12},
+                                                    {"v3d", 24},        {"m33f", 36},
+                                                    {"m33d", 72},       {"m44f", 64},
+                                                    {"m44d", 128},      {"chromaticities", 32},
+                                                    {"keycode", 28},    {"timecode", 8},
+                                                    {"rational", 8},    {"tiledesc", 9}};
+  if (auto fixed = kFixed.find(type); fixed != kFixed.end()) return fixed->second;
+  unsigned char field[4];
+  if (type == "chlist") {  // entries up to an empty name: name, type, pLinear + 3, x and y sampling
+    int64_t taken = 0;
+    for (std::string channel = readName(in, "chlist"); !channel.empty();
+         channel = readName(in, "chlist")) {
+      taken += static_cast<int64_t>(channel.size()) + 1 + 16;
+      if (taken > size) return taken;
+      char rest[16];
+      in.read(rest, sizeof rest);
+    }
+    return taken + 1;
+  }
+  if (type == "stringvector") {  // (length, bytes) pairs filling the size
+    int64_t taken = 0;
+    while (taken < size) {
+      if (size - taken < 4) return size + 1;
+      in.read(reinterpret_cast<char*>(field), sizeof field);
+      const int length = littleEndian(field);
+      if (length < 0 || length > size - taken - 4) return size + 1;
+      taken += 4 + length;
+      in.seekg(in.tellg() + static_cast<uint64_t>(length));
+    }
+    return taken;
+  }
+  if (type == "preview") {  // width, height, then width x height RGBA bytes
+    if (size < 8) return 8;
+    unsigned char dimensions[8];
+    in.read(reinterpret_cast<char*>(dimensions), sizeof dimensions);
+    const auto width = static_cast<uint32_t>(littleEndian(dimensions));
+    const auto height = static_cast<uint32_t>(littleEndian(dimensions + 4));
+    return 8 + 4 * static_cast<int64_t>(width) * height;
+  }
+  return -1;
 }
 
 }  // namespace
@@ -144,7 +200,7 @@ Imf::Header readExrHeader(Imf::IStream& in, uint64_t totalBytes, std::string_vie
   if (littleEndian(start) != 20000630)
     throw ImageIoError(fmt::format("{}: not an OpenEXR image (wrong magic number)", source));
   for (std::string name = readName(in, source); !name.empty(); name = readName(in, source)) {
-    readName(in, source);  // the attribute's type
+    const std::string type = readName(in, source);
     unsigned char sizeField[4];
     in.read(reinterpret_cast<char*>(sizeField), sizeof sizeField);
     const int size = littleEndian(sizeField);
@@ -153,7 +209,16 @@ Imf::Header readExrHeader(Imf::IStream& in, uint64_t totalBytes, std::string_vie
           fmt::format("{}: header attribute '{}' claims {} bytes, more than the "
                       "data holds (damaged or truncated)",
                       source, name, size));
-    in.seekg(in.tellg() + static_cast<uint64_t>(size));
+    const uint64_t valueStart = in.tellg();
+    // OpenEXR reads some types by their content, not by the size field; where the two disagree
+    // its reading and this walk part ways, so they must agree.
+    const int64_t taken = valueBytes(in, type, size, littleEndian);
+    if (taken >= 0 && taken != size)
+      throw ImageIoError(
+          fmt::format("{}: header attribute '{}' of type {} claims {} bytes but "
+                      "its value takes at least {} (damaged)",
+                      source, name, type, size, taken));
+    in.seekg(valueStart + static_cast<uint64_t>(size));
   }
   in.seekg(sizeof start);
   int version = littleEndian(start + 4);

@@ -3,6 +3,9 @@
 #include <OpenEXR/ImfTiledOutputFile.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include "renderer/image_io/exr_memory.h"
 #include "renderer/image_io/exr_memory_stream.h"
 #include "renderer/image_io/image_io_error.h"
@@ -120,6 +123,33 @@ TEST(ExrTileDecodeTest, AHeaderClaimingAHugeImageIsRefusedBeforeItsPixelsCostAny
   EXPECT_GT(decodedPeak, size_t{64} << 20) << decodedPeak << " bytes";
   std::printf("a %zu-byte upload: refused at %zu bytes of heap, decoded at %zu\n", bytes.size(),
               refusedPeak, decodedPeak);
+}
+
+TEST(ExrTileDecodeTest, AnAttributeWhoseSizeFieldDisagreesWithItsValueIsRefused) {
+  // Found by fuzz_exr_tile: a channel list whose size field says 0. OpenEXR reads the list by its
+  // entries, a walk by size fields reads them as further attributes, and the two part ways: an
+  // attribute only OpenEXR saw claimed about 2 GB, which it allocated before the data ran out.
+  std::ifstream file(std::string(TESSERA_SOURCE_DIR) +
+                         "/tests/fuzz/regressions/fuzz_exr_tile/"
+                         "chlist_size_zero_hides_a_huge_opaque_attribute",
+                     std::ios::binary);
+  const std::string bytes(std::istreambuf_iterator<char>(file), {});
+  ASSERT_EQ(bytes.size(), 1509u);
+  testing::resetPeakHeapBytes();
+  const size_t before = testing::liveHeapBytes();
+  EXPECT_EQ(refusal(bytes, expectTile(0, 0, 24, 16)),
+            "EXR tile: header attribute 'channels' of type chlist claims 0 bytes but its value "
+            "takes at least 18 (damaged)");
+  EXPECT_LT(testing::peakHeapBytes() - before, size_t{1} << 20);
+  // The general reader walks the same way.
+  EXPECT_THROW(decodeExr(bytes), ImageIoError);
+  // And a size field larger than the channel list is refused too.
+  std::string good = encodeExr(testing::randomImage(24, 16, kRgba), {0, 0}).bytes;
+  const size_t sizeField = good.find("chlist") + 7;
+  good[sizeField] = static_cast<char>(good[sizeField] + 4);
+  EXPECT_NE(refusal(good, expectTile(0, 0, 24, 16)).find("of type chlist claims 77 bytes"),
+            std::string::npos)
+      << refusal(good, expectTile(0, 0, 24, 16));
 }
 
 TEST(ExrTileDecodeTest, AnEmptyExpectationIsRefused) {

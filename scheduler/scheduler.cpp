@@ -24,6 +24,15 @@ constexpr size_t kMaxEndedLeases = 100000;
 Scheduler::Scheduler(const Clock& clock, JobStore* store, SchedulerOptions options)
     : clock_(clock), store_(store), options_(options) {}
 
+Scheduler::~Scheduler() {
+  try {
+    std::lock_guard lock(mutex_);
+    storeLeases();
+  } catch (const std::exception&) {
+    // Out of memory while stopping: the leases are lost, and their tasks leased again later.
+  }
+}
+
 Scheduler::JobEntry& Scheduler::entry(const std::string& jobId) {
   auto it = jobs_.find(jobId);
   if (it == jobs_.end()) throw JobNotFound("no job " + jobId);
@@ -182,8 +191,7 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   Task& task = tasks_.at(best->ready.front());
   best->ready.pop_front();
   StoreBatch batch(store_);
-  task.state = TaskState::Leased;
-  if (store_) store_->updateTask(task);
+  task.state = TaskState::Leased;  // stored with its lease (see storeLeases)
   const Lease lease = grantLease(task, *best, workerId, now);
   if (best->record.state == v1::JOB_QUEUED) {
     best->record.state = v1::JOB_RUNNING;
@@ -210,7 +218,7 @@ Lease Scheduler::grantLease(Task& task, JobEntry& job, const std::string& worker
     job.firstLeaseMs = now;
     job.tilesDoneAtFirstLease = job.tilesDone;
   }
-  if (store_) store_->insertLease(lease);
+  if (store_) leasesNotStored_.insert(lease.id);
   beginAttempt(lease);
   return lease;
 }
@@ -295,7 +303,19 @@ void Scheduler::releaseLease(const std::string& leaseId, const std::string& reas
     const Lease& remaining = leases_.at(leasesOfTask_.find(taskId)->second);
     backupCandidates_.insert({remaining.grantedMs, remaining.id});
   }
-  if (store_) store_->deleteLease(leaseId);
+  // A lease that ended before the periodic flush never reached the store.
+  if (store_ && leasesNotStored_.erase(leaseId) == 0) store_->deleteLease(leaseId);
+}
+
+void Scheduler::storeLeases() {
+  if (!store_ || leasesNotStored_.empty()) return;
+  StoreBatch batch(store_);
+  for (const std::string& leaseId : leasesNotStored_) {
+    const Lease& lease = leases_.at(leaseId);
+    store_->updateTask(tasks_.at(lease.taskId));
+    store_->insertLease(lease);
+  }
+  leasesNotStored_.clear();
 }
 
 void Scheduler::forgiveStall(int64_t now) {
@@ -361,11 +381,12 @@ void Scheduler::expireLeases() {
     const int64_t now = clock_.nowMs();
     expireLocked(now);
     lastTickMs_ = now;
+    storeLeases();
   }
   if (!store_) return;
-  // Commits the lease grants, which no answer waits for, outside the lock so that operations can
-  // join the commit. A failure is retried on the next call; the answers that needed the pending
-  // batches reported it.
+  // Commits the leases still held, which no answer waits for, outside the lock so that
+  // operations can join the commit. A failure is retried on the next call; the answers that needed
+  // the pending batches reported it.
   try {
     store_->sync();
   } catch (const StoreError& error) {

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "scheduler/clock.h"
@@ -111,6 +112,9 @@ class Scheduler {
  public:
   // `store` may be null (nothing persisted: benchmarks and some tests).
   Scheduler(const Clock& clock, JobStore* store, SchedulerOptions options = {});
+  // Queues the leases not stored yet, so that a master stopping in order keeps its workers'
+  // leases (the store, which outlives the scheduler, commits them when it closes).
+  ~Scheduler();
 
   // Rebuilds every job from the store after a restart: finished tasks stay finished, tasks of
   // lost leases are ready again, and leases still held by live workers keep running.
@@ -153,9 +157,9 @@ class Scheduler {
   // retried, false when its attempts are exhausted and the job failed. Throws LeaseRefused.
   bool fail(const std::string& leaseId, const std::string& error);
 
-  // Returns expired leases' tasks to the queue (each expiry counts as a failed attempt), and
-  // commits pending writes such as lease grants (logging a failure). The master calls it every
-  // 100 ms.
+  // Returns expired leases' tasks to the queue (each expiry counts as a failed attempt), stores
+  // the leases granted since the last call that are still held, and commits pending writes
+  // (logging a failure). The master calls it every 100 ms.
   void expireLeases();
 
   // Cancels a job: queued tasks are dropped, leased ones are told to stop. Throws JobNotFound.
@@ -251,6 +255,7 @@ class Scheduler {
   bool otherLeaseHolds(TaskId taskId) const;
   const Lease& validLease(const std::string& leaseId, int64_t now) const;
   void releaseLease(const std::string& leaseId, const std::string& reason);
+  void storeLeases();
   bool failLocked(Task& task, const std::string& workerId, const std::string& error,
                   bool withBackoff);
   bool forgiveExpiryLocked(const std::string& leaseId, const std::string& workerId);
@@ -280,6 +285,10 @@ class Scheduler {
   std::unordered_map<TaskId, std::vector<TaskId>> dependents_;
   std::unordered_map<TaskId, int> pendingDependencies_;
   std::unordered_map<std::string, Lease> leases_;
+  // Granted since the last expireLeases(), which stores those still held (with their task's
+  // Leased state). A lease that ends sooner costs the store nothing; one lost to a master crash
+  // only means its task is leased again after the restart (its result there is refused).
+  std::unordered_set<std::string> leasesNotStored_;
   std::unordered_multimap<TaskId, std::string> leasesOfTask_;
   // Leases that are their task's only one, oldest first: the candidates for a backup.
   std::set<std::pair<int64_t, std::string>> backupCandidates_;

@@ -98,12 +98,13 @@ void BM_ConcurrentCompletions(benchmark::State& state) {
     store = std::make_unique<SqliteJobStore>(
         directory / "jobs.db", SqliteJobStore::Options{.gatherLimit = std::chrono::microseconds(
                                                            storeKind == 2 ? 500 : 0)});
-  Scheduler scheduler(clock, store.get());
-  for (int j = 0; j < 4; ++j) scheduler.submit(bigJob(8));
+  // Destroyed before the store, which it hands its last leases to.
+  auto scheduler = std::make_unique<Scheduler>(clock, store.get());
+  for (int j = 0; j < 4; ++j) scheduler->submit(bigJob(8));
   std::vector<std::string> workerIds, held(workers);
   for (int i = 0; i < workers; ++i) {
     workerIds.push_back(fmt::format("w{}", i));
-    held[i] = scheduler.lease(workerIds[i])->lease.id;
+    held[i] = scheduler->lease(workerIds[i])->lease.id;
   }
   const int perThread = 24000 / threads;
   int64_t completed = 0;
@@ -118,8 +119,8 @@ void BM_ConcurrentCompletions(benchmark::State& state) {
       pool.emplace_back([&, t] {
         for (int n = 0; n < perThread; ++n) {
           const int w = t + (n % (workers / threads)) * threads;
-          scheduler.complete(held[w]);
-          auto grant = scheduler.lease(workerIds[w]);
+          scheduler->complete(held[w]);
+          auto grant = scheduler->lease(workerIds[w]);
           if (!grant) {
             empty = true;
             return;
@@ -141,6 +142,7 @@ void BM_ConcurrentCompletions(benchmark::State& state) {
   if (store)
     state.counters["tasks_per_commit"] =
         static_cast<double>(completed) / static_cast<double>(store->commits() - commitsBefore);
+  scheduler.reset();
   store.reset();
   std::filesystem::remove_all(directory);
 }

@@ -153,9 +153,10 @@ TEST(SqliteJobStore, UnopenablePathIsAClearError) {
 namespace tessera::scheduler {
 namespace {
 
-// A lease is stored lazily: a crash before the next commit forgets it (the task is leased
-// again), while every accepted result is committed before complete() returns.
-TEST_F(RestartTest, LeasesRideOnTheNextCommitAndResultsAreCommittedAtOnce) {
+// A lease is stored by the periodic flush, only if still held then: a crash before it forgets
+// the lease (the task is leased again), while every accepted result is committed before
+// complete() returns.
+TEST_F(RestartTest, LeasesAreStoredByTheFlushIfStillHeldAndResultsAreCommittedAtOnce) {
   SqliteJobStore store(database());
   Scheduler scheduler(clock, &store);
   scheduler.submit(testing::smallJob());
@@ -171,14 +172,24 @@ TEST_F(RestartTest, LeasesRideOnTheNextCommitAndResultsAreCommittedAtOnce) {
   {
     SqliteJobStore reader(database());
     const StoredState seen = reader.load();
-    ASSERT_EQ(seen.leases.size(), 1u);  // the second lease rode on the completion's commit
-    EXPECT_EQ(seen.leases[0].id, second->lease.id);
+    EXPECT_TRUE(seen.leases.empty());  // a lease that ended before the flush is never written
     EXPECT_EQ(seen.tasks[first->task.id - 1].state, TaskState::Done);
+    EXPECT_EQ(seen.tasks[second->task.id - 1].state, TaskState::Ready);
   }
   auto third = scheduler.lease("w");
-  scheduler.expireLeases();  // the master's periodic flush
+  scheduler.expireLeases();  // the master's periodic flush stores the leases still held
+  {
+    SqliteJobStore reader(database());
+    const StoredState seen = reader.load();
+    ASSERT_EQ(seen.leases.size(), 2u);
+    EXPECT_EQ(seen.tasks[second->task.id - 1].state, TaskState::Leased);
+    EXPECT_EQ(seen.tasks[third->task.id - 1].state, TaskState::Leased);
+  }
+  scheduler.complete(second->lease.id);  // a stored lease is deleted with its completion
   SqliteJobStore reader(database());
-  EXPECT_EQ(reader.load().leases.size(), 2u);
+  const StoredState seen = reader.load();
+  ASSERT_EQ(seen.leases.size(), 1u);
+  EXPECT_EQ(seen.leases[0].id, third->lease.id);
 }
 
 }  // namespace

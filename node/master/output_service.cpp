@@ -7,6 +7,16 @@
 #include "renderer/util/confined_path.h"
 
 namespace tessera::node {
+namespace {
+
+// A job's record and the frame files it has finished, which are all a client may list or fetch.
+std::pair<scheduler::JobRecord, std::vector<std::string>> finishedOutputs(
+    MasterCore& core, const std::string& jobId) {
+  const auto status = core.scheduler().status(jobId);
+  return {core.scheduler().job(jobId), {status.outputs().begin(), status.outputs().end()}};
+}
+
+}  // namespace
 
 grpc::Status JobService::ListOutputs(grpc::ServerContext* context,
                                      const v1::ListOutputsRequest* request,
@@ -14,9 +24,7 @@ grpc::Status JobService::ListOutputs(grpc::ServerContext* context,
   if (auto status = authorizeCall(*context, core_.options().clientToken, "client"); !status.ok())
     return status;
   try {
-    const auto job = core_.scheduler().job(request->job_id());
-    const auto status = core_.scheduler().status(request->job_id());
-    const std::vector<std::string> outputs(status.outputs().begin(), status.outputs().end());
+    const auto [job, outputs] = finishedOutputs(core_, request->job_id());
     for (auto& file : core_.outputs().list(job, outputs)) *response->add_files() = std::move(file);
     return grpc::Status::OK;
   } catch (const scheduler::JobNotFound& missing) {
@@ -32,9 +40,7 @@ grpc::Status JobService::FetchOutput(grpc::ServerContext* context,
   if (auto status = authorizeCall(*context, core_.options().clientToken, "client"); !status.ok())
     return status;
   try {
-    const auto job = core_.scheduler().job(request->job_id());
-    const auto status = core_.scheduler().status(request->job_id());
-    const std::vector<std::string> outputs(status.outputs().begin(), status.outputs().end());
+    const auto [job, outputs] = finishedOutputs(core_, request->job_id());
     v1::FetchOutputResponse message;
     core_.outputs().stream(job, outputs, request->path(), request->offset(),
                            core_.options().limits.maxChunkBytes,

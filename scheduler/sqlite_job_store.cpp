@@ -138,6 +138,7 @@ void SqliteJobStore::beginBatch() {
   ++batchDepth_;
 }
 
+// Nested batches end with the outermost one.
 void SqliteJobStore::commitBatch() {
   std::lock_guard lock(pendingMutex_);
   if (--batchDepth_ > 0) return;

@@ -1,14 +1,16 @@
 """The units in deploy/systemd as systemd itself reads them: `systemd-analyze verify` finds no
 problem, `systemd-analyze security --offline=true` rates each at most 4.0, ExecStart uses only
 flags the built binary has, the user and folders the units need are made by the sysusers.d
-and tmpfiles.d files, master and worker read separate token files, and workers run at Nice 19.
-Skipped (with the reason) only when systemd-analyze is not installed."""
+and tmpfiles.d files (run for real into a scratch root), master and worker read separate token
+files, and workers run at Nice 19. The systemd parts are skipped (with the reason) only when the
+systemd tools are not installed."""
 
 import argparse
 import glob
 import os
 import re
 import shutil
+import stat
 import subprocess
 import sys
 import tempfile
@@ -20,6 +22,8 @@ ARGS = None
 MAX_EXPOSURE = 4.0
 INSTALLED_BINARY = "/usr/local/bin/tessera"
 ANALYZE = shutil.which("systemd-analyze")
+SYSUSERS = shutil.which("systemd-sysusers")
+TMPFILES = shutil.which("systemd-tmpfiles")
 
 
 def read_unit(path):
@@ -106,6 +110,46 @@ class SystemdUnits(unittest.TestCase):
                     self.assertIn(command[command.index(flag) + 1], folders, flag)
             for env_file in service["EnvironmentFile"]:
                 self.assertIn(os.path.dirname(env_file.lstrip("-")), folders, env_file)
+
+    @unittest.skipUnless(SYSUSERS and TMPFILES,
+                         "systemd-sysusers or systemd-tmpfiles is not installed (Debian package "
+                         "systemd)")
+    def test_sysusers_and_tmpfiles_create_them_in_a_scratch_root(self):
+        # What the install steps do, into an empty root: the user exists afterwards, and each
+        # folder a unit writes or reads its tokens from exists with the owner and mode it needs.
+        with tempfile.TemporaryDirectory() as root:
+            for kind, name in (("sysusers.d", "tessera.sysusers.conf"),
+                               ("tmpfiles.d", "tessera.tmpfiles.conf")):
+                os.makedirs(os.path.join(root, "etc", kind))
+                shutil.copy(os.path.join(ARGS.units, name),
+                            os.path.join(root, "etc", kind, "tessera.conf"))
+            for command in ([SYSUSERS, f"--root={root}"], [TMPFILES, f"--root={root}", "--create"]):
+                result = subprocess.run(command, capture_output=True, text=True, timeout=60)
+                self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+            with open(os.path.join(root, "etc", "passwd")) as text:
+                users = {f[0]: int(f[2]) for f in (line.split(":") for line in text)}
+            with open(os.path.join(root, "etc", "group")) as text:
+                groups = {f[0]: int(f[2]) for f in (line.split(":") for line in text)}
+            for unit in units():
+                service = read_unit(unit)
+                user, group = service["User"][0], service["Group"][0]
+                self.assertIn(user, users, unit)
+                self.assertIn(group, groups, unit)
+                command = service["ExecStart"][0].split()
+                written = " ".join(service.get("ReadWritePaths", [])).split()
+                if "--output-root" in command:
+                    written.append(command[command.index("--output-root") + 1])
+                for path in written:
+                    info = os.stat(root + path)
+                    self.assertEqual(info.st_uid, users[user], f"{unit}: {path} owner")
+                    self.assertTrue(info.st_mode & stat.S_IWUSR, f"{unit}: {path} writable")
+                if "--asset-root" in command:
+                    info = os.stat(root + command[command.index("--asset-root") + 1])
+                    self.assertTrue(info.st_gid == groups[group] or info.st_mode & stat.S_IROTH)
+                for env_file in service["EnvironmentFile"]:
+                    info = os.stat(root + os.path.dirname(env_file.lstrip("-")))
+                    self.assertEqual(info.st_gid, groups[group], f"{env_file}: folder group")
+                    self.assertEqual(info.st_mode & 0o007, 0, f"{env_file}: others get nothing")
 
     def test_separate_token_files_and_a_niced_worker(self):
         master = read_unit(os.path.join(ARGS.units, "tessera-master.service"))

@@ -62,6 +62,7 @@ add_subdirectory(proto)
 add_subdirectory(renderer)
 add_subdirectory(scheduler)
 add_subdirectory(node)
+add_subdirectory(python)  # the Python client package, generated from proto/
 
 include(CTest)
 if(BUILD_TESTING)

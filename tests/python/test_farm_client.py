@@ -1,0 +1,278 @@
+"""The Python client against a real master and worker on 127.0.0.1 (conftest.py): a scene with
+an OBJ, its MTL, a texture and an environment map is submitted from a directory the master knows
+nothing of, renders to DONE, and its frames come back byte-identical to what `tessera fetch`
+fetches and to what `tessera submit` of the same scene renders; jobs, workers, job control,
+a wrong token and bad input behave as the C++ client does."""
+
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+from google.protobuf import text_format
+
+import tessera
+from tessera import errors
+from conftest import CLIENT_TOKEN
+
+OBJ = """mtllib missing.mtl block.mtl
+v -0.5 0 0
+v 0.5 0 0
+v 0.5 1 0
+v -0.5 1 0
+vt 0 0
+vt 1 0
+vt 1 1
+vt 0 1
+usemtl painted
+f 1/1 2/2 3/3
+f 1/1 3/3 4/4
+"""
+MTL = """# the texture's path is relative to the OBJ
+newmtl painted
+Kd 0.6 0.6 0.6
+map_Kd -clamp on maps/sky.hdr
+"""
+
+
+def write_scene(directory, source_dir):
+    """scenes/motion-blur.txtpb made tiny (48x32) plus a textured OBJ block and an environment
+    map; the texture and the map are the same bytes under two paths."""
+    scene = tessera.load_scene(os.path.join(source_dir, "scenes", "motion-blur.txtpb"))
+    scene.camera.width, scene.camera.height = 48, 32
+    scene.render.samples_per_pixel = 4
+    block = scene.objects.add(name="block", material="post")
+    block.mesh.path = "mesh/block.obj"
+    scene.environment.map = "env/sky.hdr"
+    scene.environment.intensity_scale = 0.3
+    os.makedirs(os.path.join(directory, "mesh", "maps"))
+    os.makedirs(os.path.join(directory, "env"))
+    with open(os.path.join(directory, "mesh", "block.obj"), "w") as stream:
+        stream.write(OBJ)
+    with open(os.path.join(directory, "mesh", "block.mtl"), "w") as stream:
+        stream.write(MTL)
+    sky = os.path.join(source_dir, "scenes", "env_sky.hdr")
+    shutil.copy(sky, os.path.join(directory, "mesh", "maps", "sky.hdr"))
+    shutil.copy(sky, os.path.join(directory, "env", "sky.hdr"))
+    path = os.path.join(directory, "scene.txtpb")
+    with open(path, "w") as stream:
+        stream.write(text_format.MessageToString(scene))
+    return path
+
+
+def sha256(path):
+    with open(path, "rb") as stream:
+        return hashlib.sha256(stream.read()).hexdigest()
+
+
+def tree(directory):
+    """{relative path: bytes} of every file beneath `directory`."""
+    files = {}
+    for parent, _, names in os.walk(directory):
+        for name in names:
+            with open(os.path.join(parent, name), "rb") as stream:
+                files[os.path.relpath(os.path.join(parent, name), directory)] = stream.read()
+    return files
+
+
+@pytest.fixture
+def farm(farm_processes):
+    with tessera.Farm(farm_processes.address, CLIENT_TOKEN) as client:
+        yield client
+
+
+def test_scene_files_follow_the_obj_and_its_mtl(tmp_path, source_dir):
+    scene = tessera.load_scene(write_scene(str(tmp_path), source_dir))
+    files = tessera.scene_files(scene, str(tmp_path))
+    assert [f.path for f in files] == ["mesh/block.obj", "mesh/block.mtl", "mesh/maps/sky.hdr",
+                                       "env/sky.hdr"]
+    assert files[2].field == "objects[3] ('block').mesh 'mesh/block.obj' material 'painted'.map_kd"
+    assert files[3].field == "environment.map"
+
+
+def write_tricky_mesh(directory):
+    """An OBJ whose MTL libraries and maps use what tinyobjloader reads: several names on one
+    `mtllib` line (the first that exists counts), an escaped space, texture options before a
+    file name with a space, every map statement, a map before the first `newmtl` (dropped).
+    Every file has its own bytes, so a file one list lacks cannot hide behind another's hash."""
+    files = {
+        "models/a.obj": "mtllib nothere.mtl lib\\ one.mtl\nmtllib second.mtl\n"
+                        "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m1\nf 1 2 3\n",
+        "models/lib one.mtl": "map_Kd ignored.png\nnewmtl m1\n"
+                              "map_Kd -o 0 0 0 -bm 0.5 maps/kd file.png\n"
+                              "map_bump -bm 2 maps/bump.png\n",
+        "models/second.mtl": "newmtl m2\n  norm maps/n.png  \r\nbump maps/b2.png\n"
+                             "map_Ns maps/ns.png\nmap_Ks ../models/maps/ks.png\n",
+        "tex/spec.png": "",
+    }
+    for name in ("kd file", "bump", "n", "b2", "ns", "ks"):
+        files[f"models/maps/{name}.png"] = ""
+    for path, text in files.items():
+        os.makedirs(os.path.dirname(os.path.join(directory, path)), exist_ok=True)
+        with open(os.path.join(directory, path), "w", newline="") as stream:
+            stream.write(text or f"bytes of {path}")
+    scene = tessera.scene_pb2.Scene()
+    scene.camera.width, scene.camera.height, scene.camera.fov_degrees = 8, 8, 40
+    scene.camera.position.z = 3
+    scene.materials.add(name="shiny", map_ks="tex/spec.png")
+    scene.objects.add(name="a", material="shiny").mesh.path = "models/a.obj"
+    path = os.path.join(directory, "tricky.txtpb")
+    with open(path, "w") as stream:
+        stream.write(text_format.MessageToString(scene))
+    return path
+
+
+def test_the_file_list_agrees_with_the_cli(farm, farm_processes, tmp_path):
+    scene_path = write_tricky_mesh(str(tmp_path))
+    scene = tessera.load_scene(scene_path)
+    assert [f.path for f in tessera.scene_files(scene, str(tmp_path))] == [
+        "models/a.obj", "models/lib one.mtl", "models/second.mtl", "models/maps/kd file.png",
+        "models/maps/bump.png", "models/maps/ks.png", "models/maps/ns.png", "models/maps/b2.png",
+        "models/maps/n.png", "tex/spec.png"]
+    report = farm.upload_assets(scene, str(tmp_path))
+    assert (report.files, report.uploaded) == (10, 10)
+    # `tessera submit` lists the same files with the renderer's code and finds all on the master.
+    submitted = farm_processes.tessera("submit", scene_path, "-o", "tricky/t.exr")
+    assert submitted.returncode == 0, submitted.stderr
+    assert "10 scene file(s): 0 uploaded" in submitted.stderr
+    farm.cancel(submitted.stdout.strip())
+
+
+def test_submit_renders_done_and_fetch_matches_the_cli(farm, farm_processes, tmp_path,
+                                                       source_dir):
+    scene = write_scene(str(tmp_path / "artist"), source_dir)
+    uploaded = tessera.UploadReport()
+    job = farm.submit(scene, output="py/blur.####.exr", frames="0-1", upload_report=uploaded)
+    # Four files; the texture and the environment map are the same bytes, uploaded once.
+    assert (uploaded.files, uploaded.uploaded) == (4, 3)
+    assert uploaded.bytes_uploaded == sum(
+        os.path.getsize(os.path.join(tmp_path, "artist", p))
+        for p in ("mesh/block.obj", "mesh/block.mtl", "env/sky.hdr"))
+
+    events = list(farm.watch(job, interval=0.2))
+    final = events[-1]
+    assert final.state == tessera.JobState.Value("JOB_DONE"), tessera.describe(final)
+    assert (final.frames_done, final.frame_count) == (2, 2)
+    assert final.tiles_done == final.tiles_total > 0
+    assert all(e.state != tessera.JobState.Value("JOB_DONE") for e in events[:-1])
+    assert [e.tiles_done for e in events] == sorted(e.tiles_done for e in events)
+
+    report = farm.fetch(job, tmp_path / "python")
+    outputs = farm.outputs(job)
+    assert sorted(o.kind for o in outputs) == ["frame", "frame", "preview", "preview"]
+    assert len(report.fetched) == 4 and not report.skipped
+    for output in outputs:
+        assert sha256(tmp_path / "python" / output.path) == output.content_hash
+    cli = farm_processes.tessera("fetch", job, "-o", str(tmp_path / "cli"))
+    assert cli.returncode == 0, cli.stderr
+    fetched = tree(tmp_path / "python")
+    assert set(fetched) == {"py/blur.0000.exr", "py/blur.0001.exr", "py/blur.0000.png",
+                            "py/blur.0001.png"}
+    assert fetched == tree(tmp_path / "cli")
+    again = farm.fetch(job, tmp_path / "python")
+    assert (len(again.fetched), len(again.skipped), again.bytes_received) == (0, 4, 0)
+
+    # `tessera submit` of the same scene finds every file it needs already uploaded (the two
+    # lists agree) and renders the same frames, bit for bit.
+    submitted = farm_processes.tessera("submit", scene, "-o", "cli/blur.####.exr", "--frames",
+                                       "0-1", "--watch", "--fetch", str(tmp_path / "cli-job"))
+    assert submitted.returncode == 0, submitted.stdout + submitted.stderr
+    assert "4 scene file(s): 0 uploaded" in submitted.stderr
+    rendered_by_cli = tree(tmp_path / "cli-job")
+    for frame in ("0000", "0001"):
+        assert fetched[f"py/blur.{frame}.exr"] == rendered_by_cli[f"cli/blur.{frame}.exr"]
+
+    listed = {status.job_id: status for status in farm.jobs()}
+    assert listed[job].state == tessera.JobState.Value("JOB_DONE")
+    assert listed[job].name == "scene.txtpb"
+    assert job not in {status.job_id for status in farm.jobs(include_finished=False)}
+    workers = farm.workers()
+    assert len(workers) == 1
+    assert workers[0].tiles_done >= final.tiles_total
+    assert workers[0].hostname == os.uname().nodename
+    assert workers[0].threads == 1
+
+
+def test_pause_resume_and_cancel(farm, tmp_path, source_dir):
+    scene = tessera.load_scene(os.path.join(source_dir, "scenes", "motion-blur.txtpb"))
+    job = farm.submit(scene, name="control", output="control/blur.exr", resolution=(96, 64),
+                      tile_size=16, scene_dir=tmp_path)
+    paused = farm.pause(job)
+    assert paused.state == tessera.JobState.Value("JOB_PAUSED")
+    assert farm.pause(job).state == tessera.JobState.Value("JOB_PAUSED")  # idempotent
+    assert farm.status(job).state == tessera.JobState.Value("JOB_PAUSED")
+    resumed = farm.resume(job)
+    assert resumed.state in (tessera.JobState.Value("JOB_QUEUED"),
+                             tessera.JobState.Value("JOB_RUNNING"))
+    cancelled = farm.cancel(job)
+    assert cancelled.state == tessera.JobState.Value("JOB_CANCELLED")
+    assert farm.wait(job).state == tessera.JobState.Value("JOB_CANCELLED")
+    assert farm.retry(job).state in (tessera.JobState.Value("JOB_QUEUED"),
+                                     tessera.JobState.Value("JOB_RUNNING"))
+    farm.cancel(job)
+
+
+def test_a_wrong_token_is_refused_and_never_shown(farm_processes):
+    wrong = "not-the-client-token-1234"
+    with tessera.Farm(farm_processes.address, wrong) as client:
+        assert wrong not in repr(client)
+        with pytest.raises(errors.AuthenticationError) as refused:
+            client.jobs()
+    assert refused.value.call == "ListJobs"
+    assert "wrong client token" in str(refused.value)
+    assert wrong not in str(refused.value) and CLIENT_TOKEN not in str(refused.value)
+
+
+def test_bad_input_names_the_file_or_field(farm, tmp_path, source_dir):
+    missing = tmp_path / "nowhere" / "shot.txtpb"
+    with pytest.raises(tessera.SceneError, match=f"{missing}: no such scene file"):
+        farm.submit(missing)
+    broken = tmp_path / "broken.txtpb"
+    broken.write_text("camera {\n  width: wide\n}\n")
+    with pytest.raises(tessera.SceneError, match=r"broken.txtpb:2:\d+"):
+        farm.submit(broken)
+    # A texture the scene names but the directory lacks: named by its scene field, nothing sent.
+    scene = tessera.load_scene(os.path.join(source_dir, "scenes", "motion-blur.txtpb"))
+    scene.materials[0].map_kd = "maps/floor.png"
+    with pytest.raises(tessera.SceneError, match=r"materials\[0\] \('floor'\)\.map_kd: "
+                                                 r"'maps/floor.png' does not exist"):
+        farm.submit(scene, scene_dir=tmp_path)
+    scene = tessera.load_scene(os.path.join(source_dir, "scenes", "motion-blur.txtpb"))
+    scene.environment.map = "../outside.hdr"
+    (tmp_path / "outside.hdr").write_bytes(b"x")
+    os.makedirs(tmp_path / "inside")
+    with pytest.raises(tessera.SceneError, match=r"environment.map: '../outside.hdr' leaves"):
+        farm.submit(scene, scene_dir=tmp_path / "inside")
+    # The master's refusal keeps its message, which names the field.
+    with pytest.raises(errors.InvalidArgumentError, match="spec.output_pattern"):
+        farm.submit(os.path.join(source_dir, "scenes", "motion-blur.txtpb"), output="shot.png")
+    with pytest.raises(errors.NotFoundError):
+        farm.status("j-999999")
+    with pytest.raises(ValueError, match="frame spec part '3-1'"):
+        farm.submit(os.path.join(source_dir, "scenes", "motion-blur.txtpb"), frames="1,3-1")
+
+
+def test_frame_specs_as_the_cli_reads_them():
+    assert tessera.parse_frame_spec("1-10,20-30x2") == list(range(1, 11)) + list(range(20, 31, 2))
+    assert tessera.parse_frame_spec(" 1, 5 ,9") == [1, 5, 9]
+    assert tessera.parse_frame_spec("-3--1") == [-3, -2, -1]
+    for spec, message in (("1-10x0", "step must be at least 1"), ("1,,2", "empty part"),
+                          ("1-5,3", "frame 3 is already named by '1-5'"), ("a", "'a'")):
+        with pytest.raises(ValueError, match=message):
+            tessera.parse_frame_spec(spec)
+
+
+def test_the_documented_example_runs(farm_processes, tmp_path, source_dir):
+    example = os.path.join(source_dir, "python", "examples", "submit_and_fetch.py")
+    scene = os.path.join(source_dir, "scenes", "motion-blur.txtpb")
+    run = subprocess.run(
+        [sys.executable, example, "--master", farm_processes.address, scene, "--frames", "3",
+         "--res", "32x24", "--pattern", "example/blur.####.exr", "-o", str(tmp_path)],
+        env=farm_processes.environment, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "DONE 1/1 tiles, 1/1 frames" in run.stdout
+    assert "2 fetched, 0 already present" in run.stdout
+    assert os.path.getsize(tmp_path / "example" / "blur.0003.exr") > 0
+    assert CLIENT_TOKEN not in run.stdout + run.stderr

@@ -310,6 +310,15 @@ class Farm:
     def retry(self, job):
         return self._call("RetryJob", farm_pb2.RetryJobRequest(job_id=job)).status
 
+    def requeue(self, job, frame=None, tile=None, task_id=None):
+        """Renders a frame (or with `tile` one tile of it, or one task by id) again, then
+        assembles the frame again. Returns the RequeueResponse (status, tasks_requeued)."""
+        request = farm_pb2.RequeueRequest(job_id=job)
+        for field, value in (("frame", frame), ("tile", tile), ("task_id", task_id)):
+            if value is not None:
+                setattr(request, field, value)
+        return self._call("Requeue", request)
+
     def set_priority(self, job, priority):
         request = farm_pb2.SetPriorityRequest(job_id=job, priority=priority)
         return self._call("SetPriority", request).status

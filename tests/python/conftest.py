@@ -2,6 +2,7 @@
 port, written to its port file) with one `tessera worker`, started once for the session and
 stopped with SIGTERM at its end. Tokens reach both through the environment, never argv."""
 
+import contextlib
 import os
 import shutil
 import signal
@@ -16,7 +17,9 @@ WORKER_TOKEN = "python-test-worker-token"
 
 
 class ProcessFarm:
-    def __init__(self, binary, root):
+    """`tls`: (certificate, key) PEM files the master serves TLS with. `worker`: start one."""
+
+    def __init__(self, binary, root, tls=None, worker=True):
         self.binary = binary
         self.root = root
         self.assets = os.path.join(root, "master-assets")  # empty: scenes come by upload
@@ -26,12 +29,19 @@ class ProcessFarm:
                                 TESSERA_WORKER_TOKEN=WORKER_TOKEN)
         self.processes = []
         port_file = os.path.join(root, "port")
-        self._start("master", ["master", "--listen", "127.0.0.1:0", "--data",
-                               os.path.join(root, "data"), "--output-root", self.output_root,
-                               "--asset-root", self.assets, "--port-file", port_file])
-        self.address = "127.0.0.1:" + self._wait_for(port_file)
-        self._start("worker", ["worker", "--master", self.address, "--threads", "1", "--cache",
-                               os.path.join(root, "cache")])
+        tls_args = ["--tls-cert", tls[0], "--tls-key", tls[1]] if tls else []
+        try:
+            self._start("master", ["master", "--listen", "127.0.0.1:0", "--data",
+                                   os.path.join(root, "data"), "--output-root", self.output_root,
+                                   "--asset-root", self.assets, "--port-file", port_file] +
+                        tls_args)
+            self.address = "127.0.0.1:" + self._wait_for(port_file)
+            if worker:
+                self._start("worker", ["worker", "--master", self.address, "--threads", "1",
+                                       "--cache", os.path.join(root, "cache")])
+        except BaseException:
+            self.stop()
+            raise
 
     def _start(self, name, args):
         log = open(os.path.join(self.root, name + ".log"), "wb")
@@ -68,19 +78,44 @@ class ProcessFarm:
                 process.wait()
 
 
-@pytest.fixture(scope="session")
-def farm_processes():
+def tessera_binary():
     binary = os.environ.get("TESSERA_BINARY")
     if not binary or not os.access(binary, os.X_OK):
         pytest.fail("TESSERA_BINARY must name the built tessera binary (ctest sets it)")
+    return binary
+
+
+@contextlib.contextmanager
+def process_farm(**options):
     root = tempfile.mkdtemp(prefix="tessera-python-")
-    farm = ProcessFarm(binary, root)
+    farm = None
     try:
+        farm = ProcessFarm(tessera_binary(), root, **options)
         yield farm
     finally:
-        farm.stop()
+        if farm:
+            farm.stop()
         if not os.environ.get("TESSERA_KEEP_TEST_DIR"):  # set it to read the logs afterwards
             shutil.rmtree(root, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def farm_processes():
+    with process_farm() as farm:
+        yield farm
+
+
+@pytest.fixture
+def tls_farm(tmp_path):
+    """A master alone serving TLS with a self-signed certificate for 127.0.0.1 (made with the
+    openssl command, as tests/farm/farm_tls_test.cpp makes it); yields it and the certificate."""
+    cert, key = str(tmp_path / "cert.pem"), str(tmp_path / "key.pem")
+    subprocess.run(["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "1",
+                    "-subj", "/CN=localhost", "-addext",
+                    "subjectAltName=DNS:localhost,IP:127.0.0.1", "-keyout", key, "-out", cert],
+                   check=True, capture_output=True, timeout=60)
+    with process_farm(tls=(cert, key), worker=False) as farm:
+        yield farm, cert
 
 
 @pytest.fixture

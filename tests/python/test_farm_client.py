@@ -9,12 +9,16 @@ import os
 import shutil
 import subprocess
 import sys
+import time
+from concurrent import futures
 
+import grpc
 import pytest
 from google.protobuf import text_format
 
 import tessera
 from tessera import errors
+from tessera.v1 import farm_pb2, farm_pb2_grpc
 from conftest import CLIENT_TOKEN
 
 OBJ = """mtllib missing.mtl block.mtl
@@ -276,3 +280,76 @@ def test_the_documented_example_runs(farm_processes, tmp_path, source_dir):
     assert "2 fetched, 0 already present" in run.stdout
     assert os.path.getsize(tmp_path / "example" / "blur.0003.exr") > 0
     assert CLIENT_TOKEN not in run.stdout + run.stderr
+
+
+def test_fetch_resumes_a_partial_download_and_replaces_a_corrupt_one(farm, tmp_path, source_dir):
+    job = farm.submit(os.path.join(source_dir, "scenes", "motion-blur.txtpb"),
+                      output="resume/blur.exr", frames=[5], resolution=(40, 30), preview=False)
+    assert farm.wait(job, interval=0.2).state == tessera.JobState.Value("JOB_DONE")
+    (output,) = farm.outputs(job)
+    whole = farm.fetch(job, tmp_path / "whole")
+    assert whole.bytes_received == output.size
+    frame = (tmp_path / "whole" / output.path).read_bytes()
+
+    target = tmp_path / "partial" / output.path
+    os.makedirs(target.parent)
+    (target.parent / (target.name + ".part")).write_bytes(frame[:100])
+    resumed = farm.fetch(job, tmp_path / "partial")
+    assert resumed.bytes_received == output.size - 100  # only the rest was sent
+    assert target.read_bytes() == frame
+    assert not (target.parent / (target.name + ".part")).exists()
+
+    # A partial download whose bytes are wrong hashes wrong once, and is fetched again whole.
+    target = tmp_path / "corrupt" / output.path
+    os.makedirs(target.parent)
+    (target.parent / (target.name + ".part")).write_bytes(b"\0" * 100)
+    repaired = farm.fetch(job, tmp_path / "corrupt")
+    assert repaired.bytes_received == output.size - 100 + output.size
+    assert target.read_bytes() == frame
+
+    # A frame rendered again is fetched again only if its bytes changed: requeued, it renders
+    # the same pixels, so the copy already here is kept.
+    requeued = farm.requeue(job, frame=5)
+    assert requeued.tasks_requeued == 2  # 40x30 in 32-pixel tiles
+    assert farm.wait(job, interval=0.2).state == tessera.JobState.Value("JOB_DONE")
+    again = farm.fetch(job, tmp_path / "whole")
+    assert (len(again.fetched), len(again.skipped)) == (0, 1)
+
+
+def test_tls_with_the_masters_certificate(tls_farm, tmp_path):
+    farm_process, certificate = tls_farm
+    with tessera.Farm(farm_process.address, CLIENT_TOKEN, tls_ca=certificate) as farm:
+        assert farm.jobs() == [] and farm.workers() == []
+    with tessera.Farm(farm_process.address, CLIENT_TOKEN, timeout=5) as plaintext:
+        with pytest.raises(errors.UnavailableError):
+            plaintext.jobs()
+    not_pem = tmp_path / "not.pem"
+    not_pem.write_text("hello")
+    with pytest.raises(ValueError, match="tls_ca: .*not.pem is not a PEM file"):
+        tessera.Farm(farm_process.address, CLIENT_TOKEN, tls_ca=not_pem)
+
+
+class SilentMaster(farm_pb2_grpc.JobServiceServicer):
+    """Sends one progress event, then nothing, as a master whose network went away would."""
+
+    def WatchJob(self, request, context):
+        yield farm_pb2.WatchJobResponse(status=farm_pb2.JobStatus(
+            job_id=request.job_id, state=farm_pb2.JOB_RUNNING))
+        while context.is_active():
+            time.sleep(0.02)
+
+
+def test_watch_gives_up_on_a_silent_master():
+    server = grpc.server(futures.ThreadPoolExecutor(max_workers=2))
+    farm_pb2_grpc.add_JobServiceServicer_to_server(SilentMaster(), server)
+    port = server.add_insecure_port("127.0.0.1:0")
+    server.start()
+    try:
+        with tessera.Farm(f"127.0.0.1:{port}", "token", timeout=0.5) as farm:
+            events = []
+            with pytest.raises(errors.DeadlineExceededError, match="no word from the master"):
+                for status in farm.watch("j-1", interval=0.1):
+                    events.append(status)
+            assert [e.state for e in events] == [farm_pb2.JOB_RUNNING]
+    finally:
+        server.stop(0)

@@ -28,14 +28,16 @@ foreach(_proto ${_protos})
   list(APPEND _outputs ${_generated})
 endforeach()
 set(_v1_init ${CMAKE_CURRENT_BINARY_DIR}/tessera/v1/__init__.py)
-add_custom_command(OUTPUT ${_v1_init} COMMAND ${CMAKE_COMMAND} -E touch ${_v1_init})
+add_custom_command(OUTPUT ${_v1_init}
+                   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/tessera/v1
+                   COMMAND ${CMAKE_COMMAND} -E touch ${_v1_init})
 list(APPEND _outputs ${_v1_init})
 file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tessera/*.py)
 foreach(_source ${_sources})
   get_filename_component(_name ${_source} NAME)
   set(_copy ${CMAKE_CURRENT_BINARY_DIR}/tessera/${_name})
   add_custom_command(OUTPUT ${_copy} COMMAND ${CMAKE_COMMAND} -E copy ${_source} ${_copy}
-                     DEPENDS ${_source})
+                     DEPENDS ${_source})  # copy creates the directory
   list(APPEND _outputs ${_copy})
 endforeach()
 add_custom_target(tessera_python ALL DEPENDS ${_outputs})

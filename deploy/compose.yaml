@@ -1,12 +1,16 @@
 # A whole farm on one machine from the image: a master with a persistent job store and three
 # workers, on the host network. deploy/test-compose.sh runs it end to end; by hand:
-#   TESSERA_TOKENS=DIR podman-compose -f deploy/compose.yaml up -d
+#   TESSERA_TOKENS=DIR podman-compose --podman-path deploy/podman-host-network.sh \
+#     -f deploy/compose.yaml up -d
+# (the wrapper works around Debian 12's podman-compose 1.0.3, which cannot start host-network
+# containers; a newer podman-compose or docker compose needs no --podman-path).
 # DIR holds two token files (KEY=value lines, mode 0600): client.env with TESSERA_CLIENT_TOKEN
 # and worker.env with TESSERA_WORKER_TOKEN. The master reads both; workers only theirs.
 # Frames land in TESSERA_OUTPUT (a host folder writable by uid 10001); scenes and their assets
 # are read from TESSERA_SCENES. The master listens on TESSERA_HOST:TESSERA_PORT, loopback by
 # default: give TESSERA_HOST=0.0.0.0 to let other machines in (and see docs/DEPLOY.md on TLS).
-# There is no web monitor yet, so the only port is the gRPC API.
+# There is no web monitor yet, so the only port is the gRPC API. The health checks run on the
+# engine's schedule (podman needs systemd for that; without it, `podman healthcheck run NAME`).
 name: tessera
 
 x-common: &common

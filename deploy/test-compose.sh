@@ -1,12 +1,15 @@
 #!/bin/sh
 # The compose farm end to end on this machine: builds the image (base made by debootstrap, no
 # public registry), starts deploy/compose.yaml (a master and three workers on the host network),
-# submits a 12-frame job from the host, kills a worker container while the job runs, checks that
-# the job still finishes with every frame and that a frame's pixels equal an in-process render,
-# restarts the master and finds the job in its persistent store, then tears everything down.
-#   sh deploy/test-compose.sh        (as root, after sh deploy/build.sh; ~2-4 min with warm caches)
-# Installs podman, podman-compose, runc and debootstrap if they are missing. Not part of CI.
-# TESSERA_SKIP_BUILD=1 uses an existing $TESSERA_IMAGE instead of building it.
+# submits a 12-frame job from the host, kills a worker container's process while the job runs,
+# checks that the job still finishes with every frame, that a frame's pixels equal an in-process
+# render and that the fetched frames equal the written ones, that the killed worker was restarted
+# by its restart policy, restarts the master and finds the job in its persistent store, then
+# tears everything down.
+#   sh deploy/test-compose.sh        (as root, after sh deploy/build.sh)
+# Installs podman, podman-compose, runc and debootstrap if they are missing. Not part of CI: a
+# cold image build compiles the whole project in a container. TESSERA_SKIP_BUILD=1 uses an
+# existing $TESSERA_IMAGE instead of building it.
 set -eu
 cd "$(dirname "$0")/.."
 REPO=$(pwd)
@@ -47,7 +50,13 @@ export TESSERA_SCENES="$REPO/scenes" TESSERA_HOST=127.0.0.1 TESSERA_PORT="$(free
 export TESSERA_WORKER1_HEALTH="$(free_port)" TESSERA_WORKER2_HEALTH="$(free_port)"
 export TESSERA_WORKER3_HEALTH="$(free_port)"
 MASTER="127.0.0.1:$TESSERA_PORT"
-compose() { podman-compose -p "$PROJECT" -f "$REPO/deploy/compose.yaml" "$@"; }
+# Debian 12's podman-compose 1.0.3 puts host-network containers on its project network as well;
+# the wrapper takes that back out (see it). With a newer podman-compose it changes nothing.
+compose() {
+  podman-compose --podman-path "$REPO/deploy/podman-host-network.sh" -p "$PROJECT" \
+    -f "$REPO/deploy/compose.yaml" "$@"
+}
+container() { echo "${PROJECT}_$1_1"; }
 
 cleanup() {
   status=$?
@@ -56,9 +65,11 @@ cleanup() {
       echo "--- ${PROJECT}_${name}_1 log (last lines)"
       podman logs --tail 15 "${PROJECT}_${name}_1" 2>&1 || true
     done
+    [ -f "$WORK/up.log" ] && { echo "--- podman-compose up (last lines)"; tail -20 "$WORK/up.log"; }
   fi
   compose down -v >/dev/null 2>&1 || true
   podman volume rm -f "${PROJECT}_tessera-data" >/dev/null 2>&1 || true
+  podman network rm -f "${PROJECT}_default" >/dev/null 2>&1 || true
   rm -rf "$WORK"
   say "torn down (exit $status)"
 }
@@ -74,9 +85,12 @@ else
   CCACHE_HOST_DIR=${CCACHE_HOST_DIR:-$(ccache -k cache_dir 2>/dev/null || echo "$HOME/.cache/ccache")}
   mkdir -p "$CCACHE_HOST_DIR"
   BUILD_START=$(date +%s)
-  podman build -q --format docker --network host -v "$CCACHE_HOST_DIR:/ccache:z" \
-    -f deploy/Containerfile -t "$IMAGE" . >/dev/null
-  say "image built in $(($(date +%s) - BUILD_START)) s"
+  # Niced: the builder compiles the whole project, with the host's ccache mounted.
+  nice -n 10 podman build --format docker --network host -v "$CCACHE_HOST_DIR:/ccache:z" \
+    -f deploy/Containerfile -t "$IMAGE" . > "$WORK/build.log" 2>&1 \
+    || { tail -30 "$WORK/build.log"; fail "podman build failed"; }
+  say "image built in $(($(date +%s) - BUILD_START)) s: $(grep -c '^\[[0-9]*/[0-9]*\] Building' \
+    "$WORK/build.log") objects compiled (through ccache), $(grep -c 'Using cache' "$WORK/build.log") steps cached"
 fi
 say "image size $(podman image inspect "$IMAGE" --format '{{.Size}}') bytes"
 [ "$(podman image inspect "$IMAGE" --format '{{.Config.User}}')" = tessera ] || fail "image runs as root"
@@ -92,7 +106,12 @@ chown 10001:10001 "$WORK/output"  # the image's tessera user writes the frames
 export TESSERA_CLIENT_TOKEN="$(cut -d= -f2 "$WORK/tokens/client.env")"
 
 say "farm up: master on $MASTER, three workers"
-compose up -d >/dev/null 2>&1 || fail "podman-compose up failed"
+# podman-compose 1.0.3 exits 0 even when a container failed to start: look at each one.
+compose up -d > "$WORK/up.log" 2>&1 || fail "podman-compose up failed"
+for name in master worker-1 worker-2 worker-3; do
+  [ "$(podman inspect "$(container "$name")" --format '{{.State.Status}}' 2>/dev/null)" = running ] \
+    || fail "container $(container "$name") is not running after up"
+done
 deadline=$(($(date +%s) + 60))
 until "$TESSERA" health "$MASTER" --quiet; do
   [ "$(date +%s)" -lt "$deadline" ] || fail "master not SERVING after 60 s"
@@ -104,14 +123,20 @@ for port in "$TESSERA_WORKER1_HEALTH" "$TESSERA_WORKER2_HEALTH" "$TESSERA_WORKER
     sleep 1
   done
 done
-podman healthcheck run "${PROJECT}_master_1" >/dev/null || fail "master HEALTHCHECK failed"
-podman healthcheck run "${PROJECT}_worker-1_1" >/dev/null || fail "worker HEALTHCHECK failed"
-[ "$(podman exec "${PROJECT}_master_1" id -u)" = 10001 ] || fail "master runs as root"
-if podman exec "${PROJECT}_master_1" touch /probe 2>/dev/null; then fail "root is writable"; fi
+# Without systemd as PID 1 podman schedules no health checks; run each service's on demand.
+for name in master worker-1 worker-2 worker-3; do
+  podman healthcheck run "$(container "$name")" >/dev/null || fail "$name health check failed"
+done
+[ "$(podman exec "$(container master)" id -u)" = 10001 ] || fail "master runs as root"
+if podman exec "$(container master)" touch /probe 2>/dev/null; then fail "root is writable"; fi
 say "master and workers SERVING; container healthchecks pass; uid 10001; read-only root"
 
-JOB=$("$TESSERA" submit scenes/motion-blur.txtpb --master "$MASTER" -o compose/ball.####.exr)
-say "submitted $JOB (12 frames of scenes/motion-blur.txtpb)"
+# 128 samples per pixel: long enough (about 25 s of one core) for a worker to die mid-job.
+SPP=128
+JOB=$("$TESSERA" submit scenes/motion-blur.txtpb --spp "$SPP" --master "$MASTER" \
+  -o compose/ball.####.exr)
+JOB_START=$(date +%s)
+say "submitted $JOB (12 frames of scenes/motion-blur.txtpb at $SPP spp)"
 deadline=$(($(date +%s) + 300))
 while :; do
   line=$("$TESSERA" status "$JOB" --master "$MASTER")
@@ -122,20 +147,39 @@ while :; do
   [ "$(date +%s)" -lt "$deadline" ] || fail "no progress: $line"
   sleep 1
 done
-podman kill "${PROJECT}_worker-2_1" >/dev/null
-say "killed worker-2 at: $line"
+# SIGKILL to the worker's process from outside, as a crash (podman kill would count as a stop
+# by the user, which no restart policy undoes).
+kill -KILL "$(podman inspect "$(container worker-2)" --format '{{.State.Pid}}')"
+say "killed worker-2's process at: $line"
 "$TESSERA" watch "$JOB" --master "$MASTER" > "$WORK/watch.log" || fail "job did not finish: $(tail -1 "$WORK/watch.log")"
-say "job finished: $(tail -1 "$WORK/watch.log")"
-say "worker-2 after the kill: $(podman inspect "${PROJECT}_worker-2_1" --format '{{.State.Status}}, restarts {{.RestartCount}}')"
+say "job finished $(($(date +%s) - JOB_START)) s after submit: $(tail -1 "$WORK/watch.log")"
+restarts=$(podman inspect "$(container worker-2)" --format '{{.RestartCount}}')
+[ "$restarts" -ge 1 ] || fail "worker-2 was not restarted (restart policy)"
+deadline=$(($(date +%s) + 60))
+until "$TESSERA" health "127.0.0.1:$TESSERA_WORKER2_HEALTH" --service readiness --quiet; do
+  [ "$(date +%s)" -lt "$deadline" ] || fail "restarted worker-2 not ready again"
+  sleep 1
+done
+say "worker-2 restarted by its policy ($restarts restart) and ready again"
 
 frames=$(ls "$WORK/output/compose/" | grep -c '^ball\.[0-9]*\.exr$' || true)
 [ "$frames" -eq 12 ] || fail "$frames of 12 frames in the output folder"
-"$TESSERA" render scenes/motion-blur.txtpb --in-process --frame 5 -o "$WORK/ref.####.exr" --quiet
+"$TESSERA" render scenes/motion-blur.txtpb --in-process --spp "$SPP" --frame 5 -o "$WORK/ref.####.exr" --quiet
 idiff -fail 0 -warn 0 "$WORK/output/compose/ball.0005.exr" "$WORK/ref.0005.exr" >/dev/null \
   || fail "frame 5 differs from the in-process render"
+exrheader "$WORK/output/compose/ball.0005.exr" | grep -q "dataWindow.*(0 0) - (191 127)" \
+  || fail "frame 5 is not 192x128"
 say "12 frames written to the host folder; frame 5 equals the in-process render pixel for pixel"
+"$TESSERA" fetch "$JOB" --master "$MASTER" -o "$WORK/fetched" >/dev/null || fail "fetch failed"
+for frame in "$WORK"/output/compose/ball.*.exr; do
+  cmp -s "$frame" "$WORK/fetched/compose/$(basename "$frame")" \
+    || fail "fetched $(basename "$frame") differs from the written one"
+done
+say "tessera fetch from the host: the 12 frames byte for byte"
 
-podman restart "${PROJECT}_master_1" >/dev/null
+# (podman, without systemd, complains here that it cannot schedule the health check again.)
+podman restart "$(container master)" >/dev/null 2>"$WORK/restart.log" \
+  || { cat "$WORK/restart.log"; fail "podman restart of the master failed"; }
 deadline=$(($(date +%s) + 60))
 until "$TESSERA" health "$MASTER" --quiet; do
   [ "$(date +%s)" -lt "$deadline" ] || fail "restarted master not SERVING"

@@ -10,6 +10,7 @@
 #include "renderer/radiosity/radiosity_lookup.h"
 #include "renderer/radiosity/radiosity_settings_proto.h"
 #include "renderer/radiosity/radiosity_solve.h"
+#include "renderer/radiosity/solution_key.h"
 #include "renderer/radiosity_view.h"
 
 namespace tessera {
@@ -199,6 +200,22 @@ std::shared_ptr<const RadiositySolutionView> solveFrameRadiosity(
                                                input.pointLights);
   }
   return std::make_shared<SolutionView>(solution, std::move(input.refs));
+}
+
+std::shared_ptr<const RadiositySolutionView> radiosityViewOf(
+    const FrameBuild& build, const RenderPlan& plan,
+    std::shared_ptr<const radiosity::RadiositySolution> solution) {
+  RadiosityInput input = radiosityInput(build);
+  const radiosity::RadiositySettings settings =
+      radiositySettingsFor(build.scene.render().radiosity(), plan.cheapRadiosity, input);
+  const uint64_t key = radiosity::solutionKey(input.surfaces, settings, input.pointLights);
+  if (!solution || solution->key != key)
+    throw std::runtime_error(fmt::format(
+        "radiosity: the solution given for frame {} has key {}, the frame's radiosity input has "
+        "key {}",
+        build.frame, solution ? radiosity::keyToHex(solution->key) : std::string("(none)"),
+        radiosity::keyToHex(key)));
+  return std::make_shared<SolutionView>(std::move(solution), std::move(input.refs));
 }
 
 }  // namespace tessera

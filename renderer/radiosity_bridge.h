@@ -16,6 +16,10 @@
 
 namespace tessera {
 
+namespace radiosity {
+struct RadiositySolution;
+}
+
 // Where each (object, primitive) of the frame went in the radiosity input.
 struct RadiosityTriangleRef {
   int surface = -1;  // -1: not in the solution (moving, or not a triangle)
@@ -52,5 +56,12 @@ struct RadiositySnapshots {
 std::shared_ptr<const RadiositySolutionView> solveFrameRadiosity(
     const std::shared_ptr<const FrameBuild>& build, const RenderPlan& plan,
     const RadiositySnapshots* snapshots = nullptr);
+
+// A view of a solution computed elsewhere (a farm's, fetched by hash) for a frame whose plan
+// uses radiosity: its key must be the key of the frame's radiosity input and settings, else
+// std::runtime_error names both.
+std::shared_ptr<const RadiositySolutionView> radiosityViewOf(
+    const FrameBuild& build, const RenderPlan& plan,
+    std::shared_ptr<const radiosity::RadiositySolution> solution);
 
 }  // namespace tessera

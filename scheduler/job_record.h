@@ -21,6 +21,9 @@ struct JobRecord {
   v1::JobState state = v1::JOB_QUEUED;
   std::string error;
   int64_t submittedMs = 0;
+  // Frames grouped by the radiosity solve they share (empty: no farm radiosity). Only read when
+  // the graph is built; afterwards the solves' gate tasks carry it.
+  std::vector<std::vector<int>> radiositySolves;
 
   // Frames in render order: the spec's explicit list (job resolution always fills it), else the
   // range frameStart..frameEnd.

@@ -40,6 +40,8 @@ class JobStore {
                               const std::string& error) = 0;
   virtual void updateJobPriority(const std::string& jobId, uint32_t priority) = 0;
   virtual void updateTask(const Task& task) = 0;
+  // Tasks added to a stored job after submission (a radiosity solve's next round).
+  virtual void insertTasks(const std::vector<Task>& tasks) = 0;
   virtual void insertLease(const Lease& lease) = 0;
   virtual void deleteLease(const std::string& leaseId) = 0;
   // Removes an ended job with its tasks (ids firstTask..lastTask) and any lease rows left.

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "scheduler/output_pattern.h"
+#include "scheduler/radiosity_task.h"
 #include "scheduler/secure_random.h"
 #include "scheduler/task_graph.h"
 
@@ -188,8 +189,10 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
       best = &job;
   }
   if (!best) return backupLease(workerId, now);
-  Task& task = tasks_.at(best->ready.front());
-  best->ready.pop_front();
+  const auto picked = pickReady(*best, workerId);
+  Task& task = tasks_.at(*picked);
+  best->ready.erase(picked);
+  if (task.kind == TaskKind::Radiosity) best->radiosityPartOf[workerId] = task.x1;
   StoreBatch batch(store_);
   task.state = TaskState::Leased;  // stored with its lease (see storeLeases)
   const Lease lease = grantLease(task, *best, workerId, now);
@@ -199,6 +202,23 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   }
   notifyChange();
   return LeaseGrant{lease, task};
+}
+
+// The front of the ready queue, except that a worker gets the part of a radiosity round it
+// shot in the round before when that part is ready: a part holds the same patches in every
+// round of a split, so the worker has their form-factor rows cached.
+std::deque<TaskId>::iterator Scheduler::pickReady(JobEntry& job, const std::string& workerId) {
+  const auto front = job.ready.begin();
+  if (tasks_.at(*front).kind != TaskKind::Radiosity) return front;
+  const auto part = job.radiosityPartOf.find(workerId);
+  if (part == job.radiosityPartOf.end()) return front;
+  constexpr int kMaxLooks = 64;
+  int looks = 0;
+  for (auto it = front; it != job.ready.end() && looks < kMaxLooks; ++it, ++looks) {
+    const Task& task = tasks_.at(*it);
+    if (task.kind == TaskKind::Radiosity && task.x1 == part->second) return it;
+  }
+  return front;
 }
 
 Lease Scheduler::grantLease(Task& task, JobEntry& job, const std::string& workerId, int64_t now) {
@@ -645,7 +665,8 @@ v1::JobStatus Scheduler::retry(const std::string& jobId) {
     Task& task = tasks_.at(id);
     task.attempts = 0;
     task.notBeforeMs = 0;
-    if (pendingDependencies_[id] > 0) {
+    // A radiosity gate is done by the master when its solve ends, never leased.
+    if (pendingDependencies_[id] > 0 || (isRadiosityTask(task) && radiosityInfo(task).gate())) {
       task.state = TaskState::Waiting;
       if (store_) store_->updateTask(task);
     } else {
@@ -705,6 +726,60 @@ std::vector<std::string> Scheduler::forgetEndedJobs(size_t keep) {
   }
   notifyChange();
   return {doomed.begin(), doomed.end()};
+}
+
+std::vector<Task> Scheduler::addTasks(const std::string& jobId, std::vector<Task> tasks) {
+  std::lock_guard lock(mutex_);
+  JobEntry& job = entry(jobId);
+  if (isFinal(job.record.state)) return {};
+  StoreBatch batch(store_);
+  for (Task& task : tasks) {
+    task.id = nextTaskId_++;
+    task.jobId = jobId;
+  }
+  if (store_) store_->insertTasks(tasks);
+  for (const Task& task : tasks) {
+    indexTask(task);
+    if (task.state == TaskState::Ready) job.ready.push_back(task.id);
+  }
+  notifyChange();
+  return tasks;
+}
+
+void Scheduler::finishMasterTask(TaskId id) {
+  std::lock_guard lock(mutex_);
+  Task& task = tasks_.at(id);
+  JobEntry& job = entry(task.jobId);
+  if (task.state == TaskState::Done || isFinal(job.record.state)) return;
+  StoreBatch batch(store_);
+  markDone(task, job);
+  notifyChange();
+}
+
+void Scheduler::failJob(const std::string& jobId, const std::string& error) {
+  std::lock_guard lock(mutex_);
+  JobEntry& job = entry(jobId);
+  if (isFinal(job.record.state)) return;
+  StoreBatch batch(store_);
+  endJob(job, v1::JOB_FAILED, error);
+}
+
+std::vector<Task> Scheduler::tasksOfKind(const std::string& jobId, TaskKind kind) const {
+  std::lock_guard lock(mutex_);
+  entry(jobId);
+  std::vector<Task> found;
+  for (const auto& [id, task] : tasks_)
+    if (task.jobId == jobId && task.kind == kind) found.push_back(task);
+  std::sort(found.begin(), found.end(), [](const Task& a, const Task& b) { return a.id < b.id; });
+  return found;
+}
+
+int Scheduler::activeWorkers() const {
+  std::lock_guard lock(mutex_);
+  const int64_t since = clock_.nowMs() - options_.leaseDurationMs;
+  int count = 0;
+  for (const auto& [worker, seen] : lastSeen_) count += seen >= since;
+  return count;
 }
 
 JobRecord Scheduler::job(const std::string& jobId) const {

@@ -184,6 +184,19 @@ class Scheduler {
   // handed out twice after a restart; a job with a frame being assembled waits for the next
   // call. Returns the ids forgotten.
   std::vector<std::string> forgetEndedJobs(size_t keep);
+  // Radiosity solves (radiosity_task.h). These three do not sync: their writes become durable
+  // with the next operation that does, and a master that restarts before that re-derives them
+  // from its radiosity store. Adds tasks to a job that is still running and returns them with
+  // their ids (nothing for an ended job); Ready ones are leasable at once.
+  std::vector<Task> addTasks(const std::string& jobId, std::vector<Task> tasks);
+  // Marks a task that is done on the master (a radiosity gate) done, readying its dependents.
+  void finishMasterTask(TaskId id);
+  // Ends a running job as failed with `error` (a master-side step of it failed for good).
+  void failJob(const std::string& jobId, const std::string& error);
+  // A job's tasks of one kind, by id. Throws JobNotFound.
+  std::vector<Task> tasksOfKind(const std::string& jobId, TaskKind kind) const;
+  // Workers that asked for work within the last lease period.
+  int activeWorkers() const;
 
   // Job control (job_control.cpp). Each throws JobNotFound for an unknown job.
   // Pause: leased tasks finish and are kept; no task of the job is leased (nor backed up)
@@ -240,6 +253,8 @@ class Scheduler {
     int64_t firstLeaseMs = -1;
     uint64_t tilesDoneAtFirstLease = 0;
     double meanTaskMs = 0;  // moving mean of lease-to-result times
+    // Worker -> the part of the radiosity round it leased last (radiosity_task.h).
+    std::map<std::string, int> radiosityPartOf;
   };
 
   JobEntry& entry(const std::string& jobId);
@@ -251,6 +266,7 @@ class Scheduler {
   void forgiveStall(int64_t now);
   bool liftBlocklistIfEveryWorkerIsOnIt(JobEntry& job, int64_t now);
   Lease grantLease(Task& task, JobEntry& job, const std::string& workerId, int64_t now);
+  std::deque<TaskId>::iterator pickReady(JobEntry& job, const std::string& workerId);
   std::optional<LeaseGrant> backupLease(const std::string& workerId, int64_t now);
   bool otherLeaseHolds(TaskId taskId) const;
   const Lease& validLease(const std::string& leaseId, int64_t now) const;

@@ -252,25 +252,33 @@ void SqliteJobStore::insertJob(const JobRecord& job, const std::vector<Task>& ta
     bindText(insertJob_, 14, job.error);
     sqlite3_bind_int64(insertJob_, 15, job.submittedMs);
     step(insertJob_, "insert job");
-    for (const Task& task : tasks) {
-      sqlite3_bind_int64(insertTask_, 1, static_cast<sqlite3_int64>(task.id));
-      bindText(insertTask_, 2, task.jobId);
-      sqlite3_bind_int(insertTask_, 3, static_cast<int>(task.kind));
-      sqlite3_bind_int(insertTask_, 4, task.frame);
-      sqlite3_bind_int(insertTask_, 5, task.x0);
-      sqlite3_bind_int(insertTask_, 6, task.y0);
-      sqlite3_bind_int(insertTask_, 7, task.x1);
-      sqlite3_bind_int(insertTask_, 8, task.y1);
-      sqlite3_bind_int64(insertTask_, 9, task.sampleStart);
-      sqlite3_bind_int64(insertTask_, 10, task.sampleEnd);
-      bindText(insertTask_, 11, joinIds(task.dependencies));
-      sqlite3_bind_int(insertTask_, 12, static_cast<int>(task.state));
-      sqlite3_bind_int(insertTask_, 13, task.attempts);
-      sqlite3_bind_int64(insertTask_, 14, task.notBeforeMs);
-      bindText(insertTask_, 15, task.lastError);
-      step(insertTask_, "insert task");
-    }
+    for (const Task& task : tasks) writeTask(task);
   });
+}
+
+void SqliteJobStore::insertTasks(const std::vector<Task>& tasks) {
+  record([this, tasks] {
+    for (const Task& task : tasks) writeTask(task);
+  });
+}
+
+void SqliteJobStore::writeTask(const Task& task) {
+  sqlite3_bind_int64(insertTask_, 1, static_cast<sqlite3_int64>(task.id));
+  bindText(insertTask_, 2, task.jobId);
+  sqlite3_bind_int(insertTask_, 3, static_cast<int>(task.kind));
+  sqlite3_bind_int(insertTask_, 4, task.frame);
+  sqlite3_bind_int(insertTask_, 5, task.x0);
+  sqlite3_bind_int(insertTask_, 6, task.y0);
+  sqlite3_bind_int(insertTask_, 7, task.x1);
+  sqlite3_bind_int(insertTask_, 8, task.y1);
+  sqlite3_bind_int64(insertTask_, 9, task.sampleStart);
+  sqlite3_bind_int64(insertTask_, 10, task.sampleEnd);
+  bindText(insertTask_, 11, joinIds(task.dependencies));
+  sqlite3_bind_int(insertTask_, 12, static_cast<int>(task.state));
+  sqlite3_bind_int(insertTask_, 13, task.attempts);
+  sqlite3_bind_int64(insertTask_, 14, task.notBeforeMs);
+  bindText(insertTask_, 15, task.lastError);
+  step(insertTask_, "insert task");
 }
 
 void SqliteJobStore::updateJobState(const std::string& jobId, v1::JobState state,

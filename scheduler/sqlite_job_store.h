@@ -42,6 +42,7 @@ class SqliteJobStore final : public JobStore {
                       const std::string& error) override;
   void updateJobPriority(const std::string& jobId, uint32_t priority) override;
   void updateTask(const Task& task) override;
+  void insertTasks(const std::vector<Task>& tasks) override;
   void insertLease(const Lease& lease) override;
   void deleteLease(const std::string& leaseId) override;
   void deleteJob(const std::string& jobId, TaskId firstTask, TaskId lastTask) override;
@@ -56,6 +57,7 @@ class SqliteJobStore final : public JobStore {
   void endBatchLocked();
   void lead(std::unique_lock<std::mutex>& lock);
   void apply(std::vector<Write>& writes, bool fsync);
+  void writeTask(const Task& task);  // inside a recorded write
   void exec(const char* sql);
   sqlite3_stmt* prepare(const char* sql);
   void step(sqlite3_stmt* statement, const char* what);

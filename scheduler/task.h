@@ -1,7 +1,7 @@
 #pragma once
 // A node of a job's task graph. Tile tasks are leased to workers; assembly tasks run on the
-// master once every tile of their frame is done. A radiosity-round kind is reserved so that
-// shooting rounds can become graph nodes that tile tasks depend on.
+// master once every tile of their frame is done; radiosity tasks are a solve's shooting rounds
+// (leased) and its gate (done on the master), see radiosity_task.h.
 #include <cstdint>
 #include <string>
 #include <vector>

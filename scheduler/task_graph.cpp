@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <map>
+
+#include "scheduler/radiosity_task.h"
 
 namespace tessera::scheduler {
 
@@ -15,7 +18,17 @@ std::vector<Task> buildTaskGraph(const JobRecord& job, TaskId& nextTaskId) {
   std::vector<Task> tasks;
   const int perFrame = tilesPerFrame(job.width, job.height, job.tileSize);
   tasks.reserve(static_cast<size_t>(job.frameCount()) * (perFrame + 1));
+  std::map<int, TaskId> gateOfFrame;
+  for (size_t solve = 0; solve < job.radiositySolves.size(); ++solve) {
+    const auto& frames = job.radiositySolves[solve];
+    if (frames.empty()) continue;
+    Task gate = radiosityGate(job.id, static_cast<int>(solve), frames.front());
+    gate.id = nextTaskId++;
+    for (int frame : frames) gateOfFrame[frame] = gate.id;
+    tasks.push_back(std::move(gate));
+  }
   for (int frame : job.frameList()) {
+    const auto gate = gateOfFrame.find(frame);
     Task assembly;
     assembly.kind = TaskKind::Assembly;
     for (int y = 0; y < job.height; y += job.tileSize) {
@@ -33,6 +46,10 @@ std::vector<Task> buildTaskGraph(const JobRecord& job, TaskId& nextTaskId) {
         tile.sampleStart = 0;
         tile.sampleEnd = job.samplesPerPixel;
         tile.state = TaskState::Ready;
+        if (gate != gateOfFrame.end()) {
+          tile.dependencies.push_back(gate->second);
+          tile.state = TaskState::Waiting;
+        }
         assembly.dependencies.push_back(tile.id);
         tasks.push_back(std::move(tile));
       }

@@ -10,7 +10,8 @@
 namespace tessera::scheduler {
 
 // Task ids are taken from `nextTaskId` (incremented). Tiles are row-major per frame, the last
-// row and column clipped to the image.
+// row and column clipped to the image. Each of job.radiositySolves gets a gate task first; the
+// tiles of its frames wait for it.
 std::vector<Task> buildTaskGraph(const JobRecord& job, TaskId& nextTaskId);
 
 // Number of tile tasks per frame for an image and tile size.

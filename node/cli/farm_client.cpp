@@ -295,6 +295,14 @@ std::string describeStatus(const v1::JobStatus& status) {
                   v1::JobState_Name(status.state()).substr(4), status.tiles_done(),
                   status.tiles_total(), status.frames_done(), status.frame_count());
   if (status.eta_seconds() > 0) line += fmt::format(", ETA {:.0f} s", status.eta_seconds());
+  for (const auto& solve : status.radiosity()) {
+    if (solve.done()) continue;
+    line += fmt::format("; radiosity (frames {}-{}): round {}, unshot {:.3g}% (stops at {:.3g}%)",
+                        solve.first_frame(), solve.last_frame(), solve.rounds(),
+                        100.0 * solve.unshot_fraction(), 100.0 * solve.threshold());
+    if (solve.rounds_left_estimate() >= 0)
+      line += fmt::format(", ~{:.0f} rounds left", solve.rounds_left_estimate());
+  }
   if (!status.error().empty()) line += ": " + status.error();
   return line;
 }

@@ -223,6 +223,7 @@ struct SubmitArgs {
   bool json = false;
   bool noPreview = false;
   std::string fetch;  // with --watch: where the finished frames go
+  std::string radiositySnapshots;
 };
 
 void registerSubmit(CLI::App& app, int& exitCode) {
@@ -253,6 +254,9 @@ void registerSubmit(CLI::App& app, int& exitCode) {
   cmd->add_flag("--no-preview", args->noPreview, "Do not write PNG previews");
   cmd->add_option("--fetch", args->fetch,
                   "With --watch: copy the finished frames and previews into this directory");
+  cmd->add_option("--radiosity-snapshots", args->radiositySnapshots,
+                  "Directory under the master's output root for the radiosity view after every "
+                  "merged round (EXR and PNG)");
   cmd->callback([args, &exitCode] {
     if (!args->fetch.empty() && !args->watch)
       throw CLI::ValidationError("--fetch", "needs --watch (the frames are fetched once done)");
@@ -283,6 +287,7 @@ void registerSubmit(CLI::App& app, int& exitCode) {
                          : args->compression == "none" ? v1::TILE_COMPRESSION_NONE
                                                        : v1::TILE_COMPRESSION_ZIP);
     spec.set_write_preview(!args->noPreview);
+    spec.set_radiosity_snapshots(args->radiositySnapshots);
     FarmClient client = makeClient(args->client);
     if (args->assetRoot.empty()) {
       // The scene's files go up from here, only those the master lacks.

@@ -36,7 +36,7 @@ grpc::Status JobService::SubmitJob(grpc::ServerContext* context,
   try {
     const std::string id = core_.submit(request->spec());
     response->set_job_id(id);
-    *response->mutable_status() = core_.scheduler().status(id);
+    *response->mutable_status() = core_.status(id);
     spdlog::info("job {} submitted: '{}'", id, request->spec().name());
     return grpc::Status::OK;
   } catch (const InvalidJob& invalid) {
@@ -57,7 +57,7 @@ grpc::Status JobService::GetJob(grpc::ServerContext* context, const v1::GetJobRe
   if (auto status = authorizeCall(*context, core_.options().clientToken, "client"); !status.ok())
     return status;
   try {
-    *response->mutable_status() = core_.scheduler().status(request->job_id());
+    *response->mutable_status() = core_.status(request->job_id());
     return grpc::Status::OK;
   } catch (const scheduler::JobNotFound& missing) {
     return {grpc::StatusCode::NOT_FOUND, missing.what()};
@@ -80,7 +80,10 @@ grpc::Status JobService::ListJobs(grpc::ServerContext* context, const v1::ListJo
               "page_token: not a token from an earlier ListJobs answer"};
   }
   auto page = core_.scheduler().listPage(request->include_finished(), afterSeq, pageSize);
-  for (auto& job : page.jobs) *response->add_jobs() = std::move(job);
+  for (auto& job : page.jobs) {
+    core_.addRadiosityStatus(job);
+    *response->add_jobs() = std::move(job);
+  }
   if (page.more) response->set_next_page_token(std::to_string(page.lastSeq));
   return grpc::Status::OK;
 }
@@ -93,7 +96,7 @@ grpc::Status JobService::CancelJob(grpc::ServerContext* context,
   try {
     core_.scheduler().cancel(request->job_id());
     core_.releaseEndedJobs();
-    *response->mutable_status() = core_.scheduler().status(request->job_id());
+    *response->mutable_status() = core_.status(request->job_id());
     spdlog::info("job {} cancelled", request->job_id());
     return grpc::Status::OK;
   } catch (const scheduler::JobNotFound& missing) {
@@ -114,7 +117,7 @@ grpc::Status JobService::WatchJob(grpc::ServerContext* context, const v1::WatchJ
     v1::WatchJobResponse event;
     while (!context->IsCancelled()) {
       const uint64_t seen = scheduler.changeCount();
-      *event.mutable_status() = scheduler.status(request->job_id());
+      *event.mutable_status() = core_.status(request->job_id());
       if (!writer->Write(event)) return grpc::Status::OK;  // the client went away
       if (isFinal(event.status().state())) return grpc::Status::OK;
       // Next event: after the interval if anything changed, at once when the job ends, and
@@ -123,7 +126,7 @@ grpc::Status JobService::WatchJob(grpc::ServerContext* context, const v1::WatchJ
       const auto next = sent + interval;
       const auto keepAlive = sent + std::max<std::chrono::milliseconds>(interval, kWatchKeepAlive);
       while (!context->IsCancelled()) {
-        if (isFinal(scheduler.status(request->job_id()).state())) break;
+        if (isFinal(core_.status(request->job_id()).state())) break;
         const auto now = std::chrono::steady_clock::now();
         const uint64_t current = scheduler.changeCount();
         if ((now >= next && current != seen) || now >= keepAlive) break;

@@ -6,7 +6,14 @@
 #include <set>
 
 #include "node/common/invalid_job.h"
+#include "node/common/radiosity_problem.h"
 #include "node/master/job_resolution.h"
+#include "renderer/frame_renderer.h"
+#include "renderer/image_io/exr_file.h"
+#include "renderer/image_io/png_preview.h"
+#include "renderer/radiosity/solution_serialization.h"
+#include "renderer/radiosity_bridge.h"
+#include "renderer/render_plan.h"
 #include "renderer/util/confined_path.h"
 #include "scheduler/secure_random.h"
 
@@ -44,8 +51,13 @@ MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
       uploadBudget_(options_.limits.maxInFlightUploadBytes),
       outputs_(options_.outputRoot),
       assetStore_(options_.dataDirectory / "assets", options_.limits.maxAssetBytes,
-                  options_.limits.maxAssetStoreBytes) {
+                  options_.limits.maxAssetStoreBytes),
+      radiosity_(scheduler_, blobs_, options_.dataDirectory) {
   std::filesystem::create_directories(options_.outputRoot);
+  radiosity_.setSnapshotWriter(
+      [this](const scheduler::JobRecord& job, int frame, const std::string& bytes, int64_t shots) {
+        writeRadiositySnapshot(job, frame, bytes, shots);
+      });
   scheduler_.restore();
   if (const int removed = spool_.removeTemporaries())
     spdlog::info("removed {} partly written spool file(s) of an earlier run", removed);
@@ -54,11 +66,20 @@ MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
     const scheduler::JobRecord job = scheduler_.job(status.job_id());
     try {
       JobFiles files = publishJobFiles(job);
-      std::lock_guard lock(mutex_);
-      jobFiles_[job.id] = std::move(files);
+      {
+        std::lock_guard lock(mutex_);
+        jobFiles_[job.id] = std::move(files);
+      }
     } catch (const std::exception& error) {
       // The job's assets changed or vanished while the master was down; its tiles will fail.
       spdlog::error("resuming job {}: {}", job.id, error.what());
+    }
+    try {
+      radiosity_.open(job, assetRootOf(job));
+    } catch (const std::exception& error) {
+      // Its tiles wait for a solve that cannot go on: the job ends here, with the reason.
+      spdlog::error("resuming job {}: radiosity: {}", job.id, error.what());
+      scheduler_.failJob(job.id, std::string("radiosity: ") + error.what());
     }
     spdlog::info("resumed job {} ({} of {} tiles done)", job.id, status.tiles_done(),
                  status.tiles_total());
@@ -93,25 +114,93 @@ MasterCore::JobFiles MasterCore::publishJobFiles(const scheduler::JobRecord& job
   return files;
 }
 
+std::filesystem::path MasterCore::assetRootOf(const scheduler::JobRecord& job) const {
+  return confinedPath(options_.assetRoot, job.spec.asset_root(), "spec.asset_root");
+}
+
 std::string MasterCore::submit(const v1::JobSpec& spec) {
   scheduler::JobRecord job = resolveJob(spec, options_.limits);
   // Output directories must be creatable inside the output root before the job is accepted.
   confinedPath(options_.outputRoot, spec.output_pattern(), "spec.output_pattern");
   checkOutputLocation(options_.outputRoot, job);
-  // Assets are read and hashed before the lock: a large texture must not hold up the leases
-  // and assignments of other jobs meanwhile (assignment() takes this lock).
+  if (!spec.radiosity_snapshots().empty())
+    confinedPath(options_.outputRoot, spec.radiosity_snapshots(), "spec.radiosity_snapshots");
+  // Assets are read and hashed, and the frames grouped by radiosity solve, before the lock: a
+  // large texture must not hold up the leases and assignments of other jobs meanwhile
+  // (assignment() takes this lock).
+  const auto assetRoot = assetRootOf(job);
+  // The files first: their checks name the scene field at fault, before any frame is built.
   JobFiles files = publishJobFiles(job);
-  std::lock_guard lock(mutex_);
-  std::string id;
-  try {
-    id = scheduler_.submit(std::move(job));
-  } catch (...) {
+  auto releaseFiles = [&] {
     blobs_.release(files.sceneHash);
     for (const auto& asset : files.assets) blobs_.release(asset.contentHash);
+  };
+  try {
+    job.radiositySolves = groupRadiosityFrames(job.spec.scene(), assetRoot, job.frameList()).solves;
+  } catch (...) {
+    releaseFiles();
     throw;
   }
-  jobFiles_[id] = std::move(files);
+  std::string id;
+  {
+    std::lock_guard lock(mutex_);
+    try {
+      id = scheduler_.submit(std::move(job));
+    } catch (...) {
+      releaseFiles();
+      throw;
+    }
+    jobFiles_[id] = std::move(files);
+  }
+  try {
+    radiosity_.open(scheduler_.job(id), assetRoot);
+  } catch (const std::exception& error) {
+    spdlog::error("job {}: radiosity: {}", id, error.what());
+    scheduler_.failJob(id, std::string("radiosity: ") + error.what());
+  }
   return id;
+}
+
+bool MasterCore::advanceRadiosity() {
+  return radiosity_.advance();
+}
+
+void MasterCore::acceptRadiosity(const scheduler::Task& task, const std::string& leaseId,
+                                 const std::string& bytes) {
+  radiosity_.accept(task, leaseId, bytes);
+}
+
+v1::JobStatus MasterCore::status(const std::string& jobId) const {
+  v1::JobStatus status = scheduler_.status(jobId);
+  radiosity_.addStatus(status);
+  return status;
+}
+
+void MasterCore::addRadiosityStatus(v1::JobStatus& status) const {
+  radiosity_.addStatus(status);
+}
+
+void MasterCore::writeRadiositySnapshot(const scheduler::JobRecord& job, int frame,
+                                        const std::string& solutionBytes, int64_t shots) {
+  auto solution = std::make_shared<radiosity::RadiositySolution>(radiosity::deserializeSolution(
+      std::vector<uint8_t>(solutionBytes.begin(), solutionBytes.end())));
+  auto build = buildFrame(job.spec.scene(), assetRootOf(job), frame);
+  RenderPlan plan =
+      planFrame(job.spec.scene(), frame, summarizeGeometry(job.spec.scene(), build->geometry));
+  auto view = radiosityViewOf(*build, plan, std::move(solution));
+  // The radiosity view itself, whatever integrator the frames use.
+  plan.integrator = IntegratorKind::kRadiosity;
+  const PreparedFrame prepared(std::move(build), std::move(plan), std::move(view));
+  const ImageBuffer image = renderFrame(prepared, static_cast<int>(prepared.settings().tileSize));
+  const auto directory =
+      confinedPath(options_.outputRoot, job.spec.radiosity_snapshots(), "spec.radiosity_snapshots");
+  std::filesystem::create_directories(directory);
+  const auto base = directory / fmt::format("frame{:04d}_shots{:07d}", frame, shots);
+  ExrWriteOptions exr;
+  exr.pixelType = ExrPixelType::Float;
+  writeExrFile(base.string() + ".exr", image, exr);
+  writePngPreview(base.string() + ".png", image, DisplayMapping{});
+  spdlog::info("job {}: radiosity snapshot after {} shots: {}.png", job.id, shots, base.string());
 }
 
 std::string MasterCore::registerWorker(const v1::RegisterWorkerRequest& request) {
@@ -123,13 +212,16 @@ std::string MasterCore::registerWorker(const v1::RegisterWorkerRequest& request)
 }
 
 bool MasterCore::jobNeedsBlob(const std::string& jobId, const std::string& contentHash) const {
-  std::lock_guard lock(mutex_);
-  auto files = jobFiles_.find(jobId);
-  if (files == jobFiles_.end()) return false;
-  if (files->second.sceneHash == contentHash) return true;
-  for (const auto& asset : files->second.assets)
-    if (asset.contentHash == contentHash) return true;
-  return false;
+  {
+    std::lock_guard lock(mutex_);
+    auto files = jobFiles_.find(jobId);
+    if (files == jobFiles_.end()) return false;
+    if (files->second.sceneHash == contentHash) return true;
+    for (const auto& asset : files->second.assets)
+      if (asset.contentHash == contentHash) return true;
+  }
+  // Asked without our lock held: the solves take their own.
+  return radiosity_.jobNeedsBlob(jobId, contentHash);
 }
 
 v1::TaskAssignment MasterCore::assignment(const scheduler::LeaseGrant& grant) const {
@@ -159,6 +251,7 @@ v1::TaskAssignment MasterCore::assignment(const scheduler::LeaseGrant& grant) co
   task.set_pixel_type(job.spec.scene().render().output().pixel_type());
   task.set_compression(compressionOf(job));
   task.set_deadline_unix_ms(grant.lease.deadlineMs);
+  radiosity_.fillAssignment(grant.task, task);
   return task;
 }
 
@@ -188,6 +281,12 @@ v1::JobStatus MasterCore::retry(const std::string& jobId) {
   std::lock_guard retrying(endedJobsMutex_);
   publishJobFilesIfReleased(scheduler_.job(jobId));  // throws JobNotFound
   const v1::JobStatus status = scheduler_.retry(jobId);
+  try {
+    radiosity_.open(job, assetRootOf(job));  // resumes a closed solve where it stopped
+  } catch (const std::exception& error) {
+    spdlog::error("retrying job {}: radiosity: {}", jobId, error.what());
+    scheduler_.failJob(jobId, std::string("radiosity: ") + error.what());
+  }
   spdlog::info("job {} retried ({} of {} tiles done)", jobId, status.tiles_done(),
                status.tiles_total());
   return status;
@@ -222,13 +321,17 @@ void MasterCore::forgetOldJobs() {
   std::lock_guard tidying(endedJobsMutex_);
   const std::vector<std::string> forgotten = scheduler_.forgetEndedJobs(options_.keepEndedJobs);
   if (forgotten.empty()) return;
-  for (const auto& id : forgotten) dropJobFiles(id);
+  for (const auto& id : forgotten) {
+    dropJobFiles(id);
+    radiosity_.forget(id);
+  }
   spdlog::info("forgot {} ended job(s), oldest first (keeping {})", forgotten.size(),
                options_.keepEndedJobs);
 }
 
 void MasterCore::dropJobFiles(const std::string& jobId) {
   spool_.removeJob(jobId);
+  radiosity_.close(jobId);
   std::lock_guard lock(mutex_);
   auto files = jobFiles_.find(jobId);
   if (files == jobFiles_.end()) return;

@@ -12,6 +12,7 @@
 #include "node/master/byte_budget.h"
 #include "node/master/job_outputs.h"
 #include "node/master/master_options.h"
+#include "node/master/radiosity_solves.h"
 #include "node/master/scene_assets.h"
 #include "node/master/worker_registry.h"
 #include "scheduler/frame_assembler.h"
@@ -33,13 +34,22 @@ class MasterCore {
 
   // A new worker's id: random, so never one given out before, even by an earlier run.
   std::string registerWorker(const v1::RegisterWorkerRequest& request);
-  // True when the job's scene or one of its files is the blob `contentHash`.
+  // True when the job's scene, one of its files or a radiosity round input or solution of it
+  // is the blob `contentHash`.
   bool jobNeedsBlob(const std::string& jobId, const std::string& contentHash) const;
   // What a worker needs to run the leased task.
   v1::TaskAssignment assignment(const scheduler::LeaseGrant& grant) const;
 
   // Assembles at most one finished frame; returns false when none was ready.
   bool assembleNextFrame();
+  // Merges at most one finished radiosity round; returns false when none was ready.
+  bool advanceRadiosity();
+  // A radiosity shooter's result (see RadiositySolves::accept).
+  void acceptRadiosity(const scheduler::Task& task, const std::string& leaseId,
+                       const std::string& bytes);
+  // The scheduler's status with the job's radiosity solves. Throws JobNotFound.
+  v1::JobStatus status(const std::string& jobId) const;
+  void addRadiosityStatus(v1::JobStatus& status) const;
 
   // Puts a failed or cancelled job back to work (Scheduler::retry).
   v1::JobStatus retry(const std::string& jobId);
@@ -75,6 +85,9 @@ class MasterCore {
   std::filesystem::path assetRootOf(const scheduler::JobRecord& job) const;
   void dropJobFiles(const std::string& jobId);
   void publishJobFilesIfReleased(const scheduler::JobRecord& job);
+  std::filesystem::path assetRootOf(const scheduler::JobRecord& job) const;
+  void writeRadiositySnapshot(const scheduler::JobRecord& job, int frame,
+                              const std::string& solutionBytes, int64_t shots);
 
   MasterOptions options_;
   const scheduler::Clock& clock_;
@@ -89,6 +102,7 @@ class MasterCore {
   WorkerRegistry workers_;
   JobOutputs outputs_;
   AssetStore assetStore_;
+  RadiositySolves radiosity_;
   mutable std::mutex mutex_;
   std::mutex endedJobsMutex_;  // a retry and the tidy of ended jobs, one at a time
   std::map<std::string, JobFiles> jobFiles_;

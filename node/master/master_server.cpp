@@ -58,8 +58,11 @@ void MasterServer::housekeeping() {
     try {
       while (!stopping_ && core_->assembleNextFrame()) {
       }
+      while (!stopping_ && core_->advanceRadiosity()) {
+      }
     } catch (const scheduler::StoreError& error) {
-      // The frame is assembled; its commit is retried with the next one (a full disk).
+      // The frame is assembled or the round merged; its commit is retried with the next one (a
+      // full disk).
       spdlog::error("{}", error.what());
     }
     if (std::chrono::steady_clock::now() >= nextTidy) {

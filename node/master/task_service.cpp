@@ -143,6 +143,12 @@ grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
     core_.scheduler().forgiveExpiry(leaseId, worker);
     return status;
   }
+  scheduler::Task task;
+  try {
+    task = core_.scheduler().checkLease(leaseId);
+  } catch (const scheduler::LeaseRefused& refused) {
+    return leaseStatus(refused);
+  }
   const uint64_t total = message.total_bytes();
   // The whole tile is held until it is checked and spooled; all uploads together stay within
   // the budget, and one that finds no room soon is told to come back (the worker sends again).
@@ -170,9 +176,15 @@ grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
     return {grpc::StatusCode::INVALID_ARGUMENT,
             fmt::format("upload: stream ended after {} of total_bytes {}", bytes.size(), total)};
   try {
-    core_.intake().accept(leaseId, bytes);
+    if (task.kind == scheduler::TaskKind::Radiosity)
+      core_.acceptRadiosity(task, leaseId, bytes);
+    else
+      core_.intake().accept(leaseId, bytes);
   } catch (const scheduler::LeaseRefused& refused) {
     return leaseStatus(refused);
+  } catch (const RadiosityResultRejected& rejected) {
+    spdlog::warn("refused a radiosity result under lease {}: {}", leaseId, rejected.what());
+    return {grpc::StatusCode::INVALID_ARGUMENT, rejected.what()};
   } catch (const scheduler::TileRejected& rejected) {
     spdlog::warn("refused a tile under lease {}: {}", leaseId, rejected.what());
     return {grpc::StatusCode::INVALID_ARGUMENT, rejected.what()};

@@ -106,6 +106,11 @@ std::shared_ptr<const v1::Scene> AssetCache::scene(const std::string& sceneHash)
   return scene;
 }
 
+std::string AssetCache::bytes(const std::string& contentHash) {
+  std::lock_guard lock(mutex_);
+  return readWhole(blob(contentHash));
+}
+
 std::filesystem::path AssetCache::assetRoot(const v1::TaskAssignment& task) {
   std::lock_guard lock(mutex_);
   if (auto it = roots_.find(task.scene_hash()); it != roots_.end()) return it->second;

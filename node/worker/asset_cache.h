@@ -26,6 +26,8 @@ class AssetCache {
 
   // The scene with this hash (parsed once). Throws std::runtime_error on a bad blob.
   std::shared_ptr<const v1::Scene> scene(const std::string& sceneHash);
+  // Any blob's bytes (radiosity round inputs and solutions): fetched once, then from disk.
+  std::string bytes(const std::string& contentHash);
   // A directory holding the task's assets at their relative paths.
   std::filesystem::path assetRoot(const v1::TaskAssignment& task);
 

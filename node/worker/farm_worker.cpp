@@ -11,15 +11,18 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "node/common/call_auth.h"
 #include "node/common/credentials.h"
 #include "node/common/farm_limits.h"
 #include "node/worker/asset_cache.h"
+#include "node/worker/radiosity_shooter.h"
 #include "node/worker/retry_pause.h"
 #include "renderer/image_io/exr_memory.h"
 #include "renderer/image_io/exr_output_settings.h"
+#include "renderer/radiosity/solution_serialization.h"
 #include "tessera/v1/farm.grpc.pb.h"
 
 namespace tessera::node {
@@ -93,6 +96,8 @@ struct FarmWorker::Impl {
   WorkerCounters& counters;
   std::unique_ptr<v1::TaskService::Stub> stub;
   std::unique_ptr<AssetCache> cache;
+  std::unique_ptr<RadiosityShooter> shooter;
+  std::set<std::pair<std::string, int>> solutionsGiven;  // (scene hash, frame) -> backend
   std::string workerId;
   std::string sessionKey;  // proves this worker is workerId on every call after RegisterWorker
   uint32_t heartbeatMs = 2000;
@@ -114,6 +119,7 @@ struct FarmWorker::Impl {
     cache = std::make_unique<AssetCache>(options.cacheDirectory,
                                          [this](const std::string& hash) { return fetch(hash); });
     if (!options.backend) options.backend = makeRendererBackend(options.threads);
+    shooter = std::make_unique<RadiosityShooter>(options.threads);
     if (options.hostname.empty()) options.hostname = hostName();
   }
 
@@ -284,6 +290,39 @@ struct FarmWorker::Impl {
     }
   }
 
+  void shootRadiosity(const v1::TaskAssignment& task, const v1::Scene& scene,
+                      const std::filesystem::path& assetRoot) {
+    const auto& shot = task.radiosity();
+    if (shot.round_input_hash().empty())
+      throw std::runtime_error(fmt::format("radiosity task {}: round {} is no longer running",
+                                           task.task_id(), shot.round()));
+    const std::string input = cache->bytes(shot.round_input_hash());
+    const auto started = Clock::now();
+    const std::string partial =
+        shooter->shoot(task.scene_hash(), scene, assetRoot, task.frame(), shot, input);
+    const auto micros =
+        std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - started).count();
+    const auto stop = stopFlag(task.lease_id());
+    if (*stop) {
+      counters.tilesCancelled++;
+      return;
+    }
+    counters.radiosityPartsShot++;
+    spdlog::debug("worker {}: shot radiosity solve {} round {} part {} of {} in {} ms", workerId,
+                  shot.solve(), shot.round(), shot.part(), shot.parts(), micros / 1000);
+    upload(task, partial, *stop);
+  }
+
+  void giveSolution(const v1::TaskAssignment& task) {
+    const auto key = std::make_pair(task.scene_hash(), task.frame());
+    if (solutionsGiven.count(key)) return;
+    const std::string bytes = cache->bytes(task.radiosity_solution_hash());
+    auto solution = std::make_shared<radiosity::RadiositySolution>(
+        radiosity::deserializeSolution(std::vector<uint8_t>(bytes.begin(), bytes.end())));
+    options.backend->useRadiositySolution(task.scene_hash(), task.frame(), std::move(solution));
+    solutionsGiven.insert(key);
+  }
+
   void runTask(const v1::TaskAssignment& task) {
     const auto stop = stopFlag(task.lease_id());
     if (*stop) {  // called off while it waited behind the previous task
@@ -294,6 +333,12 @@ struct FarmWorker::Impl {
     try {
       const auto scene = cache->scene(task.scene_hash());
       const auto assetRoot = cache->assetRoot(task);
+      if (task.has_radiosity()) {
+        shootRadiosity(task, *scene, assetRoot);
+        release(task.lease_id());
+        return;
+      }
+      if (!task.radiosity_solution_hash().empty()) giveSolution(task);
       RenderStats stats;
       const auto started = Clock::now();
       ImageBuffer tile = options.backend->render(

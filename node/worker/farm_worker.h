@@ -37,6 +37,7 @@ struct WorkerCounters {
   std::atomic<uint64_t> tilesCancelled{0};
   std::atomic<uint64_t> blobsFetched{0};
   std::atomic<uint64_t> uploadRetries{0};
+  std::atomic<uint64_t> radiosityPartsShot{0};
 };
 
 // Channel settings of a worker: fast reconnect after an outage, keepalive pings.

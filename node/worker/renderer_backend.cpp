@@ -2,10 +2,13 @@
 #include <tbb/task_arena.h>
 
 #include <list>
+#include <map>
 #include <mutex>
 #include <utility>
 
 #include "node/worker/tile_backend.h"
+#include "renderer/radiosity_bridge.h"
+#include "renderer/render_plan.h"
 
 namespace tessera::node {
 namespace {
@@ -22,6 +25,12 @@ class RendererBackend final : public TileBackend {
     ImageBuffer tile;
     arena_.execute([&] { tile = renderRect(*prepared, rect, &stats, &cancel); });
     return tile;
+  }
+
+  void useRadiositySolution(const std::string& sceneHash, int frame,
+                            std::shared_ptr<const radiosity::RadiositySolution> solution) override {
+    std::lock_guard lock(mutex_);
+    solutions_[{sceneHash, frame}] = std::move(solution);
   }
 
  private:
@@ -42,8 +51,25 @@ class RendererBackend final : public TileBackend {
           return it->second;
         }
     }
+    std::shared_ptr<const radiosity::RadiositySolution> solution;
+    {
+      std::lock_guard lock(mutex_);
+      auto it = solutions_.find(key);
+      if (it != solutions_.end()) solution = it->second;
+    }
     std::shared_ptr<const PreparedFrame> prepared;
-    arena_.execute([&] { prepared = prepareFrame(scene, assetRoot, frame); });
+    arena_.execute([&] {
+      if (!solution) {
+        prepared = prepareFrame(scene, assetRoot, frame);
+        return;
+      }
+      auto build = buildFrame(scene, assetRoot, frame);
+      RenderPlan plan = planFrame(scene, frame, summarizeGeometry(scene, build->geometry));
+      std::shared_ptr<const RadiositySolutionView> view;
+      if (plan.radiosity) view = radiosityViewOf(*build, plan, solution);
+      prepared =
+          std::make_shared<const PreparedFrame>(std::move(build), std::move(plan), std::move(view));
+    });
     std::lock_guard lock(mutex_);
     prepared_.emplace_front(key, prepared);
     if (prepared_.size() > kPreparedFramesKept) prepared_.pop_back();
@@ -53,6 +79,8 @@ class RendererBackend final : public TileBackend {
   tbb::task_arena arena_;
   std::mutex mutex_;
   std::list<std::pair<std::pair<std::string, int>, std::shared_ptr<const PreparedFrame>>> prepared_;
+  std::map<std::pair<std::string, int>, std::shared_ptr<const radiosity::RadiositySolution>>
+      solutions_;
 };
 
 }  // namespace

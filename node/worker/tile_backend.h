@@ -10,6 +10,10 @@
 #include "renderer/util/image_buffer.h"
 #include "tessera/v1/scene.pb.h"
 
+namespace tessera::radiosity {
+struct RadiositySolution;
+}
+
 namespace tessera::node {
 
 class TileBackend {
@@ -20,6 +24,12 @@ class TileBackend {
   virtual ImageBuffer render(const std::string& sceneHash, const v1::Scene& scene,
                              const std::filesystem::path& assetRoot, int frame, PixelRect rect,
                              const std::atomic<bool>& cancel, RenderStats& stats) = 0;
+  // The farm's radiosity solution for (sceneHash, frame), given before that frame's tiles:
+  // frames prepared from then on shade with it instead of solving. Doubles may ignore it.
+  virtual void useRadiositySolution(const std::string& sceneHash, int frame,
+                                    std::shared_ptr<const radiosity::RadiositySolution> solution) {
+    (void)sceneHash, (void)frame, (void)solution;
+  }
 };
 
 // The renderer library on a oneTBB arena of `threads` threads (0: every core).

@@ -35,8 +35,9 @@ struct RadiositySettings {
   double shootingThreshold = 0.01;
   // Progressive: cap on shots (a round of k shooters counts k).
   int64_t maxShots = 200000;
-  // Progressive: shooters per round, computed independently and summed in a fixed order.
-  int shootersPerRound = 1;
+  // Progressive: shooters per round, computed independently and summed exactly (a farm splits
+  // a round into shooter tasks; 16 keeps two to a few workers busy at a small cost in shots).
+  int shootersPerRound = 16;
   // Gauss-Seidel: stop when the largest change of any B is below tolerance * (largest E).
   double tolerance = 1e-5;
   // Gauss-Seidel: cap on sweeps.

@@ -3,8 +3,8 @@
 //   (state, shooters) -> delta.
 // Every shooter shoots the unshot radiosity it has in `state` (dB_j = rho_j dB_i F_ij A_i / A_j),
 // independently of the others, so the shooters of a round can be computed on different workers;
-// their contributions are summed in the order of the `shooters` list, so the same split gives
-// the same bytes. Applying the delta zeroes each shooter's unshot before adding what it received.
+// their contributions are summed exactly (fixed point, see round_partial.h), so any split of a
+// round gives the same bytes. Applying the delta zeroes each shooter's unshot before adding what it received.
 #include <vector>
 
 #include "renderer/radiosity/form_factor_rows.h"

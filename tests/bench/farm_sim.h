@@ -95,6 +95,10 @@ class CountingStore final : public JobStore {
     ++rows;
     inner_.updateTask(task);
   }
+  void insertTasks(const std::vector<scheduler::Task>& tasks) override {
+    rows += tasks.size();
+    inner_.insertTasks(tasks);
+  }
   void insertLease(const scheduler::Lease& lease) override {
     ++rows;
     inner_.insertLease(lease);

@@ -13,6 +13,7 @@
 #include "renderer/radiosity/progressive_solver.h"
 #include "renderer/radiosity/radiosity_error.h"
 #include "renderer/radiosity/radiosity_solve.h"
+#include "renderer/radiosity/round_partial.h"
 #include "renderer/radiosity/solution_serialization.h"
 #include "test_scenes.h"
 
@@ -85,13 +86,13 @@ TEST(ShootingRound, IsAPureFunctionOfStateAndShooters) {
   EXPECT_EQ(0, std::memcmp(a.received.data(), b.received.data(), a.received.size() * sizeof(RgbD)));
   EXPECT_EQ(0, std::memcmp(state.radiosity.data(), before.radiosity.data(),
                            state.radiosity.size() * sizeof(RgbD)));
-  // A round of several shooters is the fixed-order sum of single-shooter rounds on the same state.
-  std::vector<RgbD> summed(a.received.size(), RgbD(0.0));
-  for (int shooter : shooters) {
-    const RoundDelta one = shootRound(scene.mesh, rows, state, {shooter});
-    for (size_t j = 0; j < summed.size(); ++j) summed[j] += one.received[j];
-  }
-  EXPECT_EQ(0, std::memcmp(summed.data(), a.received.data(), summed.size() * sizeof(RgbD)));
+  // A round of several shooters is the exact (fixed-point) sum of its parts.
+  const RoundInput input = makeRoundInput(0, 0, state, shooters);
+  std::vector<RoundPartial> parts;
+  for (uint32_t k = 0; k < 4; ++k) parts.push_back(shootPartial(scene.mesh, rows, input, k, 4));
+  const RoundDelta summed = mergePartials(input, parts, scene.mesh.patches.size());
+  EXPECT_EQ(
+      0, std::memcmp(summed.received.data(), a.received.data(), a.received.size() * sizeof(RgbD)));
 }
 
 TEST(ShootingRound, RefusesBadShooters) {

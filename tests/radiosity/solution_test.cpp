@@ -295,7 +295,9 @@ TEST(RadiositySolve, SnapshotsComeAfterEveryKShots) {
   std::vector<int64_t> shots;
   SnapshotObserver observer{5,
                             [&](const RadiositySolution& s) { shots.push_back(s.report.shots); }};
-  const RadiositySolution solution = solveRadiosity(cornellLikeRoom(), quick(), observer);
+  RadiositySettings settings = quick();
+  settings.shootersPerRound = 1;  // snapshots fall between rounds
+  const RadiositySolution solution = solveRadiosity(cornellLikeRoom(), settings, observer);
   ASSERT_GE(shots.size(), 2u);
   for (size_t k = 0; k < shots.size(); ++k) EXPECT_EQ(shots[k], static_cast<int64_t>(5 * (k + 1)));
   EXPECT_LE(shots.back(), solution.report.shots);

@@ -1,0 +1,447 @@
+#include "node/master/radiosity_solves.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "node/common/content_hash.h"
+#include "node/common/radiosity_problem.h"
+#include "renderer/radiosity/patch_scene.h"
+#include "renderer/radiosity/point_light_irradiance.h"
+#include "renderer/radiosity/progress_serialization.h"
+#include "renderer/radiosity/progressive_solver.h"
+#include "renderer/radiosity/radiosity_error.h"
+#include "renderer/radiosity/round_partial.h"
+#include "renderer/radiosity/solution_key.h"
+#include "renderer/radiosity/solution_serialization.h"
+#include "scheduler/radiosity_task.h"
+
+namespace tessera::node {
+
+namespace fs = std::filesystem;
+
+struct RadiositySolves::Solve {
+  scheduler::JobRecord job;
+  int index = 0;
+  std::vector<int> frames;
+  scheduler::TaskId gate = 0;
+  RadiosityProblem problem;
+  std::unique_ptr<radiosity::ProgressiveRounds> rounds;
+  int64_t round = 0;
+  radiosity::RoundInput input;
+  std::string inputHash;
+  std::vector<scheduler::TaskId> parts;
+  std::string solutionHash;
+  std::string published;  // the blob this solve holds a BlobStore reference to
+  bool done = false;
+  std::vector<double> history;  // unshot fraction after each round merged by this master
+  // Measured by this master since it opened the solve (logged when the solve ends).
+  std::chrono::steady_clock::time_point opened = std::chrono::steady_clock::now();
+  uint64_t inputBytes = 0;    // round inputs, once per shooter task (an upper bound on fetches)
+  uint64_t partialBytes = 0;  // accepted shooter results
+  double mergeSeconds = 0;    // merging rounds and starting the next (on the master)
+
+  size_t patches() const { return problem.mesh->patches.size(); }
+};
+
+namespace {
+
+std::vector<uint8_t> toVector(const std::string& bytes) {
+  return std::vector<uint8_t>(bytes.begin(), bytes.end());
+}
+
+std::string toString(const std::vector<uint8_t>& bytes) {
+  return std::string(bytes.begin(), bytes.end());
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("radiosity: cannot read " + path.string());
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// Written to a temporary name and renamed, so a crash never leaves half a file.
+void writeFileAtomically(const fs::path& path, const std::string& bytes) {
+  fs::create_directories(path.parent_path());
+  const fs::path temporary = path.string() + ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) throw std::runtime_error("radiosity: cannot write " + temporary.string());
+  }
+  fs::rename(temporary, path);
+}
+
+// Rounds still to go from the decay of the unshot fraction over the last few rounds.
+double roundsLeft(const std::vector<double>& history, double threshold) {
+  if (history.size() < 2) return -1.0;
+  const size_t m = std::min<size_t>(8, history.size() - 1);
+  const double now = history.back(), before = history[history.size() - 1 - m];
+  if (now <= threshold) return 0.0;
+  if (!(now > 0.0 && before > now)) return -1.0;
+  const double rate = std::pow(now / before, 1.0 / static_cast<double>(m));
+  return std::ceil(std::log(threshold / now) / std::log(rate));
+}
+
+}  // namespace
+
+RadiositySolves::RadiositySolves(scheduler::Scheduler& scheduler, BlobStore& blobs,
+                                 const fs::path& dataDirectory)
+    : scheduler_(scheduler),
+      blobs_(blobs),
+      directory_(dataDirectory / "radiosity"),
+      store_((fs::create_directories(dataDirectory), dataDirectory / "radiosity.db")) {
+  fs::create_directories(directory_ / "blobs");
+}
+
+RadiositySolves::~RadiositySolves() = default;
+
+std::string RadiositySolves::writeBlob(const std::string& bytes) {
+  const std::string hash = contentHash(bytes);
+  const fs::path path = directory_ / "blobs" / hash;
+  if (!fs::exists(path)) writeFileAtomically(path, bytes);
+  return hash;
+}
+
+std::string RadiositySolves::readBlob(const std::string& hash) const {
+  std::string bytes = readFile(directory_ / "blobs" / hash);
+  if (contentHash(bytes) != hash)
+    throw std::runtime_error("radiosity: blob " + hash + " does not match its hash");
+  return bytes;
+}
+
+// A solve offers workers one blob at a time: its current round input, then its solution.
+void RadiositySolves::publish(Solve& s, const std::string& hash) {
+  blobs_.addFile(hash, directory_ / "blobs", hash);
+  if (!s.published.empty()) blobs_.release(s.published);
+  s.published = hash;
+}
+
+fs::path RadiositySolves::partialPath(const Solve& solve, int64_t round, int part,
+                                      int parts) const {
+  return directory_ / "partials" / solve.job.id /
+         fmt::format("s{}-r{}-p{}-of{}", solve.index, round, part, parts);
+}
+
+RadiositySolves::Solve* RadiositySolves::find(const std::string& jobId, int solve) const {
+  auto it = solves_.find({jobId, solve});
+  return it == solves_.end() ? nullptr : it->second.get();
+}
+
+void RadiositySolves::open(const scheduler::JobRecord& job, const fs::path& assetRoot) {
+  const auto radiosityTasks = scheduler_.tasksOfKind(job.id, scheduler::TaskKind::Radiosity);
+  const auto tiles = scheduler_.tasksOfKind(job.id, scheduler::TaskKind::Tile);
+  std::lock_guard lock(mutex_);
+  for (const scheduler::Task& gate : radiosityTasks) {
+    const auto info = scheduler::radiosityInfo(gate);
+    if (!info.gate() || find(job.id, info.solve)) continue;
+    auto solve = std::make_unique<Solve>();
+    Solve& s = *solve;
+    s.job = job;
+    s.index = info.solve;
+    s.gate = gate.id;
+    for (const scheduler::Task& tile : tiles)
+      if (std::find(tile.dependencies.begin(), tile.dependencies.end(), gate.id) !=
+              tile.dependencies.end() &&
+          (s.frames.empty() || s.frames.back() != tile.frame))
+        s.frames.push_back(tile.frame);
+    auto problem = farmRadiosityProblem(job.spec.scene(), assetRoot, gate.frame, true);
+    if (!problem)
+      throw std::runtime_error(
+          fmt::format("job {}: frame {} no longer needs the radiosity solve its tiles wait for",
+                      job.id, gate.frame));
+    s.problem = std::move(*problem);
+    const size_t n = s.patches();
+    solves_[{job.id, s.index}] = std::move(solve);
+    if (auto solution = store_.solution(job.id, s.index)) {
+      readBlob(*solution);
+      s.solutionHash = *solution;
+      publish(s, s.solutionHash);
+      s.done = true;
+      if (gate.state != scheduler::TaskState::Done) scheduler_.finishMasterTask(gate.id);
+      continue;
+    }
+    const auto last = store_.lastRound(job.id, s.index);
+    if (!last) {
+      const radiosity::PatchScene patchScene(*s.problem.mesh);
+      s.rounds = std::make_unique<radiosity::ProgressiveRounds>(
+          *s.problem.mesh, s.problem.settings,
+          radiosity::RadiosityState::initial(
+              *s.problem.mesh,
+              radiosity::pointLightIrradiance(patchScene, s.problem.input.pointLights)));
+      startRound(s);
+      continue;
+    }
+    s.round = last->round;
+    s.rounds = std::make_unique<radiosity::ProgressiveRounds>(
+        *s.problem.mesh, s.problem.settings,
+        radiosity::deserializeProgress(toVector(readBlob(last->progressHash)), s.problem.key, n));
+    if (last->inputHash.empty()) {
+      finish(s);
+      continue;
+    }
+    s.inputHash = last->inputHash;
+    s.input = radiosity::deserializeRoundInput(toVector(readBlob(s.inputHash)), n);
+    publish(s, s.inputHash);
+    for (const scheduler::Task& task : radiosityTasks) {
+      const auto part = scheduler::radiosityInfo(task);
+      if (!part.gate() && part.solve == s.index && part.round == s.round)
+        s.parts.push_back(task.id);
+    }
+    spdlog::info("job {} radiosity solve {}: resuming at round {} ({} shots merged)", job.id,
+                 s.index, s.round, s.rounds->progress().shots);
+    if (s.parts.empty()) {
+      // The master stopped after recording the round and before adding its tasks.
+      const int parts = s.job.spec.radiosity_round_tasks() > 0
+                            ? static_cast<int>(s.job.spec.radiosity_round_tasks())
+                            : std::max(1, scheduler_.activeWorkers());
+      for (const auto& task : scheduler_.addTasks(
+               job.id, scheduler::radiosityRoundTasks(job.id, s.index, s.frames.front(), s.round,
+                                                      s.input.shooters.size(), parts)))
+        s.parts.push_back(task.id);
+    }
+  }
+}
+
+void RadiositySolves::startRound(Solve& s) {
+  const auto& progress = s.rounds->progress();
+  const std::string progressHash =
+      writeBlob(toString(radiosity::serializeProgress(s.problem.key, progress)));
+  if (s.rounds->done()) {
+    store_.putRound(s.job.id, s.index, {s.round, progressHash, ""});
+    finish(s);
+    return;
+  }
+  s.input =
+      radiosity::makeRoundInput(s.problem.key, s.round, progress.state, s.rounds->nextShooters());
+  const std::string inputBytes = toString(radiosity::serializeRoundInput(s.input));
+  s.inputHash = writeBlob(inputBytes);
+  publish(s, s.inputHash);
+  store_.putRound(s.job.id, s.index, {s.round, progressHash, s.inputHash});
+  const int parts = s.job.spec.radiosity_round_tasks() > 0
+                        ? static_cast<int>(s.job.spec.radiosity_round_tasks())
+                        : std::max(1, scheduler_.activeWorkers());
+  s.parts.clear();
+  for (const auto& task : scheduler_.addTasks(
+           s.job.id,
+           scheduler::radiosityRoundTasks(
+               s.job.id, s.index, s.frames.empty() ? s.job.frameStart : s.frames.front(),
+               static_cast<int>(s.round), static_cast<uint32_t>(s.input.shooters.size()), parts)))
+    s.parts.push_back(task.id);
+  s.inputBytes += inputBytes.size() * s.parts.size();
+}
+
+void RadiositySolves::finish(Solve& s) {
+  const radiosity::SolveReport report = s.rounds->report();
+  const radiosity::RadiositySolution solution =
+      radiosity::makeSolution(*s.problem.mesh, s.rounds->progress().state, report, s.problem.key);
+  s.solutionHash = writeBlob(toString(radiosity::serializeSolution(solution)));
+  publish(s, s.solutionHash);
+  store_.putSolution(s.job.id, s.index, s.solutionHash);
+  s.done = true;
+  s.parts.clear();
+  scheduler_.finishMasterTask(s.gate);
+  spdlog::info("job {} radiosity solve {} ({} patches): {}", s.job.id, s.index, s.patches(),
+               report.message);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - s.opened).count();
+  const double rounds = static_cast<double>(std::max<int64_t>(1, s.history.size()));
+  spdlog::info(
+      "job {} radiosity solve {}: {} rounds merged in {:.3f} s of wall time ({:.3f} s of it "
+      "merging); moved {} B of round inputs and {} B of shooter results ({:.0f} B per round, "
+      "{:.1f} B per patch and round)",
+      s.job.id, s.index, s.history.size(), seconds, s.mergeSeconds, s.inputBytes, s.partialBytes,
+      static_cast<double>(s.inputBytes + s.partialBytes) / rounds,
+      static_cast<double>(s.inputBytes + s.partialBytes) / rounds /
+          static_cast<double>(std::max<size_t>(1, s.patches())));
+}
+
+void RadiositySolves::accept(const scheduler::Task& task, const std::string& leaseId,
+                             const std::string& bytes) {
+  const auto info = scheduler::radiosityInfo(task);
+  {
+    std::lock_guard lock(mutex_);
+    Solve* s = find(task.jobId, info.solve);
+    std::string problem;
+    if (!s || s->done || info.gate() || info.round != s->round) {
+      problem = fmt::format(
+          "radiosity result for solve {} round {} of job {}: no such round is "
+          "running",
+          info.solve, info.round, task.jobId);
+    } else {
+      try {
+        radiosity::deserializeRoundPartial(toVector(bytes), s->input, info.part, info.parts,
+                                           s->patches());
+      } catch (const radiosity::RadiosityError& error) {
+        problem = error.what();
+      }
+    }
+    if (!problem.empty()) {
+      // Like a bad tile: nothing is stored and the task is retried as a failed attempt.
+      scheduler_.fail(leaseId, problem);
+      throw RadiosityResultRejected(problem);
+    }
+    // The same part always has the same bytes, so a result stored by a lease that then
+    // expired is overwritten by an identical one.
+    writeFileAtomically(partialPath(*s, info.round, info.part, info.parts), bytes);
+    s->partialBytes += bytes.size();
+  }
+  scheduler_.complete(leaseId);
+}
+
+bool RadiositySolves::mergeIfComplete(Solve& s) {
+  if (s.done || s.parts.empty()) return false;
+  std::vector<scheduler::Task> parts;
+  for (scheduler::TaskId id : s.parts) {
+    parts.push_back(scheduler_.task(id));
+    if (parts.back().state != scheduler::TaskState::Done) return false;
+  }
+  const auto started = std::chrono::steady_clock::now();
+  struct Timer {
+    double& total;
+    std::chrono::steady_clock::time_point started;
+    ~Timer() {
+      total += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    }
+  } timer{s.mergeSeconds, started};
+  std::vector<radiosity::RoundPartial> partials;
+  for (const scheduler::Task& part : parts) {
+    const auto info = scheduler::radiosityInfo(part);
+    partials.push_back(radiosity::deserializeRoundPartial(
+        toVector(readFile(partialPath(s, s.round, info.part, info.parts))), s.input, info.part,
+        info.parts, s.patches()));
+  }
+  s.rounds->apply(radiosity::mergePartials(s.input, std::move(partials), s.patches()));
+  s.history.push_back(s.rounds->unshotFraction());
+  spdlog::debug("job {} radiosity solve {}: merged round {} ({} parts), unshot {:.4g}", s.job.id,
+                s.index, s.round, parts.size(), s.rounds->unshotFraction());
+  if (snapshots_ && !s.job.spec.radiosity_snapshots().empty()) {
+    radiosity::SolveReport partial = s.rounds->report();
+    partial.converged = s.rounds->done() && partial.converged;
+    const auto solution = radiosity::makeSolution(*s.problem.mesh, s.rounds->progress().state,
+                                                  partial, s.problem.key);
+    try {
+      snapshots_(s.job, s.frames.empty() ? s.job.frameStart : s.frames.front(),
+                 toString(radiosity::serializeSolution(solution)), s.rounds->progress().shots);
+    } catch (const std::exception& error) {
+      spdlog::warn("job {}: radiosity snapshot after round {}: {}", s.job.id, s.round,
+                   error.what());
+    }
+  }
+  ++s.round;
+  startRound(s);
+  // The next round is recorded: a restart no longer needs this round's partials.
+  for (const scheduler::Task& part : parts) {
+    const auto info = scheduler::radiosityInfo(part);
+    std::error_code ignored;
+    fs::remove(partialPath(s, s.round - 1, info.part, info.parts), ignored);
+  }
+  return true;
+}
+
+bool RadiositySolves::advance() {
+  std::lock_guard lock(mutex_);
+  for (auto it = solves_.begin(); it != solves_.end(); ++it) {
+    Solve& s = *it->second;
+    if (s.done) continue;
+    v1::JobState state;
+    try {
+      state = scheduler_.job(s.job.id).state;
+    } catch (const scheduler::JobNotFound&) {
+      continue;  // forgotten; close() lets go of it
+    }
+    // An ended job's solve waits where it is: a retried job carries on from there.
+    if (state == v1::JOB_DONE || state == v1::JOB_FAILED || state == v1::JOB_CANCELLED) continue;
+    try {
+      if (mergeIfComplete(s)) return true;
+    } catch (const std::exception& error) {
+      spdlog::error("job {} radiosity solve {}: {}", s.job.id, s.index, error.what());
+      scheduler_.failJob(
+          s.job.id, fmt::format("radiosity solve {} (frame {}), round {}: {}", s.index,
+                                s.frames.empty() ? 0 : s.frames.front(), s.round, error.what()));
+      return true;
+    }
+  }
+  return false;
+}
+
+void RadiositySolves::close(const std::string& jobId) {
+  std::lock_guard lock(mutex_);
+  for (auto it = solves_.lower_bound({jobId, 0});
+       it != solves_.end() && it->first.first == jobId;) {
+    if (!it->second->published.empty()) blobs_.release(it->second->published);
+    it = solves_.erase(it);
+  }
+}
+
+void RadiositySolves::forget(const std::string& jobId) {
+  close(jobId);
+  std::lock_guard lock(mutex_);
+  store_.forget(jobId);
+  std::error_code ignored;
+  fs::remove_all(directory_ / "partials" / jobId, ignored);
+}
+
+void RadiositySolves::fillAssignment(const scheduler::Task& task,
+                                     v1::TaskAssignment& assignment) const {
+  std::lock_guard lock(mutex_);
+  if (task.kind == scheduler::TaskKind::Radiosity) {
+    const auto info = scheduler::radiosityInfo(task);
+    const Solve* s = find(task.jobId, info.solve);
+    if (!s || info.gate()) return;
+    auto* shooter = assignment.mutable_radiosity();
+    shooter->set_round_input_hash(info.round == s->round ? s->inputHash : "");
+    shooter->set_solution_key(radiosity::keyToHex(s->problem.key));
+    shooter->set_solve(info.solve);
+    shooter->set_round(info.round);
+    shooter->set_part(info.part);
+    shooter->set_parts(info.parts);
+    return;
+  }
+  for (auto it = solves_.lower_bound({task.jobId, 0});
+       it != solves_.end() && it->first.first == task.jobId; ++it)
+    if (std::find(it->second->frames.begin(), it->second->frames.end(), task.frame) !=
+        it->second->frames.end())
+      assignment.set_radiosity_solution_hash(it->second->solutionHash);
+}
+
+bool RadiositySolves::jobNeedsBlob(const std::string& jobId, const std::string& hash) const {
+  if (hash.empty()) return false;
+  std::lock_guard lock(mutex_);
+  for (auto it = solves_.lower_bound({jobId, 0}); it != solves_.end() && it->first.first == jobId;
+       ++it)
+    if (it->second->inputHash == hash || it->second->solutionHash == hash) return true;
+  return false;
+}
+
+void RadiositySolves::addStatus(v1::JobStatus& status) const {
+  std::lock_guard lock(mutex_);
+  for (auto it = solves_.lower_bound({status.job_id(), 0});
+       it != solves_.end() && it->first.first == status.job_id(); ++it) {
+    const Solve& s = *it->second;
+    auto* line = status.add_radiosity();
+    line->set_first_frame(s.frames.empty() ? 0 : s.frames.front());
+    line->set_last_frame(s.frames.empty() ? 0 : s.frames.back());
+    line->set_threshold(s.problem.settings.shootingThreshold);
+    line->set_done(!s.solutionHash.empty());
+    if (!s.rounds) {
+      line->set_rounds_left_estimate(0);
+      continue;
+    }
+    line->set_rounds(s.rounds->progress().rounds);
+    line->set_shots(s.rounds->progress().shots);
+    line->set_unshot_fraction(s.rounds->unshotFraction());
+    line->set_rounds_left_estimate(
+        line->done() ? 0.0 : roundsLeft(s.history, s.problem.settings.shootingThreshold));
+  }
+}
+
+}  // namespace tessera::node

@@ -1,0 +1,81 @@
+#include "node/worker/radiosity_shooter.h"
+
+#include <fmt/format.h>
+
+#include "node/common/radiosity_problem.h"
+#include "renderer/radiosity/form_factor_calculator.h"
+#include "renderer/radiosity/form_factor_rows.h"
+#include "renderer/radiosity/patch_scene.h"
+#include "renderer/radiosity/round_partial.h"
+#include "renderer/radiosity/solution_key.h"
+
+namespace tessera::node {
+
+struct RadiosityShooter::Context {
+  std::string sceneHash;
+  int frame = 0;
+  RadiosityProblem problem;
+  std::unique_ptr<radiosity::PatchScene> scene;
+  std::unique_ptr<radiosity::FormFactorCalculator> calculator;
+  std::unique_ptr<radiosity::FormFactorRows> rows;
+};
+
+RadiosityShooter::RadiosityShooter(int threads)
+    : arena_(threads > 0 ? threads : tbb::task_arena::automatic) {}
+
+RadiosityShooter::~RadiosityShooter() = default;
+
+std::shared_ptr<RadiosityShooter::Context> RadiosityShooter::context(
+    const std::string& sceneHash, const v1::Scene& scene, const std::filesystem::path& assetRoot,
+    int frame) {
+  std::lock_guard lock(mutex_);
+  if (last_ && last_->sceneHash == sceneHash && last_->frame == frame) return last_;
+  auto context = std::make_shared<Context>();
+  context->sceneHash = sceneHash;
+  context->frame = frame;
+  arena_.execute([&] {
+    auto problem = farmRadiosityProblem(scene, assetRoot, frame, true);
+    if (!problem)
+      throw std::runtime_error(
+          fmt::format("radiosity shooter: frame {} of this scene has no progressive radiosity "
+                      "solve",
+                      frame));
+    context->problem = std::move(*problem);
+    context->scene = std::make_unique<radiosity::PatchScene>(*context->problem.mesh);
+    context->calculator =
+        radiosity::makeFormFactorCalculator(*context->scene, context->problem.settings);
+    context->rows = std::make_unique<radiosity::FormFactorRows>(
+        *context->calculator, context->problem.mesh->patches.size(),
+        context->problem.settings.rowCacheBytes);
+  });
+  last_ = context;
+  return context;
+}
+
+std::string RadiosityShooter::shoot(const std::string& sceneHash, const v1::Scene& scene,
+                                    const std::filesystem::path& assetRoot, int frame,
+                                    const v1::RadiosityShooterTask& task,
+                                    const std::string& inputBytes) {
+  const auto c = context(sceneHash, scene, assetRoot, frame);
+  const std::string key = radiosity::keyToHex(c->problem.key);
+  if (key != task.solution_key())
+    throw std::runtime_error(fmt::format(
+        "radiosity shooter: this worker's patch mesh has solution key {}, the master's is {} "
+        "(a different build or scene assets)",
+        key, task.solution_key()));
+  const size_t patches = c->problem.mesh->patches.size();
+  const radiosity::RoundInput input = radiosity::deserializeRoundInput(
+      std::vector<uint8_t>(inputBytes.begin(), inputBytes.end()), patches);
+  if (input.key != c->problem.key || input.round != task.round())
+    throw std::runtime_error(fmt::format(
+        "radiosity shooter: the round input is round {} of key {}, the task round {} of key {}",
+        input.round, radiosity::keyToHex(input.key), task.round(), task.solution_key()));
+  std::vector<uint8_t> bytes;
+  arena_.execute([&] {
+    bytes = radiosity::serializeRoundPartial(
+        radiosity::shootPartial(*c->problem.mesh, *c->rows, input, task.part(), task.parts()));
+  });
+  return std::string(bytes.begin(), bytes.end());
+}
+
+}  // namespace tessera::node

@@ -1,0 +1,167 @@
+// Rounds split into parts merge to the same bits as the whole round, in any order; the bytes
+// that travel are checked.
+#include "renderer/radiosity/round_partial.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <random>
+
+#include "renderer/radiosity/form_factor_calculator.h"
+#include "renderer/radiosity/patch_scene.h"
+#include "renderer/radiosity/progress_serialization.h"
+#include "renderer/radiosity/radiosity_error.h"
+
+namespace tessera::radiosity {
+namespace {
+
+RadiositySurface quad(Imath::V3f corner, Imath::V3f edge1, Imath::V3f edge2, Imath::C3f rho,
+                      Imath::C3f emission) {
+  RadiositySurface s;
+  s.positions = {corner, corner + edge1, corner + edge1 + edge2, corner + edge2};
+  s.triangles = {{0, 1, 2}, {0, 2, 3}};
+  s.reflectivity = rho;
+  s.emission = emission;
+  return s;
+}
+
+// A unit box open at nothing: a light on the ceiling, grey walls, one red wall.
+std::vector<RadiositySurface> box() {
+  const Imath::C3f grey(0.7f, 0.7f, 0.7f), red(0.7f, 0.15f, 0.1f), none(0, 0, 0);
+  return {quad({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, grey, none),
+          quad({0, 1, 0}, {1, 0, 0}, {0, 0, 1}, grey, Imath::C3f(3, 3, 3)),
+          quad({0, 0, 1}, {0, 1, 0}, {1, 0, 0}, grey, none),
+          quad({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, grey, none),
+          quad({1, 0, 0}, {0, 0, 1}, {0, 1, 0}, red, none),
+          quad({0, 0, 0}, {0, 1, 0}, {0, 0, 1}, grey, none)};
+}
+
+struct Box {
+  RadiositySettings settings;
+  PatchMesh mesh;
+  std::unique_ptr<PatchScene> scene;
+  std::unique_ptr<FormFactorCalculator> calculator;
+  std::unique_ptr<FormFactorRows> rows;
+  Box() {
+    settings.patchSize = 0.25;
+    settings.hemicubeResolution = 32;
+    mesh = buildPatchMesh(box(), settings.patchSize, settings.maxPatches);
+    scene = std::make_unique<PatchScene>(mesh);
+    calculator = makeFormFactorCalculator(*scene, settings);
+    rows = std::make_unique<FormFactorRows>(*calculator, mesh.patches.size(), size_t{64} << 20);
+  }
+};
+
+std::vector<uint8_t> deltaBytes(const RoundDelta& d) {
+  std::vector<uint8_t> bytes(d.received.size() * 2 * sizeof(RgbD));
+  std::memcpy(bytes.data(), d.received.data(), d.received.size() * sizeof(RgbD));
+  std::memcpy(bytes.data() + d.received.size() * sizeof(RgbD), d.receivedDirect.data(),
+              d.received.size() * sizeof(RgbD));
+  return bytes;
+}
+
+std::vector<uint8_t> energyBytes(const RoundDelta& d) {
+  std::vector<uint8_t> bytes(d.energy.size() * sizeof(ShotEnergy));
+  std::memcpy(bytes.data(), d.energy.data(), bytes.size());
+  return bytes;
+}
+
+TEST(RoundPartial, AnySplitInAnyOrderGivesTheBitsOfTheWholeRound) {
+  Box b;
+  RadiosityState state = RadiosityState::initial(b.mesh);
+  // Two rounds in, so that many patches carry unshot light of different magnitudes.
+  for (int round = 0; round < 2; ++round)
+    applyRound(state, shootRound(b.mesh, *b.rows, state, chooseShooters(b.mesh, state, 24)));
+  const RoundInput input = makeRoundInput(7, 2, state, chooseShooters(b.mesh, state, 24));
+  ASSERT_EQ(input.shooters.size(), 24u);
+  const RoundDelta wholeDelta = shootRound(b.mesh, *b.rows, state, input.shooters);
+  const auto whole = deltaBytes(wholeDelta);
+  std::mt19937 random(5);
+  for (uint32_t split : {1u, 2u, 3u, 5u, 8u, 24u, 31u}) {
+    std::vector<RoundPartial> parts;
+    size_t shooters = 0;
+    for (uint32_t part = 0; part < split; ++part) {
+      shooters += partShooters(input, part, split).size();
+      // Through the bytes a worker would send.
+      const auto bytes = serializeRoundPartial(shootPartial(b.mesh, *b.rows, input, part, split));
+      parts.push_back(deserializeRoundPartial(bytes, input, part, split, b.mesh.patches.size()));
+    }
+    EXPECT_EQ(shooters, input.shooters.size()) << "every shooter in exactly one part";
+    std::shuffle(parts.begin(), parts.end(), random);
+    const RoundDelta merged = mergePartials(input, parts, b.mesh.patches.size());
+    EXPECT_EQ(deltaBytes(merged), whole) << split << " parts";
+    EXPECT_EQ(energyBytes(merged), energyBytes(wholeDelta)) << split << " parts";
+    EXPECT_EQ(merged.shooters, input.shooters);
+  }
+}
+
+TEST(RoundPartial, APatchIsInTheSamePartOfASplitInEveryRound) {
+  Box b;
+  RadiosityState state = RadiosityState::initial(b.mesh);
+  const RoundInput first = makeRoundInput(7, 0, state, chooseShooters(b.mesh, state, 12));
+  applyRound(state, shootRound(b.mesh, *b.rows, state, first.shooters));
+  const RoundInput second = makeRoundInput(7, 1, state, chooseShooters(b.mesh, state, 12));
+  for (const RoundInput* input : {&first, &second})
+    for (uint32_t part = 0; part < 3; ++part)
+      for (uint32_t k : partShooters(*input, part, 3))
+        EXPECT_EQ(static_cast<uint32_t>(input->shooters[k]) % 3, part);
+}
+
+TEST(RoundPartial, PlainDoubleSumsWouldDependOnTheSplit) {
+  // Why the fixed point: adding the two halves' double sums differs from one running sum.
+  const double a = 0.1, b = 0.2, c = 0.3;
+  EXPECT_NE((a + b) + c, a + (b + c));
+}
+
+TEST(RoundPartial, MergeRefusesMissingRepeatedAndForeignParts) {
+  Box b;
+  const RadiosityState state = RadiosityState::initial(b.mesh);
+  const RoundInput input = makeRoundInput(7, 0, state, chooseShooters(b.mesh, state, 4));
+  ASSERT_GE(input.shooters.size(), 2u);
+  const size_t patches = b.mesh.patches.size();
+  const auto first = shootPartial(b.mesh, *b.rows, input, 0, 2);
+  const auto second = shootPartial(b.mesh, *b.rows, input, 1, 2);
+  const auto ofThree = shootPartial(b.mesh, *b.rows, input, 1, 3);
+  EXPECT_THROW(mergePartials(input, {first}, patches), RadiosityError);
+  EXPECT_THROW(mergePartials(input, {first, first}, patches), RadiosityError);
+  EXPECT_THROW(mergePartials(input, {first, ofThree}, patches), RadiosityError);
+  EXPECT_THROW(mergePartials(input, {}, patches), RadiosityError);
+  RoundInput other = input;
+  other.round = 1;
+  EXPECT_THROW(mergePartials(other, {first, second}, patches), RadiosityError);
+  EXPECT_NO_THROW(mergePartials(input, {second, first}, patches));
+  const auto bytes = serializeRoundPartial(second);
+  EXPECT_THROW(deserializeRoundPartial(bytes, input, 0, 2, patches), RadiosityError);
+  EXPECT_THROW(deserializeRoundPartial(bytes, input, 1, 3, patches), RadiosityError);
+  EXPECT_THROW(deserializeRoundPartial(bytes, other, 1, 2, patches), RadiosityError);
+  auto truncated = bytes;
+  truncated.resize(bytes.size() / 2);
+  EXPECT_THROW(deserializeRoundPartial(truncated, input, 1, 2, patches), RadiosityError);
+  EXPECT_THROW(shootPartial(b.mesh, *b.rows, input, 2, 2), RadiosityError);
+  EXPECT_THROW(shootPartial(b.mesh, *b.rows, input, 0, 0), RadiosityError);
+}
+
+TEST(RoundPartial, InputAndProgressSurviveTheirBytes) {
+  Box b;
+  RadiosityState state = RadiosityState::initial(b.mesh);
+  applyRound(state, shootRound(b.mesh, *b.rows, state, chooseShooters(b.mesh, state, 8)));
+  const RoundInput input = makeRoundInput(9, 1, state, chooseShooters(b.mesh, state, 8));
+  const RoundInput back = deserializeRoundInput(serializeRoundInput(input), b.mesh.patches.size());
+  EXPECT_EQ(back.shooters, input.shooters);
+  EXPECT_EQ(back.exponent(), input.exponent());
+  EXPECT_EQ(serializeRoundInput(back), serializeRoundInput(input));
+  ProgressiveProgress progress;
+  progress.state = state;
+  progress.shots = 8;
+  progress.rounds = 1;
+  progress.emitted = 12.5;
+  progress.unshot = 3.25;
+  const auto bytes = serializeProgress(9, progress);
+  EXPECT_EQ(serializeProgress(9, deserializeProgress(bytes, 9, b.mesh.patches.size())), bytes);
+  EXPECT_THROW(deserializeProgress(bytes, 8, b.mesh.patches.size()), RadiosityError);
+  EXPECT_THROW(deserializeProgress(bytes, 9, b.mesh.patches.size() + 1), RadiosityError);
+}
+
+}  // namespace
+}  // namespace tessera::radiosity

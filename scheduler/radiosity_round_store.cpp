@@ -52,6 +52,9 @@ RadiosityRoundStore::RadiosityRoundStore(const std::filesystem::path& database) 
   exec(
       "CREATE TABLE IF NOT EXISTS radiosity_solutions (job_id TEXT, solve INTEGER,"
       " solution_hash TEXT, PRIMARY KEY (job_id, solve))");
+  exec(
+      "CREATE TABLE IF NOT EXISTS radiosity_preparations (farm_key TEXT PRIMARY KEY,"
+      " prepared_hash TEXT)");
 }
 
 RadiosityRoundStore::~RadiosityRoundStore() {
@@ -107,6 +110,21 @@ std::optional<std::string> RadiosityRoundStore::solution(const std::string& jobI
   s.text(1, jobId);
   sqlite3_bind_int(s.statement, 2, solve);
   if (s.step("read radiosity solutions") != SQLITE_ROW) return std::nullopt;
+  return s.column(0);
+}
+
+void RadiosityRoundStore::putPreparation(const std::string& farmKey,
+                                         const std::string& preparedHash) {
+  Statement s(db_, "INSERT OR REPLACE INTO radiosity_preparations VALUES (?,?)");
+  s.text(1, farmKey);
+  s.text(2, preparedHash);
+  s.step("store a radiosity preparation");
+}
+
+std::optional<std::string> RadiosityRoundStore::preparation(const std::string& farmKey) {
+  Statement s(db_, "SELECT prepared_hash FROM radiosity_preparations WHERE farm_key=?");
+  s.text(1, farmKey);
+  if (s.step("read radiosity preparations") != SQLITE_ROW) return std::nullopt;
   return s.column(0);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Where a master keeps its radiosity solves durable, in the job database (its own tables, its
-// own connection): per solve and round, the content hash of the progress before the round and of
+// own connection): per farm solve key, the content hash of the solve's preparation; per solve
+// and round, the content hash of the progress before the round and of
 // the round's input; per finished solve, the hash of its solution. The blobs themselves are
 // files named by hash. Rows are written before the tasks they describe, and rewriting a row
 // with the same values is harmless, so a restart at any point re-derives the same rounds.
@@ -31,6 +32,10 @@ class RadiosityRoundStore {
   std::optional<RadiosityRoundRow> lastRound(const std::string& jobId, int solve);
   void putSolution(const std::string& jobId, int solve, const std::string& solutionHash);
   std::optional<std::string> solution(const std::string& jobId, int solve);
+  // A solve's preparation (radiosity::PreparedSolve blob) by farm solve key: shared by every
+  // job whose frames have that key, and kept when a job is forgotten.
+  void putPreparation(const std::string& farmKey, const std::string& preparedHash);
+  std::optional<std::string> preparation(const std::string& farmKey);
   // Deletes every row of the job.
   void forget(const std::string& jobId);
 

@@ -28,6 +28,17 @@ Task radiosityGate(const std::string& jobId, int solve, int firstFrame) {
   return gate;
 }
 
+Task radiositySetup(const std::string& jobId, int solve, int firstFrame) {
+  Task setup;
+  setup.jobId = jobId;
+  setup.kind = TaskKind::Radiosity;
+  setup.frame = firstFrame;
+  setup.x0 = solve;
+  setup.y0 = -2;
+  setup.state = TaskState::Ready;
+  return setup;
+}
+
 std::vector<Task> radiosityRoundTasks(const std::string& jobId, int solve, int firstFrame,
                                       int round, uint32_t shooters, int parts) {
   const uint32_t count = std::clamp<uint32_t>(static_cast<uint32_t>(std::max(parts, 1)), 1,

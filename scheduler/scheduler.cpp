@@ -192,7 +192,8 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   const auto picked = pickReady(*best, workerId);
   Task& task = tasks_.at(*picked);
   best->ready.erase(picked);
-  if (task.kind == TaskKind::Radiosity) best->radiosityPartOf[workerId] = task.x1;
+  if (isRadiosityTask(task) && radiosityInfo(task).shooter())
+    best->radiosityPartOf[workerId] = task.x1;
   StoreBatch batch(store_);
   task.state = TaskState::Leased;  // stored with its lease (see storeLeases)
   const Lease lease = grantLease(task, *best, workerId, now);
@@ -216,7 +217,8 @@ std::deque<TaskId>::iterator Scheduler::pickReady(JobEntry& job, const std::stri
   int looks = 0;
   for (auto it = front; it != job.ready.end() && looks < kMaxLooks; ++it, ++looks) {
     const Task& task = tasks_.at(*it);
-    if (task.kind == TaskKind::Radiosity && task.x1 == part->second) return it;
+    if (isRadiosityTask(task) && radiosityInfo(task).shooter() && task.x1 == part->second)
+      return it;
   }
   return front;
 }

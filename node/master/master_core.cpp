@@ -75,7 +75,7 @@ MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
       spdlog::error("resuming job {}: {}", job.id, error.what());
     }
     try {
-      radiosity_.open(job, assetRootOf(job));
+      radiosity_.open(job, assetHashesOf(job.id));
     } catch (const std::exception& error) {
       // Its tiles wait for a solve that cannot go on: the job ends here, with the reason.
       spdlog::error("resuming job {}: radiosity: {}", job.id, error.what());
@@ -114,6 +114,22 @@ MasterCore::JobFiles MasterCore::publishJobFiles(const scheduler::JobRecord& job
   return files;
 }
 
+namespace {
+
+std::vector<AssetHash> assetHashes(const std::vector<SceneAsset>& assets) {
+  std::vector<AssetHash> hashes;
+  for (const auto& asset : assets) hashes.push_back({asset.path, asset.contentHash});
+  return hashes;
+}
+
+}  // namespace
+
+std::vector<AssetHash> MasterCore::assetHashesOf(const std::string& jobId) const {
+  std::lock_guard lock(mutex_);
+  auto files = jobFiles_.find(jobId);
+  return files == jobFiles_.end() ? std::vector<AssetHash>{} : assetHashes(files->second.assets);
+}
+
 std::filesystem::path MasterCore::assetRootOf(const scheduler::JobRecord& job) const {
   return confinedPath(options_.assetRoot, job.spec.asset_root(), "spec.asset_root");
 }
@@ -125,18 +141,17 @@ std::string MasterCore::submit(const v1::JobSpec& spec) {
   checkOutputLocation(options_.outputRoot, job);
   if (!spec.radiosity_snapshots().empty())
     confinedPath(options_.outputRoot, spec.radiosity_snapshots(), "spec.radiosity_snapshots");
-  // Assets are read and hashed, and the frames grouped by radiosity solve, before the lock: a
-  // large texture must not hold up the leases and assignments of other jobs meanwhile
-  // (assignment() takes this lock).
-  const auto assetRoot = assetRootOf(job);
-  // The files first: their checks name the scene field at fault, before any frame is built.
+  // Assets are read and hashed before the lock: a large texture must not hold up the leases and
+  // assignments of other jobs meanwhile (assignment() takes this lock). Frames are grouped by
+  // radiosity solve from the scene and those hashes; no frame is built here.
   JobFiles files = publishJobFiles(job);
   auto releaseFiles = [&] {
     blobs_.release(files.sceneHash);
     for (const auto& asset : files.assets) blobs_.release(asset.contentHash);
   };
   try {
-    job.radiositySolves = groupRadiosityFrames(job.spec.scene(), assetRoot, job.frameList()).solves;
+    job.radiositySolves =
+        groupRadiosityFrames(job.spec.scene(), assetHashes(files.assets), job.frameList()).solves;
   } catch (...) {
     releaseFiles();
     throw;
@@ -153,7 +168,7 @@ std::string MasterCore::submit(const v1::JobSpec& spec) {
     jobFiles_[id] = std::move(files);
   }
   try {
-    radiosity_.open(scheduler_.job(id), assetRoot);
+    radiosity_.open(scheduler_.job(id), assetHashesOf(id));
   } catch (const std::exception& error) {
     spdlog::error("job {}: radiosity: {}", id, error.what());
     scheduler_.failJob(id, std::string("radiosity: ") + error.what());
@@ -282,7 +297,7 @@ v1::JobStatus MasterCore::retry(const std::string& jobId) {
   publishJobFilesIfReleased(scheduler_.job(jobId));  // throws JobNotFound
   const v1::JobStatus status = scheduler_.retry(jobId);
   try {
-    radiosity_.open(job, assetRootOf(job));  // resumes a closed solve where it stopped
+    radiosity_.open(job, assetHashesOf(jobId));  // resumes a closed solve where it stopped
   } catch (const std::exception& error) {
     spdlog::error("retrying job {}: radiosity: {}", jobId, error.what());
     scheduler_.failJob(jobId, std::string("radiosity: ") + error.what());

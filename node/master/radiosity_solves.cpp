@@ -11,8 +11,7 @@
 
 #include "node/common/content_hash.h"
 #include "node/common/radiosity_problem.h"
-#include "renderer/radiosity/patch_scene.h"
-#include "renderer/radiosity/point_light_irradiance.h"
+#include "renderer/radiosity/prepared_solve.h"
 #include "renderer/radiosity/progress_serialization.h"
 #include "renderer/radiosity/progressive_solver.h"
 #include "renderer/radiosity/radiosity_error.h"
@@ -30,7 +29,10 @@ struct RadiositySolves::Solve {
   int index = 0;
   std::vector<int> frames;
   scheduler::TaskId gate = 0;
-  RadiosityProblem problem;
+  std::string farmKey;
+  bool prepared = false;  // `problem` is known (from the store or a setup task)
+  bool begun = false;     // and the solve started, resumed or ended from it
+  radiosity::PreparedSolve problem;
   std::unique_ptr<radiosity::ProgressiveRounds> rounds;
   int64_t round = 0;
   radiosity::RoundInput input;
@@ -42,11 +44,12 @@ struct RadiositySolves::Solve {
   std::vector<double> history;  // unshot fraction after each round merged by this master
   // Measured by this master since it opened the solve (logged when the solve ends).
   std::chrono::steady_clock::time_point opened = std::chrono::steady_clock::now();
-  uint64_t inputBytes = 0;    // round inputs, once per shooter task (an upper bound on fetches)
-  uint64_t partialBytes = 0;  // accepted shooter results
-  double mergeSeconds = 0;    // merging rounds and starting the next (on the master)
+  uint64_t preparedBytes = 0;  // the setup task's result
+  uint64_t inputBytes = 0;     // round inputs, once per shooter task (an upper bound on fetches)
+  uint64_t partialBytes = 0;   // accepted shooter results
+  double mergeSeconds = 0;     // merging rounds and starting the next (on the master)
 
-  size_t patches() const { return problem.mesh->patches.size(); }
+  size_t patches() const { return problem.mesh.patches.size(); }
 };
 
 namespace {
@@ -136,7 +139,7 @@ RadiositySolves::Solve* RadiositySolves::find(const std::string& jobId, int solv
   return it == solves_.end() ? nullptr : it->second.get();
 }
 
-void RadiositySolves::open(const scheduler::JobRecord& job, const fs::path& assetRoot) {
+void RadiositySolves::open(const scheduler::JobRecord& job, const std::vector<AssetHash>& assets) {
   const auto radiosityTasks = scheduler_.tasksOfKind(job.id, scheduler::TaskKind::Radiosity);
   const auto tiles = scheduler_.tasksOfKind(job.id, scheduler::TaskKind::Tile);
   std::lock_guard lock(mutex_);
@@ -153,61 +156,94 @@ void RadiositySolves::open(const scheduler::JobRecord& job, const fs::path& asse
               tile.dependencies.end() &&
           (s.frames.empty() || s.frames.back() != tile.frame))
         s.frames.push_back(tile.frame);
-    auto problem = farmRadiosityProblem(job.spec.scene(), assetRoot, gate.frame, true);
-    if (!problem)
-      throw std::runtime_error(
-          fmt::format("job {}: frame {} no longer needs the radiosity solve its tiles wait for",
-                      job.id, gate.frame));
-    s.problem = std::move(*problem);
-    const size_t n = s.patches();
+    s.farmKey = farmSolveKey(job.spec.scene(), assets, gate.frame);
     solves_[{job.id, s.index}] = std::move(solve);
-    if (auto solution = store_.solution(job.id, s.index)) {
-      readBlob(*solution);
-      s.solutionHash = *solution;
-      publish(s, s.solutionHash);
-      s.done = true;
-      if (gate.state != scheduler::TaskState::Done) scheduler_.finishMasterTask(gate.id);
-      continue;
+    if (auto hash = store_.preparation(s.farmKey)) {
+      // Prepared before (this job before a restart, or another job with the same scene).
+      std::optional<radiosity::PreparedSolve> prepared;
+      try {
+        prepared = radiosity::deserializePreparedSolve(toVector(readBlob(*hash)));
+      } catch (const std::exception& error) {
+        spdlog::warn(
+            "job {} radiosity solve {}: stored preparation {} unusable ({}); preparing "
+            "again",
+            job.id, s.index, *hash, error.what());
+      }
+      if (prepared) {
+        s.problem = std::move(*prepared);
+        s.prepared = true;
+        begin(s);
+        continue;
+      }
     }
-    const auto last = store_.lastRound(job.id, s.index);
-    if (!last) {
-      const radiosity::PatchScene patchScene(*s.problem.mesh);
-      s.rounds = std::make_unique<radiosity::ProgressiveRounds>(
-          *s.problem.mesh, s.problem.settings,
-          radiosity::RadiosityState::initial(
-              *s.problem.mesh,
-              radiosity::pointLightIrradiance(patchScene, s.problem.input.pointLights)));
-      startRound(s);
-      continue;
-    }
-    s.round = last->round;
+    // A worker prepares it: the graph's setup task (a restarted master's or a retried job's),
+    // or a new one.
+    const bool hasSetup =
+        std::any_of(radiosityTasks.begin(), radiosityTasks.end(), [&](const scheduler::Task& t) {
+          const auto i = scheduler::radiosityInfo(t);
+          return i.setup() && i.solve == s.index && t.state != scheduler::TaskState::Done;
+        });
+    if (!hasSetup)
+      scheduler_.addTasks(job.id, {scheduler::radiositySetup(job.id, s.index, gate.frame)});
+  }
+}
+
+void RadiositySolves::begin(Solve& s) {
+  s.begun = true;
+  if (!s.problem.needed) {
+    // No progressive solve for the frames: their workers make what the renderer needs alone.
+    s.done = true;
+    scheduler_.finishMasterTask(s.gate);
+    spdlog::info("job {} radiosity solve {}: the frames need no farm solve", s.job.id, s.index);
+    return;
+  }
+  const size_t n = s.patches();
+  if (auto solution = store_.solution(s.job.id, s.index)) {
+    readBlob(*solution);
+    s.solutionHash = *solution;
+    publish(s, s.solutionHash);
+    s.done = true;
+    if (scheduler_.task(s.gate).state != scheduler::TaskState::Done)
+      scheduler_.finishMasterTask(s.gate);
+    return;
+  }
+  const auto last = store_.lastRound(s.job.id, s.index);
+  if (!last) {
     s.rounds = std::make_unique<radiosity::ProgressiveRounds>(
-        *s.problem.mesh, s.problem.settings,
-        radiosity::deserializeProgress(toVector(readBlob(last->progressHash)), s.problem.key, n));
-    if (last->inputHash.empty()) {
-      finish(s);
-      continue;
-    }
-    s.inputHash = last->inputHash;
-    s.input = radiosity::deserializeRoundInput(toVector(readBlob(s.inputHash)), n);
-    publish(s, s.inputHash);
-    for (const scheduler::Task& task : radiosityTasks) {
-      const auto part = scheduler::radiosityInfo(task);
-      if (!part.gate() && part.solve == s.index && part.round == s.round)
-        s.parts.push_back(task.id);
-    }
-    spdlog::info("job {} radiosity solve {}: resuming at round {} ({} shots merged)", job.id,
-                 s.index, s.round, s.rounds->progress().shots);
-    if (s.parts.empty()) {
-      // The master stopped after recording the round and before adding its tasks.
-      const int parts = s.job.spec.radiosity_round_tasks() > 0
-                            ? static_cast<int>(s.job.spec.radiosity_round_tasks())
-                            : std::max(1, scheduler_.activeWorkers());
-      for (const auto& task : scheduler_.addTasks(
-               job.id, scheduler::radiosityRoundTasks(job.id, s.index, s.frames.front(), s.round,
+        s.problem.mesh, s.problem.settings,
+        radiosity::RadiosityState::initial(s.problem.mesh, s.problem.pointIrradiance));
+    startRound(s);
+    return;
+  }
+  s.round = last->round;
+  s.rounds = std::make_unique<radiosity::ProgressiveRounds>(
+      s.problem.mesh, s.problem.settings,
+      radiosity::deserializeProgress(toVector(readBlob(last->progressHash)), s.problem.key, n));
+  if (last->inputHash.empty()) {
+    finish(s);
+    return;
+  }
+  s.inputHash = last->inputHash;
+  s.input = radiosity::deserializeRoundInput(toVector(readBlob(s.inputHash)), n);
+  publish(s, s.inputHash);
+  for (const scheduler::Task& task :
+       scheduler_.tasksOfKind(s.job.id, scheduler::TaskKind::Radiosity)) {
+    const auto part = scheduler::radiosityInfo(task);
+    if (part.shooter() && part.solve == s.index && part.round == s.round)
+      s.parts.push_back(task.id);
+  }
+  spdlog::info("job {} radiosity solve {}: resuming at round {} ({} shots merged)", s.job.id,
+               s.index, s.round, s.rounds->progress().shots);
+  if (s.parts.empty()) {
+    // The master stopped after recording the round and before adding its tasks.
+    const int parts = s.job.spec.radiosity_round_tasks() > 0
+                          ? static_cast<int>(s.job.spec.radiosity_round_tasks())
+                          : std::max(1, scheduler_.activeWorkers());
+    for (const auto& task : scheduler_.addTasks(
+             s.job.id, scheduler::radiosityRoundTasks(s.job.id, s.index, s.frames.front(),
+                                                      static_cast<int>(s.round),
                                                       s.input.shooters.size(), parts)))
-        s.parts.push_back(task.id);
-    }
+      s.parts.push_back(task.id);
   }
 }
 
@@ -242,7 +278,7 @@ void RadiositySolves::startRound(Solve& s) {
 void RadiositySolves::finish(Solve& s) {
   const radiosity::SolveReport report = s.rounds->report();
   const radiosity::RadiositySolution solution =
-      radiosity::makeSolution(*s.problem.mesh, s.rounds->progress().state, report, s.problem.key);
+      radiosity::makeSolution(s.problem.mesh, s.rounds->progress().state, report, s.problem.key);
   s.solutionHash = writeBlob(toString(radiosity::serializeSolution(solution)));
   publish(s, s.solutionHash);
   store_.putSolution(s.job.id, s.index, s.solutionHash);
@@ -256,22 +292,59 @@ void RadiositySolves::finish(Solve& s) {
   const double rounds = static_cast<double>(std::max<int64_t>(1, s.history.size()));
   spdlog::info(
       "job {} radiosity solve {}: {} rounds merged in {:.3f} s of wall time ({:.3f} s of it "
-      "merging); moved {} B of round inputs and {} B of shooter results ({:.0f} B per round, "
-      "{:.1f} B per patch and round)",
-      s.job.id, s.index, s.history.size(), seconds, s.mergeSeconds, s.inputBytes, s.partialBytes,
-      static_cast<double>(s.inputBytes + s.partialBytes) / rounds,
+      "merging); moved {} B of preparation once, {} B of round inputs and {} B of shooter "
+      "results ({:.0f} B per round, {:.1f} B per patch and round)",
+      s.job.id, s.index, s.history.size(), seconds, s.mergeSeconds, s.preparedBytes, s.inputBytes,
+      s.partialBytes, static_cast<double>(s.inputBytes + s.partialBytes) / rounds,
       static_cast<double>(s.inputBytes + s.partialBytes) / rounds /
           static_cast<double>(std::max<size_t>(1, s.patches())));
 }
 
-void RadiositySolves::accept(const scheduler::Task& task, const std::string& leaseId,
-                             const std::string& bytes) {
+void RadiositySolves::acceptSetup(const scheduler::Task& task, const std::string& leaseId,
+                                  const std::string& bytes) {
   const auto info = scheduler::radiosityInfo(task);
   {
     std::lock_guard lock(mutex_);
     Solve* s = find(task.jobId, info.solve);
     std::string problem;
-    if (!s || s->done || info.gate() || info.round != s->round) {
+    radiosity::PreparedSolve prepared;
+    if (!s) {
+      problem = fmt::format("radiosity setup result for solve {} of job {}: no such solve",
+                            info.solve, task.jobId);
+    } else {
+      try {
+        prepared = radiosity::deserializePreparedSolve(toVector(bytes));
+      } catch (const radiosity::RadiosityError& error) {
+        problem = error.what();
+      }
+    }
+    if (!problem.empty()) {
+      scheduler_.fail(leaseId, problem);
+      throw RadiosityResultRejected(problem);
+    }
+    // A second result (a redone setup) has the same bytes: the first one stands.
+    if (!s->prepared) {
+      store_.putPreparation(s->farmKey, writeBlob(bytes));
+      s->problem = std::move(prepared);
+      s->prepared = true;
+      s->preparedBytes = bytes.size();
+    }
+  }
+  scheduler_.complete(leaseId);
+}
+
+void RadiositySolves::accept(const scheduler::Task& task, const std::string& leaseId,
+                             const std::string& bytes) {
+  const auto info = scheduler::radiosityInfo(task);
+  if (info.setup()) {
+    acceptSetup(task, leaseId, bytes);
+    return;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    Solve* s = find(task.jobId, info.solve);
+    std::string problem;
+    if (!s || s->done || !s->begun || !info.shooter() || info.round != s->round) {
       problem = fmt::format(
           "radiosity result for solve {} round {} of job {}: no such round is "
           "running",
@@ -326,8 +399,8 @@ bool RadiositySolves::mergeIfComplete(Solve& s) {
   if (snapshots_ && !s.job.spec.radiosity_snapshots().empty()) {
     radiosity::SolveReport partial = s.rounds->report();
     partial.converged = s.rounds->done() && partial.converged;
-    const auto solution = radiosity::makeSolution(*s.problem.mesh, s.rounds->progress().state,
-                                                  partial, s.problem.key);
+    const auto solution =
+        radiosity::makeSolution(s.problem.mesh, s.rounds->progress().state, partial, s.problem.key);
     try {
       snapshots_(s.job, s.frames.empty() ? s.job.frameStart : s.frames.front(),
                  toString(radiosity::serializeSolution(solution)), s.rounds->progress().shots);
@@ -361,6 +434,10 @@ bool RadiositySolves::advance() {
     // An ended job's solve waits where it is: a retried job carries on from there.
     if (state == v1::JOB_DONE || state == v1::JOB_FAILED || state == v1::JOB_CANCELLED) continue;
     try {
+      if (s.prepared && !s.begun) {
+        begin(s);
+        return true;
+      }
       if (mergeIfComplete(s)) return true;
     } catch (const std::exception& error) {
       spdlog::error("job {} radiosity solve {}: {}", s.job.id, s.index, error.what());
@@ -395,8 +472,12 @@ void RadiositySolves::fillAssignment(const scheduler::Task& task,
   std::lock_guard lock(mutex_);
   if (task.kind == scheduler::TaskKind::Radiosity) {
     const auto info = scheduler::radiosityInfo(task);
+    if (info.setup()) {
+      assignment.set_radiosity_setup(true);
+      return;
+    }
     const Solve* s = find(task.jobId, info.solve);
-    if (!s || info.gate()) return;
+    if (!s || !info.shooter()) return;
     auto* shooter = assignment.mutable_radiosity();
     shooter->set_round_input_hash(info.round == s->round ? s->inputHash : "");
     shooter->set_solution_key(radiosity::keyToHex(s->problem.key));
@@ -430,12 +511,12 @@ void RadiositySolves::addStatus(v1::JobStatus& status) const {
     auto* line = status.add_radiosity();
     line->set_first_frame(s.frames.empty() ? 0 : s.frames.front());
     line->set_last_frame(s.frames.empty() ? 0 : s.frames.back());
-    line->set_threshold(s.problem.settings.shootingThreshold);
-    line->set_done(!s.solutionHash.empty());
+    line->set_done(s.done);
     if (!s.rounds) {
-      line->set_rounds_left_estimate(0);
+      line->set_rounds_left_estimate(s.done ? 0.0 : -1.0);
       continue;
     }
+    line->set_threshold(s.problem.settings.shootingThreshold);
     line->set_rounds(s.rounds->progress().rounds);
     line->set_shots(s.rounds->progress().shots);
     line->set_unshot_fraction(s.rounds->unshotFraction());

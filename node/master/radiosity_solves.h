@@ -1,10 +1,11 @@
 #pragma once
 // The master's side of radiosity solves run as farm tasks. For every solve of a job it keeps the
-// patch mesh and the merged progress; it writes each round's input (the shooters and their
-// unshot radiosity) as a content-addressed blob, adds the round's shooter tasks, takes their
-// partial results, merges a round once all its parts are in (fixed-point sums: any split and
-// arrival order give the same bits), decides from the merged state whether to stop (the solve's
-// own rule, ProgressiveRounds), and finally publishes the solution blob and completes the
+// patch mesh (prepared by a worker's setup task, or found in the store under the solve's farm
+// key: the master builds no frame) and the merged progress; it writes each round's input (the
+// shooters and their unshot radiosity) as a content-addressed blob, adds the round's shooter tasks,
+// takes their partial results, merges a round once all its parts are in (fixed-point sums: any
+// split and arrival order give the same bits), decides from the merged state whether to stop (the
+// solve's own rule, ProgressiveRounds), and finally publishes the solution blob and completes the
 // solve's gate so the frames' tiles render with it.
 //
 // Durable: progress before each round, round inputs, partials and solutions are files named by
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "node/common/blob_store.h"
+#include "node/common/radiosity_problem.h"
 #include "scheduler/radiosity_round_store.h"
 #include "scheduler/scheduler.h"
 #include "tessera/v1/farm.pb.h"
@@ -37,16 +39,17 @@ class RadiositySolves {
                   const std::filesystem::path& dataDirectory);
   ~RadiositySolves();
 
-  // Opens the solves of a stored job (its gates are in the graph): starts round 0, or resumes
-  // at the last recorded round. Throws for a scene that no longer gives the same problem.
-  void open(const scheduler::JobRecord& job, const std::filesystem::path& assetRoot);
+  // Opens the solves of a stored job (its gates are in the graph), whose assets have these
+  // hashes: with a stored preparation, starts round 0 or resumes at the last recorded round;
+  // otherwise adds the solve's setup task. Throws for stored state that no longer fits.
+  void open(const scheduler::JobRecord& job, const std::vector<AssetHash>& assets);
 
   // A shooter task's result under `leaseId`: checked against the round, stored, then completed.
   // Throws RadiosityResultRejected, or LeaseRefused from the scheduler.
   void accept(const scheduler::Task& task, const std::string& leaseId, const std::string& bytes);
 
-  // Merges at most one round whose parts are all done (and starts the next, or ends the solve).
-  // Returns false when there was nothing to merge.
+  // Starts one solve whose setup result came in, or merges at most one round whose parts are all
+  // done (and starts the next, or ends the solve). Returns false when there was nothing to do.
   bool advance();
 
   // Lets go of an ended job's solves (memory and blob references); open() picks them up again
@@ -75,6 +78,9 @@ class RadiositySolves {
   std::string readBlob(const std::string& hash) const;
   void publish(Solve& solve, const std::string& hash);
   std::filesystem::path partialPath(const Solve& solve, int64_t round, int part, int parts) const;
+  void acceptSetup(const scheduler::Task& task, const std::string& leaseId,
+                   const std::string& bytes);
+  void begin(Solve& solve);
   void startRound(Solve& solve);
   void finish(Solve& solve);
   bool mergeIfComplete(Solve& solve);

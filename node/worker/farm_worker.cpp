@@ -338,6 +338,13 @@ struct FarmWorker::Impl {
         release(task.lease_id());
         return;
       }
+      if (task.radiosity_setup()) {
+        const std::string prepared =
+            options.backend->prepareRadiosity(task.scene_hash(), *scene, assetRoot, task.frame());
+        if (!*stop) upload(task, prepared, *stop);
+        release(task.lease_id());
+        return;
+      }
       if (!task.radiosity_solution_hash().empty()) giveSolution(task);
       RenderStats stats;
       const auto started = Clock::now();

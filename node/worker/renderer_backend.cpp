@@ -6,11 +6,20 @@
 #include <mutex>
 #include <utility>
 
+#include "node/common/radiosity_problem.h"
 #include "node/worker/tile_backend.h"
+#include "renderer/radiosity/prepared_solve.h"
 #include "renderer/radiosity_bridge.h"
 #include "renderer/render_plan.h"
 
 namespace tessera::node {
+
+std::string TileBackend::prepareRadiosity(const std::string&, const v1::Scene&,
+                                          const std::filesystem::path&, int) {
+  const std::vector<uint8_t> bytes = radiosity::serializePreparedSolve({});
+  return std::string(bytes.begin(), bytes.end());
+}
+
 namespace {
 
 class RendererBackend final : public TileBackend {
@@ -25,6 +34,13 @@ class RendererBackend final : public TileBackend {
     ImageBuffer tile;
     arena_.execute([&] { tile = renderRect(*prepared, rect, &stats, &cancel); });
     return tile;
+  }
+
+  std::string prepareRadiosity(const std::string&, const v1::Scene& scene,
+                               const std::filesystem::path& assetRoot, int frame) override {
+    std::string bytes;
+    arena_.execute([&] { bytes = prepareFarmSolve(scene, assetRoot, frame); });
+    return bytes;
   }
 
   void useRadiositySolution(const std::string& sceneHash, int frame,

@@ -30,6 +30,11 @@ class TileBackend {
                                     std::shared_ptr<const radiosity::RadiositySolution> solution) {
     (void)sceneHash, (void)frame, (void)solution;
   }
+  // A radiosity setup task: the PreparedSolve bytes of the solve of `frame`
+  // (prepareFarmSolve). Doubles that render no radiosity answer that the frame needs no farm
+  // solve.
+  virtual std::string prepareRadiosity(const std::string& sceneHash, const v1::Scene& scene,
+                                       const std::filesystem::path& assetRoot, int frame);
 };
 
 // The renderer library on a oneTBB arena of `threads` threads (0: every core).

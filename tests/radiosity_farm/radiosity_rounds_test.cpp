@@ -75,14 +75,14 @@ class Farm {
   }
 
   std::string submit(const v1::Scene& scene, uint32_t roundTasks, int lastFrame = 0,
-                     const std::string& snapshots = "") {
+                     const std::string& snapshots = "", const std::string& output = "cube") {
     v1::JobSpec spec;
     spec.set_radiosity_snapshots(snapshots);
     spec.set_name("radiosity");
     *spec.mutable_scene() = scene;
     spec.set_frame_start(0);
     spec.set_frame_end(lastFrame);
-    spec.set_output_pattern(lastFrame > 0 ? "cube.#.exr" : "cube.exr");
+    spec.set_output_pattern(output + (lastFrame > 0 ? ".#.exr" : ".exr"));
     spec.set_radiosity_round_tasks(roundTasks);
     return core_->submit(spec);
   }
@@ -91,12 +91,13 @@ class Farm {
     return core_->scheduler().lease(worker);
   }
 
-  // What the worker uploads for a shooter task.
+  // What the worker uploads for a setup or shooter task.
   std::string shoot(const scheduler::LeaseGrant& grant) {
     const v1::TaskAssignment a = core_->assignment(grant);
-    EXPECT_TRUE(a.has_radiosity());
     v1::Scene scene;
     EXPECT_TRUE(scene.ParseFromString(*core_->blobs().read(a.scene_hash())));
+    if (a.radiosity_setup()) return prepareFarmSolve(scene, kScenes, a.frame());
+    EXPECT_TRUE(a.has_radiosity());
     const auto input = core_->blobs().read(a.radiosity().round_input_hash());
     EXPECT_TRUE(input.has_value());
     return shooter_.shoot(a.scene_hash(), scene, kScenes, a.frame(), a.radiosity(), *input);
@@ -109,6 +110,15 @@ class Farm {
   void merge() {
     while (core_->advanceRadiosity()) {
     }
+  }
+
+  // Runs the solve's setup task, so that round 0 is leasable.
+  void prepare() {
+    auto grant = lease("w0");
+    ASSERT_TRUE(grant);
+    ASSERT_TRUE(scheduler::radiosityInfo(grant->task).setup());
+    deliver(*grant, shoot(*grant));
+    merge();
   }
 
   // Runs shooter tasks (each leased, shot and delivered in the order `order` puts them) until
@@ -131,9 +141,10 @@ class Farm {
         return {};
       }
       if (order) order(grants);
+      const bool shooting = scheduler::radiosityInfo(grants.front().task).shooter();
       for (const auto& grant : grants) deliver(grant, shoot(grant));
       merge();
-      if (++rounds == stopAfterRounds) return {};
+      if (shooting && ++rounds == stopAfterRounds) return {};
     }
     ADD_FAILURE() << "the solve did not end";
     return {};
@@ -290,6 +301,7 @@ TEST_F(RadiosityRounds, StatusShowsRoundUnshotFractionAndAnEstimate) {
 TEST_F(RadiosityRounds, AResultForAnotherSliceIsRefusedAndRetried) {
   Farm farm(scratch("wrong"));
   farm.submit(cubeScene(), 2);
+  farm.prepare();
   auto a = farm.lease("w1");
   auto b = farm.lease("w2");
   ASSERT_TRUE(a && b);
@@ -326,30 +338,65 @@ TEST_F(RadiosityRounds, StaticSequenceIsSolvedOnceForEveryFrame) {
 
 TEST(RadiosityFrameGroups, FramesWhereAnObjectMovedGetTheirOwnSolve) {
   const v1::Scene scene = cubeWithPanelMovingAtFrameTwo();
-  const auto groups = groupRadiosityFrames(scene, kScenes, {0, 1, 2, 3});
+  const auto groups = groupRadiosityFrames(scene, {}, {0, 1, 2, 3});
   ASSERT_EQ(groups.solves.size(), 2u) << groups.note;
   EXPECT_EQ(groups.solves[0], (std::vector<int>{0, 1}));
   EXPECT_EQ(groups.solves[1], (std::vector<int>{2, 3}));
   EXPECT_NE(groups.keys[0], groups.keys[1]);
   EXPECT_NE(groups.note.find("2 solves"), std::string::npos) << groups.note;
   // Static: one solve, and the plan line says so.
-  const auto still = groupRadiosityFrames(cubeScene(), kScenes, {0, 1, 2, 3});
+  const auto still = groupRadiosityFrames(cubeScene(), {}, {0, 1, 2, 3});
   ASSERT_EQ(still.solves.size(), 1u);
   EXPECT_NE(still.note.find("one solve on the farm for 4 frames"), std::string::npos) << still.note;
+}
+
+TEST(RadiosityFrameGroups, TheKeyFollowsTheAssetsBytesAndIgnoresTheCamera) {
+  const v1::Scene scene = cubeScene();
+  const std::vector<AssetHash> assets = {{"maps/wall.png", std::string(64, 'a')}};
+  const std::string key = farmSolveKey(scene, assets, 0);
+  EXPECT_EQ(key.size(), 64u);
+  EXPECT_NE(key, farmSolveKey(scene, {{"maps/wall.png", std::string(64, 'b')}}, 0));
+  v1::Scene moved = scene;
+  moved.mutable_camera()->mutable_position()->set_x(0.25);
+  EXPECT_EQ(key, farmSolveKey(moved, assets, 0)) << "the camera does not reach the radiosity";
+  v1::Scene darker = scene;
+  darker.mutable_materials(0)->mutable_diffuse()->set_r(0.1);
+  EXPECT_NE(key, farmSolveKey(darker, assets, 0));
+  // Nothing that radiosity meshes, or an integrator that takes no solution: no farm solve.
+  v1::Scene path = scene;
+  path.mutable_render()->set_integrator(v1::INTEGRATOR_PATH);
+  EXPECT_TRUE(groupRadiosityFrames(path, assets, {0}).solves.empty());
+}
+
+TEST_F(RadiosityRounds, AResubmittedSceneStartsFromTheStoredPreparation) {
+  Farm farm(scratch("resubmit"));
+  farm.submit(cubeScene(), 2);
+  farm.prepare();
+  const std::string again = farm.submit(cubeScene(), 2, 0, "", "again");
+  bool setup = false;
+  int shooters = 0;
+  for (const auto& task :
+       farm.core().scheduler().tasksOfKind(again, scheduler::TaskKind::Radiosity)) {
+    setup |= scheduler::radiosityInfo(task).setup();
+    shooters += scheduler::radiosityInfo(task).shooter();
+  }
+  EXPECT_FALSE(setup) << "prepared again for the same scene and assets";
+  EXPECT_EQ(shooters, 2) << "round 0 is out at once";
 }
 
 TEST(RadiosityFrameGroups, ObjectsMovingWithinTheShutterAreLeftOutAndSaidSo) {
   v1::Scene scene = cubeWithPanelMovingAtFrameTwo();
   scene.mutable_timeline()->set_shutter_close(1.0 / 24);  // frame 1's shutter sees the motion
-  const auto groups = groupRadiosityFrames(scene, kScenes, {1});
+  const auto groups = groupRadiosityFrames(scene, {}, {1});
   ASSERT_EQ(groups.solves.size(), 1u);
   EXPECT_NE(groups.note.find("1 object(s) moving within the shutter are left out"),
             std::string::npos)
       << groups.note;
-  // Left out: the key is the cube's without the panel.
+  // Left out: the frame's solve is the cube's without the panel.
   const auto cube = farmRadiosityProblem(cubeScene(), kScenes, 1, false);
-  ASSERT_TRUE(cube);
-  EXPECT_EQ(groups.keys[0], cube->key);
+  const auto withPanel = farmRadiosityProblem(scene, kScenes, 1, false);
+  ASSERT_TRUE(cube && withPanel);
+  EXPECT_EQ(withPanel->key, cube->key);
 }
 
 TEST_F(RadiosityRounds, TheMasterWritesTheRadiosityViewAfterEveryMergedRound) {
@@ -368,6 +415,7 @@ TEST_F(RadiosityRounds, TheMasterWritesTheRadiosityViewAfterEveryMergedRound) {
 TEST_F(RadiosityRounds, AWorkerKeepsItsPartFromRoundToRound) {
   Farm farm(scratch("affinity"));
   farm.submit(cubeScene(), 2);
+  farm.prepare();
   auto a = farm.lease("a");
   auto b = farm.lease("b");
   ASSERT_TRUE(a && b);

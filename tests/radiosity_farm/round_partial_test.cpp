@@ -10,6 +10,7 @@
 
 #include "renderer/radiosity/form_factor_calculator.h"
 #include "renderer/radiosity/patch_scene.h"
+#include "renderer/radiosity/prepared_solve.h"
 #include "renderer/radiosity/progress_serialization.h"
 #include "renderer/radiosity/radiosity_error.h"
 
@@ -161,6 +162,45 @@ TEST(RoundPartial, InputAndProgressSurviveTheirBytes) {
   EXPECT_EQ(serializeProgress(9, deserializeProgress(bytes, 9, b.mesh.patches.size())), bytes);
   EXPECT_THROW(deserializeProgress(bytes, 8, b.mesh.patches.size()), RadiosityError);
   EXPECT_THROW(deserializeProgress(bytes, 9, b.mesh.patches.size() + 1), RadiosityError);
+}
+
+// What a worker prepares for the master travels whole: every patch, vertex and layout entry
+// comes back with the same bits, and damaged bytes are refused with the field named.
+TEST(RoundPartial, APreparedSolveSurvivesItsBytesAndDamageIsRefused) {
+  Box b;
+  PreparedSolve prepared;
+  prepared.needed = true;
+  prepared.key = 0x1234;
+  prepared.settings = b.settings;
+  prepared.mesh = b.mesh;
+  prepared.pointIrradiance.assign(b.mesh.patches.size(), RgbD(0.5, 0.25, 0.125));
+  const std::vector<uint8_t> bytes = serializePreparedSolve(prepared);
+  const PreparedSolve back = deserializePreparedSolve(bytes);
+  EXPECT_EQ(serializePreparedSolve(back), bytes);
+  ASSERT_EQ(back.mesh.patches.size(), b.mesh.patches.size());
+  // Round 0 from the shipped mesh is round 0 from the original, bit for bit.
+  const RadiosityState here = RadiosityState::initial(b.mesh, prepared.pointIrradiance);
+  const RadiosityState there = RadiosityState::initial(back.mesh, back.pointIrradiance);
+  EXPECT_EQ(serializeRoundInput(makeRoundInput(1, 0, here, chooseShooters(b.mesh, here, 8))),
+            serializeRoundInput(makeRoundInput(1, 0, there, chooseShooters(back.mesh, there, 8))));
+  EXPECT_EQ(back.mesh.layout.size(), b.mesh.layout.size());
+  EXPECT_EQ(back.mesh.vertexPositions, b.mesh.vertexPositions);
+  EXPECT_FALSE(deserializePreparedSolve(serializePreparedSolve({})).needed);
+
+  std::vector<uint8_t> truncated(bytes.begin(), bytes.end() - 5);
+  EXPECT_THROW(deserializePreparedSolve(truncated), RadiosityError);
+  // A patch naming a vertex the mesh does not have.
+  PreparedSolve broken = prepared;
+  broken.mesh.patches[3].vertices[1] = static_cast<uint32_t>(b.mesh.vertexPositions.size());
+  try {
+    deserializePreparedSolve(serializePreparedSolve(broken));
+    ADD_FAILURE() << "a patch's vertex out of range was read";
+  } catch (const RadiosityError& error) {
+    EXPECT_NE(std::string(error.what()).find("patch 3: vertex"), std::string::npos) << error.what();
+  }
+  broken = prepared;
+  broken.mesh.patches[0].reflectivity = Imath::C3f(1.5f, 0, 0);
+  EXPECT_THROW(deserializePreparedSolve(serializePreparedSolve(broken)), RadiosityError);
 }
 
 }  // namespace

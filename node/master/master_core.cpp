@@ -294,7 +294,8 @@ bool MasterCore::assembleNextFrame() {
 v1::JobStatus MasterCore::retry(const std::string& jobId) {
   // Files first, so that no task is leased without its scene; the ended-job tidy waits meanwhile.
   std::lock_guard retrying(endedJobsMutex_);
-  publishJobFilesIfReleased(scheduler_.job(jobId));  // throws JobNotFound
+  const scheduler::JobRecord job = scheduler_.job(jobId);  // throws JobNotFound
+  publishJobFilesIfReleased(job);
   const v1::JobStatus status = scheduler_.retry(jobId);
   try {
     radiosity_.open(job, assetHashesOf(jobId));  // resumes a closed solve where it stopped
@@ -311,7 +312,15 @@ int MasterCore::requeue(const std::string& jobId, const scheduler::RequeueTarget
   // As for a retry: a done job let go of its files, and its tasks must not be leased without.
   std::lock_guard requeueing(endedJobsMutex_);
   const scheduler::JobRecord job = scheduler_.job(jobId);  // throws JobNotFound
-  if (job.state == v1::JOB_DONE) publishJobFilesIfReleased(job);
+  if (job.state == v1::JOB_DONE) {
+    publishJobFilesIfReleased(job);
+    // Its solves' solutions again, so that the requeued tiles shade with them.
+    try {
+      radiosity_.open(job, assetHashesOf(jobId));
+    } catch (const std::exception& error) {
+      spdlog::error("requeueing in job {}: radiosity: {}", jobId, error.what());
+    }
+  }
   const int requeued = scheduler_.requeue(jobId, target);
   spdlog::info("job {}: {} tile(s) requeued", jobId, requeued);
   return requeued;

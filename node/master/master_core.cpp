@@ -130,10 +130,6 @@ std::vector<AssetHash> MasterCore::assetHashesOf(const std::string& jobId) const
   return files == jobFiles_.end() ? std::vector<AssetHash>{} : assetHashes(files->second.assets);
 }
 
-std::filesystem::path MasterCore::assetRootOf(const scheduler::JobRecord& job) const {
-  return confinedPath(options_.assetRoot, job.spec.asset_root(), "spec.asset_root");
-}
-
 std::string MasterCore::submit(const v1::JobSpec& spec) {
   scheduler::JobRecord job = resolveJob(spec, options_.limits);
   // Output directories must be creatable inside the output root before the job is accepted.

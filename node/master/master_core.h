@@ -85,7 +85,6 @@ class MasterCore {
   std::filesystem::path assetRootOf(const scheduler::JobRecord& job) const;
   void dropJobFiles(const std::string& jobId);
   void publishJobFilesIfReleased(const scheduler::JobRecord& job);
-  std::filesystem::path assetRootOf(const scheduler::JobRecord& job) const;
   std::vector<AssetHash> assetHashesOf(const std::string& jobId) const;
   void writeRadiositySnapshot(const scheduler::JobRecord& job, int frame,
                               const std::string& solutionBytes, int64_t shots);

@@ -67,11 +67,18 @@ cleanup() {
     done
     [ -f "$WORK/up.log" ] && { echo "--- podman-compose up (last lines)"; tail -20 "$WORK/up.log"; }
   fi
+  # rm -v takes the containers' anonymous volumes along (the image's /data on the workers,
+  # their /cache); podman-compose 1.0.3's down -v leaves those behind.
+  for name in master worker-1 worker-2 worker-3; do
+    podman rm -f -v "$(container "$name")" >/dev/null 2>&1 || true
+  done
   compose down -v >/dev/null 2>&1 || true
   podman volume rm -f "${PROJECT}_tessera-data" >/dev/null 2>&1 || true
   podman network rm -f "${PROJECT}_default" >/dev/null 2>&1 || true
+  left=$(podman ps -a -q --filter "label=io.podman.compose.project=$PROJECT" | wc -l)
+  volumes=$(podman volume ls -q | wc -l)
   rm -rf "$WORK"
-  say "torn down (exit $status)"
+  say "torn down (exit $status; $left containers of $PROJECT left, $volumes volumes on the host)"
 }
 trap cleanup EXIT INT TERM
 

@@ -2,12 +2,17 @@
 every command exists in `tessera VERB --help`, each service's health check runs `tessera health`
 on the address that service listens on, workers point at the master's address, workers read
 only the worker token file, the master's store is on a named volume, and every service has a
-restart policy. (deploy/test-compose.sh runs the farm itself; it needs podman, so it is not a
-ctest.)"""
+restart policy; and deploy/podman-host-network.sh (the podman wrapper that lets Debian 12's
+podman-compose start host-network containers) drops only the project network it should.
+(deploy/test-compose.sh runs the farm itself; it needs podman, so it is not a ctest.)"""
 
 import argparse
+import json
+import os
 import re
+import subprocess
 import sys
+import tempfile
 import unittest
 
 import yaml
@@ -79,6 +84,44 @@ class Compose(unittest.TestCase):
             self.assertIn(service["restart"], ("always", "unless-stopped", "on-failure"), name)
             self.assertTrue(service["read_only"], name)
             self.assertEqual(service["network_mode"], "host", name)
+
+
+
+class HostNetworkWrapper(unittest.TestCase):
+    """The wrapper runs $PODMAN with the arguments it keeps; a stand-in prints them as JSON."""
+
+    def run_wrapper(self, *arguments):
+        wrapper = os.path.join(os.path.dirname(os.path.abspath(ARGS.compose)),
+                               "podman-host-network.sh")
+        with tempfile.TemporaryDirectory() as scratch:
+            stand_in = os.path.join(scratch, "podman")
+            with open(stand_in, "w") as text:
+                text.write(f"#!{sys.executable}\nimport json, sys\n"
+                           "print(json.dumps(sys.argv[1:]))\n")
+            os.chmod(stand_in, 0o755)
+            result = subprocess.run(["sh", wrapper, *arguments], capture_output=True, text=True,
+                                    timeout=30, env=dict(os.environ, PODMAN=stand_in))
+        self.assertEqual(result.returncode, 0, result.stderr)
+        return json.loads(result.stdout)
+
+    def test_host_network_run_loses_the_project_network_and_alias_only(self):
+        # What podman-compose 1.0.3 runs for a service with network_mode: host.
+        kept = self.run_wrapper("run", "--name=p_master_1", "-d", "--network", "host",
+                                "-e", "A=b c", "--net", "p_default", "--network-alias", "master",
+                                "--restart", "unless-stopped", "image", "master", "--listen",
+                                "127.0.0.1:7070")
+        self.assertEqual(kept, ["run", "--name=p_master_1", "-d", "--network", "host", "-e",
+                                "A=b c", "--restart", "unless-stopped", "image", "master",
+                                "--listen", "127.0.0.1:7070"])
+        self.assertEqual(self.run_wrapper("create", "--network=host", "--net", "p_default",
+                                          "--network-alias=w", "image"),
+                         ["create", "--network=host", "image"])
+
+    def test_everything_else_passes_through_unchanged(self):
+        for arguments in (["run", "--net", "p_default", "--network-alias", "m", "image"],
+                          ["volume", "create", "p_data"], ["network", "exists", "p_default"],
+                          ["ps", "-a", "--format", "{{ index .Labels \"x\"}}"]):
+            self.assertEqual(self.run_wrapper(*arguments), arguments)
 
 
 if __name__ == "__main__":

@@ -152,7 +152,10 @@ void SqliteJobStore::record(Write write) {
   endBatchLocked();
 }
 
+// A batch that wrote nothing is not counted: it has nothing to make durable, and counting it
+// would make the next leader wait for a group that is not coming.
 void SqliteJobStore::endBatchLocked() {
+  if (pending_.size() == endedWrites_) return;
   endedWrites_ = pending_.size();
   ++endedBatches_;
   if (leaderGathering_) batchEnded_.notify_one();
@@ -176,6 +179,7 @@ void SqliteJobStore::lead(std::unique_lock<std::mutex>& lock) {
   // result; waking takes longer than a commit, so without this wait each commit would carry one.
   if (options_.gatherLimit.count() > 0 && lastGroupBatches_ > 1) {
     leaderGathering_ = true;
+    ++gatherWaits_;
     batchEnded_.wait_for(lock, options_.gatherLimit,
                          [&] { return endedBatches_ - durableBatches_ >= lastGroupBatches_; });
     leaderGathering_ = false;

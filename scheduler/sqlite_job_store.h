@@ -48,8 +48,9 @@ class SqliteJobStore final : public JobStore {
   void deleteJob(const std::string& jobId, TaskId firstTask, TaskId lastTask) override;
   StoredState load() override;
 
-  uint64_t commits() const { return commits_; }  // transactions committed
-  uint64_t rows() const { return rows_; }        // rows written by them
+  uint64_t commits() const { return commits_; }          // transactions committed
+  uint64_t rows() const { return rows_; }                // rows written by them
+  uint64_t gatherWaits() const { return gatherWaits_; }  // leaders that waited for a group
 
  private:
   using Write = std::function<void()>;
@@ -90,7 +91,7 @@ class SqliteJobStore final : public JobStore {
   std::condition_variable durableChanged_, batchEnded_;
 
   std::mutex commitMutex_;  // guards db_ and the statements
-  std::atomic<uint64_t> commits_{0}, rows_{0};
+  std::atomic<uint64_t> commits_{0}, rows_{0}, gatherWaits_{0};
 };
 
 }  // namespace tessera::scheduler

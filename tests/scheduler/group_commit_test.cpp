@@ -153,5 +153,27 @@ TEST_F(GroupCommitTest, ConcurrentCompletionsAreAllDurable) {
   EXPECT_EQ(done, 1024u);
 }
 
+// Only a batch that wrote something joins a group: a commit that also answered empty batches
+// must not make the next lone result wait for a group that is not coming.
+TEST_F(GroupCommitTest, BatchesThatWriteNothingAreNoGroupToWaitFor) {
+  SqliteJobStore store(database(), SqliteJobStore::Options{std::chrono::seconds(5)});
+  const uint64_t commitsBefore = store.commits();
+  for (int i = 0; i < 3; ++i) {
+    store.beginBatch();
+    store.commitBatch();
+  }
+  store.updateJobPriority("j-1", 2);
+  store.sync();
+  EXPECT_EQ(store.commits() - commitsBefore, 1u);
+  store.updateJobPriority("j-1", 3);
+  store.sync();
+  EXPECT_EQ(store.commits() - commitsBefore, 2u);
+  EXPECT_EQ(store.gatherWaits(), 0u);
+  store.beginBatch();
+  store.commitBatch();
+  store.sync();
+  EXPECT_EQ(store.commits() - commitsBefore, 2u) << "an empty sync committed";
+}
+
 }  // namespace
 }  // namespace tessera::scheduler

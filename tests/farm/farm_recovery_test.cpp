@@ -53,13 +53,15 @@ bool eventually(const std::function<bool()>& condition) {
   return true;
 }
 
-// Every file under `directory` (none may be temporary or partial once a job has ended).
+// Every file under `directory` (none may be temporary or partial once a job has ended). The
+// master may be deleting files meanwhile, so nothing here touches a listed path again.
 std::vector<std::string> filesUnder(const std::filesystem::path& directory) {
   std::vector<std::string> names;
   std::error_code error;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(directory, error))
-    if (entry.is_regular_file())
-      names.push_back(std::filesystem::relative(entry.path(), directory).string());
+  for (auto it = std::filesystem::recursive_directory_iterator(directory, error);
+       !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error))
+    if (it->is_regular_file(error))
+      names.push_back(it->path().lexically_relative(directory).string());
   std::sort(names.begin(), names.end());
   return names;
 }

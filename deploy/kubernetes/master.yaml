@@ -52,6 +52,23 @@ spec:
         fsGroup: 10001  # the volume is writable by the image's tessera user
         seccompProfile: { type: RuntimeDefault }
       terminationGracePeriodSeconds: 30
+      initContainers:
+        # A new claim is empty. The master makes --data and --output-root itself but only reads
+        # --asset-root (copy scenes there with kubectl cp), and refuses every job while it is
+        # missing, even one whose files are all uploaded.
+        - name: folders
+          image: localhost/tessera:0.1.0
+          imagePullPolicy: IfNotPresent
+          command: ["/bin/mkdir", "-p", "/data/scenes"]
+          resources:
+            requests: { cpu: 10m, memory: 16Mi }
+            limits: { cpu: 100m, memory: 64Mi }
+          securityContext:
+            allowPrivilegeEscalation: false
+            readOnlyRootFilesystem: true
+            capabilities: { drop: ["ALL"] }
+          volumeMounts:
+            - { name: data, mountPath: /data }
       containers:
         - name: master
           image: localhost/tessera:0.1.0

@@ -28,7 +28,7 @@ spec:
           image: localhost/tessera:0.1.0
           imagePullPolicy: IfNotPresent
           args: ["worker", "--master", "tessera-master-0.tessera-master:7070",
-                 "--threads", "$(TESSERA_THREADS)", "--cache", "/cache",
+                 "--threads", "$(TESSERA_THREADS)", "--cache", "/cache/tessera",
                  "--health-listen", "0.0.0.0:7071"]
           env:
             - name: TESSERA_WORKER_TOKEN
@@ -55,6 +55,8 @@ spec:
             readOnlyRootFilesystem: true
             capabilities: { drop: ["ALL"] }
           volumeMounts:
+            # The worker makes --cache itself and refuses one it does not own; an emptyDir's
+            # root belongs to root, so the cache is a folder inside it.
             - { name: cache, mountPath: /cache }
             - { name: tmp, mountPath: /tmp }
       volumes:

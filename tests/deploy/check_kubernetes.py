@@ -123,6 +123,39 @@ class Manifests(unittest.TestCase):
                 if path:
                     self.assertTrue(any(path == m or path.startswith(m.rstrip("/") + "/")
                                         for m in mounts), f"{flag} {path} is on no volume")
+            # The worker makes its cache folder and refuses one another user owns (it holds
+            # other jobs' assets); a volume's root is root's, so the cache must lie inside one.
+            cache = flag_value(container["args"], "--cache")
+            if cache:
+                self.assertNotIn(cache.rstrip("/"), [m.rstrip("/") for m in mounts],
+                                 f"--cache {cache} is a volume's root, owned by root")
+
+    def test_init_containers_follow_the_same_rules(self):
+        for workload in self.workloads:
+            for init in pod_spec(workload).get("initContainers", []):
+                self.assertEqual(init.get("imagePullPolicy"), "IfNotPresent", init["name"])
+                self.assertEqual(init["image"], pod_spec(workload)["containers"][0]["image"])
+                own = init.get("securityContext", {})
+                self.assertTrue(own.get("readOnlyRootFilesystem"), init["name"])
+                self.assertFalse(own.get("allowPrivilegeEscalation", True), init["name"])
+                for kind in ("requests", "limits"):
+                    self.assertIn("cpu", init["resources"][kind], init["name"])
+
+    def test_an_asset_root_on_a_claim_is_made_before_the_master_starts(self):
+        # The master refuses every job while its --asset-root is missing, and a new claim is
+        # empty: an init container with the claim mounted must make the folder.
+        master_set, master = self.roles["master"]
+        root = flag_value(master["args"], "--asset-root")
+        claims = {t["metadata"]["name"] for t in master_set["spec"].get("volumeClaimTemplates", [])}
+        (mount,) = [m for m in master["volumeMounts"]
+                    if root.startswith(m["mountPath"].rstrip("/") + "/")]
+        if mount["name"] not in claims:
+            return
+        made = [i for i in pod_spec(master_set).get("initContainers", [])
+                if i.get("command", [])[:2] == ["/bin/mkdir", "-p"] and root in i["command"]
+                and any(m["name"] == mount["name"] and m["mountPath"] == mount["mountPath"]
+                        for m in i.get("volumeMounts", []))]
+        self.assertTrue(made, f"nothing makes --asset-root {root} on the claim {mount['name']}")
 
     def test_secrets_are_referenced_by_existing_keys_and_tokens_are_split(self):
         secrets = {s["metadata"]["name"]: s for s in self.by_kind["Secret"]}

@@ -11,5 +11,10 @@ if(TARGET tessera_grpc)
   # grpc++_reflection (Debian's libgrpc++-dev): the master serves gRPC server reflection.
   target_link_libraries(tessera_node PUBLIC tessera_grpc gRPC::grpc++_reflection)
 endif()
+# prometheus-cpp-dev (Debian): the metrics' types and text format; civetweb (its HTTP server,
+# a dependency of that package) serves /metrics behind the client token.
+find_package(prometheus-cpp CONFIG REQUIRED)
+find_package(civetweb CONFIG REQUIRED)
+target_link_libraries(tessera_node PUBLIC prometheus-cpp::core civetweb::civetweb-cpp)
 add_executable(tessera cli/main.cpp)
 target_link_libraries(tessera PRIVATE tessera_node)

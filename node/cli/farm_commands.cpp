@@ -68,6 +68,8 @@ struct MasterArgs {
   double leaseSeconds = 15;
   uint32_t heartbeatMs = 2000;
   uint32_t keepEndedJobs = 1000;
+  std::string metricsListen;
+  bool metricsNoAuth = false;
 };
 
 void registerMaster(CLI::App& app, int& exitCode) {
@@ -98,7 +100,14 @@ void registerMaster(CLI::App& app, int& exitCode) {
   cmd->add_option("--keep-ended-jobs", args->keepEndedJobs,
                   "Ended jobs remembered for status and retry; older ones are forgotten")
       ->capture_default_str();
+  cmd->add_option("--metrics-listen", args->metricsListen,
+                  "HOST:PORT to serve Prometheus /metrics on (needs the client token as "
+                  "Authorization: Bearer); off by default");
+  cmd->add_flag("--metrics-no-auth", args->metricsNoAuth,
+                "Serve /metrics without the client token");
   cmd->callback([args, &exitCode] {
+    if (args->metricsNoAuth && args->metricsListen.empty())
+      throw CLI::ValidationError("--metrics-no-auth", "needs --metrics-listen");
     if (args->tlsCert.empty() != args->tlsKey.empty())
       throw CLI::ValidationError("--tls-cert/--tls-key", "give both or neither");
     if (!(args->leaseSeconds > 0)) throw CLI::ValidationError("--lease-seconds", "must be > 0");
@@ -114,6 +123,8 @@ void registerMaster(CLI::App& app, int& exitCode) {
     options.scheduling.leaseDurationMs = static_cast<int64_t>(args->leaseSeconds * 1000);
     options.heartbeatIntervalMs = args->heartbeatMs;
     options.keepEndedJobs = args->keepEndedJobs;
+    options.metricsListen = args->metricsListen;
+    options.metricsNoAuth = args->metricsNoAuth;
     MasterServer master(options);
     writePortFile(args->portFile, master.port());
     waitForStopSignal(signals);

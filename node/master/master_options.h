@@ -29,6 +29,10 @@ struct MasterOptions {
   uint32_t keepEndedJobs = 1000;
   // System calls of the tile spool; null: the real ones (tests inject failures here).
   std::shared_ptr<const scheduler::FileOps> spoolFileOps;
+  // HOST:PORT of the Prometheus /metrics endpoint; empty: not served.
+  std::string metricsListen;
+  // Serve /metrics without the client token (for a scraper on a trusted network).
+  bool metricsNoAuth = false;
 };
 
 }  // namespace tessera::node

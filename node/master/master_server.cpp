@@ -18,6 +18,8 @@ MasterServer::MasterServer(MasterOptions options) {
   const std::string address = options.listenAddress;
   const int maxMessage = maxMessageBytes(options.limits);
   const auto credentials = serverCredentials(options.tls ? &*options.tls : nullptr);
+  const std::string metricsAddress = options.metricsListen;
+  const std::string metricsToken = options.metricsNoAuth ? "" : options.clientToken;
   core_ = std::make_unique<MasterCore>(std::move(options), clock_);
   jobService_ = std::make_unique<JobService>(*core_);
   taskService_ = std::make_unique<TaskService>(*core_);
@@ -41,6 +43,8 @@ MasterServer::MasterServer(MasterOptions options) {
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) throw std::runtime_error("master: cannot listen on " + address);
   server_->GetHealthCheckService()->SetServingStatus(true);
+  if (!metricsAddress.empty())
+    metrics_ = std::make_unique<MasterMetrics>(*core_, metricsAddress, metricsToken);
   housekeeper_ = std::thread([this] { housekeeping(); });
   spdlog::info("master listening on port {}", port_);
 }
@@ -56,7 +60,11 @@ void MasterServer::housekeeping() {
     const uint64_t seen = scheduler.changeCount();
     scheduler.expireLeases();
     try {
-      while (!stopping_ && core_->assembleNextFrame()) {
+      for (auto start = std::chrono::steady_clock::now(); !stopping_ && core_->assembleNextFrame();
+           start = std::chrono::steady_clock::now()) {
+        if (metrics_)
+          metrics_->frameAssembled(
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       }
       while (!stopping_ && core_->advanceRadiosity()) {
       }
@@ -86,6 +94,7 @@ void MasterServer::shutdown() {
     server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   }
   if (housekeeper_.joinable()) housekeeper_.join();
+  metrics_.reset();
 }
 
 void MasterServer::wait() {

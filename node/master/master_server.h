@@ -9,6 +9,7 @@
 
 #include "node/master/job_service.h"
 #include "node/master/master_core.h"
+#include "node/master/master_metrics.h"
 #include "node/master/task_service.h"
 #include "scheduler/clock.h"
 
@@ -25,6 +26,8 @@ class MasterServer {
 
   int port() const { return port_; }
   MasterCore& core() { return *core_; }
+  // The /metrics port; 0 when MasterOptions::metricsListen is empty.
+  int metricsPort() const { return metrics_ ? metrics_->port() : 0; }
   // Stops accepting calls, finishes the ones in flight, stops housekeeping. Idempotent.
   void shutdown();
   // Blocks until shutdown() is called from another thread.
@@ -38,6 +41,7 @@ class MasterServer {
   std::unique_ptr<JobService> jobService_;
   std::unique_ptr<TaskService> taskService_;
   std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<MasterMetrics> metrics_;
   int port_ = 0;
   std::atomic<bool> stopping_{false};
   std::thread housekeeper_;

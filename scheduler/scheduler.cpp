@@ -364,6 +364,7 @@ void Scheduler::expireLocked(int64_t now) {
     if (it == leases_.end() || it->second.deadlineMs != deadline) continue;
     const Lease lease = it->second;
     releaseLease(leaseId, "expired");
+    ++counters_.leaseExpiries;
     if (otherLeaseHolds(lease.taskId)) continue;  // its backup carries on
     if (chargedExpiries_.size() >= kMaxEndedLeases) chargedExpiries_.clear();
     chargedExpiries_[leaseId] = {lease.taskId, lease.workerId};
@@ -464,7 +465,7 @@ void Scheduler::markDone(Task& task, JobEntry& job) {
   if (store_) store_->updateTask(task);
   if (task.kind == TaskKind::Tile) {
     job.tilesDone++;
-    tilesAccepted_++;
+    counters_.tilesAccepted++;
   }
   auto dependents = dependents_.find(task.id);
   if (dependents == dependents_.end()) return;
@@ -508,6 +509,7 @@ bool Scheduler::failLocked(Task& task, const std::string& workerId, const std::s
                            bool withBackoff) {
   JobEntry& job = entry(task.jobId);
   task.attempts++;
+  ++counters_.failedAttempts;
   task.lastError = error;
   noteAttemptError(task, workerId, error);
   if (!workerId.empty() && ++job.failuresByWorker[workerId] >= options_.blocklistAfterFailures)
@@ -518,6 +520,7 @@ bool Scheduler::failLocked(Task& task, const std::string& workerId, const std::s
                               : job.record.maxAttempts;
   if (task.attempts >= maxAttempts) {
     task.state = TaskState::Failed;
+    ++counters_.tasksFailed;
     if (store_) store_->updateTask(task);
     endJob(job, v1::JOB_FAILED,
            fmt::format("{} task {} (frame {}) failed {} times; last error: {}", toString(task.kind),
@@ -525,6 +528,7 @@ bool Scheduler::failLocked(Task& task, const std::string& workerId, const std::s
     return false;
   }
   task.state = TaskState::Ready;
+  ++counters_.retries;
   // A lost lease says nothing against the task, so it goes back at once; a failure backs off.
   const int64_t backoff = withBackoff
                               ? std::min(options_.backoffMaxMs,
@@ -883,7 +887,7 @@ void Scheduler::waitForChange(uint64_t seen, std::chrono::milliseconds timeout) 
 
 uint64_t Scheduler::tilesAccepted() const {
   std::lock_guard lock(mutex_);
-  return tilesAccepted_;
+  return counters_.tilesAccepted;
 }
 
 }  // namespace tessera::scheduler

@@ -25,6 +25,7 @@
 #include "scheduler/job_record.h"
 #include "scheduler/job_store.h"
 #include "scheduler/lease.h"
+#include "scheduler/scheduler_counters.h"
 #include "scheduler/task.h"
 #include "scheduler/task_attempt.h"
 
@@ -237,6 +238,9 @@ class Scheduler {
 
   // Counters for tests and benchmarks.
   uint64_t tilesAccepted() const;
+  // For /metrics (scheduler_counters.cpp).
+  SchedulerCounters counters() const;
+  TaskCounts taskCounts() const;
 
  private:
   struct JobEntry {
@@ -321,7 +325,7 @@ class Scheduler {
   std::deque<TaskId> assemblyReady_;
   int64_t nextJobSeq_ = 1;
   TaskId nextTaskId_ = 1;
-  uint64_t tilesAccepted_ = 0;
+  SchedulerCounters counters_;
   int64_t lastTickMs_ = -1;  // last expireLeases() call, for stall detection
   std::unordered_map<TaskId, std::vector<TaskAttempt>> attempts_;  // recent, per task
   std::unordered_map<std::string, uint64_t> tilesByWorker_;

@@ -57,6 +57,7 @@ grpc::Status JobService::UploadAsset(grpc::ServerContext* context,
                 fmt::format("chunk: {} bytes, over the master's limit of {} per message",
                             message.chunk().size(), maxChunk)};
       upload.write(message.chunk());
+      core_.metrics().assetBytesUploaded(message.chunk().size());
     } while (reader->Read(&message));
     upload.finish();
     response->set_content_hash(hash);

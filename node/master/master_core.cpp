@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <set>
 
 #include "node/common/invalid_job.h"
@@ -271,8 +272,12 @@ bool MasterCore::assembleNextFrame() {
   if (!assembly) return false;
   try {
     const scheduler::JobRecord job = scheduler_.job(assembly->jobId);
+    // Real time, whatever clock schedules: this measures the master's disk and CPU.
+    const auto start = std::chrono::steady_clock::now();
     const std::string output =
         assembler_.assemble(job, *assembly, scheduler_.tilesOfFrame(job.id, assembly->frame));
+    metrics_.frameAssembled(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     scheduler_.finishAssembly(assembly->id, output);
     spdlog::info("job {} frame {} assembled into {}", job.id, assembly->frame, output);
     if (scheduler_.status(job.id).state() == v1::JOB_DONE) spool_.removeJob(job.id);

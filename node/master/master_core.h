@@ -10,6 +10,7 @@
 #include "node/common/blob_store.h"
 #include "node/master/asset_store.h"
 #include "node/master/byte_budget.h"
+#include "node/master/farm_metrics.h"
 #include "node/master/job_outputs.h"
 #include "node/master/master_options.h"
 #include "node/master/radiosity_solves.h"
@@ -72,6 +73,8 @@ class MasterCore {
   JobOutputs& outputs() { return outputs_; }
   // Files clients uploaded, by content hash (data directory, assets/).
   AssetStore& assetStore() { return assetStore_; }
+  // Bytes moved and assembly times, for /metrics.
+  FarmMetrics& metrics() { return metrics_; }
   int64_t nowMs() const { return clock_.nowMs(); }
   const MasterOptions& options() const { return options_; }
 
@@ -103,6 +106,7 @@ class MasterCore {
   JobOutputs outputs_;
   AssetStore assetStore_;
   RadiositySolves radiosity_;
+  FarmMetrics metrics_;
   mutable std::mutex mutex_;
   std::mutex endedJobsMutex_;  // a retry and the tidy of ended jobs, one at a time
   std::map<std::string, JobFiles> jobFiles_;

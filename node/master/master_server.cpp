@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 
+#include "node/master/metrics_text.h"
 #include "node/master/undecodable_request_interceptor.h"
 
 namespace tessera::node {
@@ -44,7 +45,8 @@ MasterServer::MasterServer(MasterOptions options) {
   if (!server_ || port_ == 0) throw std::runtime_error("master: cannot listen on " + address);
   server_->GetHealthCheckService()->SetServingStatus(true);
   if (!metricsAddress.empty())
-    metrics_ = std::make_unique<MasterMetrics>(*core_, metricsAddress, metricsToken);
+    metrics_ = std::make_unique<MetricsEndpoint>(
+        metricsAddress, metricsToken, [core = core_.get()] { return metricsText(*core); });
   housekeeper_ = std::thread([this] { housekeeping(); });
   spdlog::info("master listening on port {}", port_);
 }
@@ -60,11 +62,7 @@ void MasterServer::housekeeping() {
     const uint64_t seen = scheduler.changeCount();
     scheduler.expireLeases();
     try {
-      for (auto start = std::chrono::steady_clock::now(); !stopping_ && core_->assembleNextFrame();
-           start = std::chrono::steady_clock::now()) {
-        if (metrics_)
-          metrics_->frameAssembled(
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      while (!stopping_ && core_->assembleNextFrame()) {
       }
       while (!stopping_ && core_->advanceRadiosity()) {
       }

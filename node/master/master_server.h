@@ -9,7 +9,7 @@
 
 #include "node/master/job_service.h"
 #include "node/master/master_core.h"
-#include "node/master/master_metrics.h"
+#include "node/master/metrics_endpoint.h"
 #include "node/master/task_service.h"
 #include "scheduler/clock.h"
 
@@ -41,7 +41,7 @@ class MasterServer {
   std::unique_ptr<JobService> jobService_;
   std::unique_ptr<TaskService> taskService_;
   std::unique_ptr<grpc::Server> server_;
-  std::unique_ptr<MasterMetrics> metrics_;
+  std::unique_ptr<MetricsEndpoint> metrics_;
   int port_ = 0;
   std::atomic<bool> stopping_{false};
   std::thread housekeeper_;

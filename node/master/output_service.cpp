@@ -47,7 +47,9 @@ grpc::Status JobService::FetchOutput(grpc::ServerContext* context,
                            [&](std::string_view piece, uint64_t total) {
                              message.set_total_bytes(total);
                              message.set_chunk(std::string(piece));
-                             return writer->Write(message);
+                             if (!writer->Write(message)) return false;
+                             core_.metrics().outputBytesFetched(piece.size());
+                             return true;
                            });
     return grpc::Status::OK;
   } catch (const scheduler::JobNotFound& missing) {

@@ -171,6 +171,7 @@ grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
       return {grpc::StatusCode::INVALID_ARGUMENT,
               fmt::format("chunk: more than total_bytes {} sent", total)};
     bytes += message.chunk();
+    core_.metrics().tileBytesUploaded(message.chunk().size());
   } while (reader->Read(&message));
   if (bytes.size() != total)
     return {grpc::StatusCode::INVALID_ARGUMENT,

@@ -29,5 +29,6 @@ foreach(_area ${_areas})
 endforeach()
 add_subdirectory(bench)
 add_subdirectory(fuzz)  # corpus replays in every build; libFuzzer binaries with TESSERA_FUZZ
+add_subdirectory(monitor)  # the web monitor in headless Chromium (Python, Selenium)
 add_subdirectory(deploy)  # Python checks of deploy/ (no .cpp: not an area above)
 add_subdirectory(python)  # pytest of the Python client against a real master (no .cpp either)

@@ -70,6 +70,7 @@ struct MasterArgs {
   uint32_t keepEndedJobs = 1000;
   std::string metricsListen;
   bool metricsNoAuth = false;
+  std::string monitorListen;
 };
 
 void registerMaster(CLI::App& app, int& exitCode) {
@@ -105,6 +106,9 @@ void registerMaster(CLI::App& app, int& exitCode) {
                   "Authorization: Bearer); off by default");
   cmd->add_flag("--metrics-no-auth", args->metricsNoAuth,
                 "Serve /metrics without the client token");
+  cmd->add_option("--monitor-listen", args->monitorListen,
+                  "HOST:PORT to serve the web monitor on (sign in with the client token); off by "
+                  "default");
   cmd->callback([args, &exitCode] {
     if (args->metricsNoAuth && args->metricsListen.empty())
       throw CLI::ValidationError("--metrics-no-auth", "needs --metrics-listen");
@@ -125,6 +129,7 @@ void registerMaster(CLI::App& app, int& exitCode) {
     options.keepEndedJobs = args->keepEndedJobs;
     options.metricsListen = args->metricsListen;
     options.metricsNoAuth = args->metricsNoAuth;
+    options.monitorListen = args->monitorListen;
     MasterServer master(options);
     writePortFile(args->portFile, master.port());
     waitForStopSignal(signals);

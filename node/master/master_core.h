@@ -73,6 +73,8 @@ class MasterCore {
   JobOutputs& outputs() { return outputs_; }
   // Files clients uploaded, by content hash (data directory, assets/).
   AssetStore& assetStore() { return assetStore_; }
+  // Accepted tiles of frames not assembled yet (the web monitor's live previews read them).
+  const scheduler::TileSpool& spool() const { return spool_; }
   // Bytes moved and assembly times, for /metrics.
   FarmMetrics& metrics() { return metrics_; }
   int64_t nowMs() const { return clock_.nowMs(); }

@@ -33,6 +33,8 @@ struct MasterOptions {
   std::string metricsListen;
   // Serve /metrics without the client token (for a scraper on a trusted network).
   bool metricsNoAuth = false;
+  // HOST:PORT of the web monitor; empty: not served.
+  std::string monitorListen;
 };
 
 }  // namespace tessera::node

@@ -21,6 +21,8 @@ MasterServer::MasterServer(MasterOptions options) {
   const auto credentials = serverCredentials(options.tls ? &*options.tls : nullptr);
   const std::string metricsAddress = options.metricsListen;
   const std::string metricsToken = options.metricsNoAuth ? "" : options.clientToken;
+  const std::string monitorAddress = options.monitorListen;
+  const std::string clientToken = options.clientToken;
   core_ = std::make_unique<MasterCore>(std::move(options), clock_);
   jobService_ = std::make_unique<JobService>(*core_);
   taskService_ = std::make_unique<TaskService>(*core_);
@@ -47,6 +49,8 @@ MasterServer::MasterServer(MasterOptions options) {
   if (!metricsAddress.empty())
     metrics_ = std::make_unique<MetricsEndpoint>(
         metricsAddress, metricsToken, [core = core_.get()] { return metricsText(*core); });
+  if (!monitorAddress.empty())
+    monitor_ = std::make_unique<WebMonitor>(*core_, monitorAddress, clientToken);
   housekeeper_ = std::thread([this] { housekeeping(); });
   spdlog::info("master listening on port {}", port_);
 }
@@ -93,6 +97,7 @@ void MasterServer::shutdown() {
   }
   if (housekeeper_.joinable()) housekeeper_.join();
   metrics_.reset();
+  monitor_.reset();
 }
 
 void MasterServer::wait() {

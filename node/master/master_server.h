@@ -11,6 +11,7 @@
 #include "node/master/master_core.h"
 #include "node/master/metrics_endpoint.h"
 #include "node/master/task_service.h"
+#include "node/master/web_monitor.h"
 #include "scheduler/clock.h"
 
 namespace tessera::node {
@@ -28,6 +29,8 @@ class MasterServer {
   MasterCore& core() { return *core_; }
   // The /metrics port; 0 when MasterOptions::metricsListen is empty.
   int metricsPort() const { return metrics_ ? metrics_->port() : 0; }
+  // The web monitor's port; 0 when MasterOptions::monitorListen is empty.
+  int monitorPort() const { return monitor_ ? monitor_->port() : 0; }
   // Stops accepting calls, finishes the ones in flight, stops housekeeping. Idempotent.
   void shutdown();
   // Blocks until shutdown() is called from another thread.
@@ -42,6 +45,7 @@ class MasterServer {
   std::unique_ptr<TaskService> taskService_;
   std::unique_ptr<grpc::Server> server_;
   std::unique_ptr<MetricsEndpoint> metrics_;
+  std::unique_ptr<WebMonitor> monitor_;
   int port_ = 0;
   std::atomic<bool> stopping_{false};
   std::thread housekeeper_;

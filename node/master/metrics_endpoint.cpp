@@ -6,17 +6,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "node/common/same_secret.h"
+
 namespace tessera::node {
 namespace {
-
-// Compares without stopping at the first difference, so timing does not reveal the token.
-bool sameBytes(const std::string& given, const std::string& expected) {
-  if (given.size() != expected.size()) return false;
-  unsigned char difference = 0;
-  for (size_t i = 0; i < given.size(); ++i)
-    difference |= static_cast<unsigned char>(given[i] ^ expected[i]);
-  return difference == 0;
-}
 
 void reply(mg_connection* connection, const char* status, const char* extraHeaders,
            const std::string& contentType, const std::string& body) {
@@ -37,7 +30,7 @@ class MetricsEndpoint::Handler : public CivetHandler {
   bool handleGet(CivetServer*, mg_connection* connection) override {
     if (!expected_.empty()) {
       const char* header = mg_get_header(connection, "Authorization");
-      if (header == nullptr || !sameBytes(header, expected_)) {
+      if (header == nullptr || !sameSecret(header, expected_)) {
         reply(connection, "401 Unauthorized", "WWW-Authenticate: Bearer\r\n", "text/plain",
               "401 Unauthorized: send the client token as Authorization: Bearer TOKEN\n");
         return true;

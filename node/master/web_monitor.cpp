@@ -212,13 +212,16 @@ class WebMonitor::Handler : public CivetHandler {
     std::vector<monitor::TaskError> errors;
     for (const auto& view : tasks) {
       const scheduler::Task& task = view.task;
-      monitor::FrameRow& frame = frames[task.frame];
-      frame.frame = task.frame;
-      if (task.kind == scheduler::TaskKind::Tile) {
-        ++frame.tilesTotal;
-        if (task.state == scheduler::TaskState::Done) ++frame.tilesDone;
-      } else if (task.kind == scheduler::TaskKind::Assembly) {
-        frame.assembled = task.state == scheduler::TaskState::Done;
+      // Frames are made of tiles and their assembly; a radiosity solve's tasks serve them all.
+      if (task.kind == scheduler::TaskKind::Tile || task.kind == scheduler::TaskKind::Assembly) {
+        monitor::FrameRow& frame = frames[task.frame];
+        frame.frame = task.frame;
+        if (task.kind == scheduler::TaskKind::Tile) {
+          ++frame.tilesTotal;
+          if (task.state == scheduler::TaskState::Done) ++frame.tilesDone;
+        } else {
+          frame.assembled = task.state == scheduler::TaskState::Done;
+        }
       }
       if (!task.lastError.empty())
         errors.push_back({task.id, task.frame, scheduler::toString(task.kind),

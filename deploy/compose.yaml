@@ -9,7 +9,8 @@
 # Frames land in TESSERA_OUTPUT (a host folder writable by uid 10001); scenes and their assets
 # are read from TESSERA_SCENES. The master listens on TESSERA_HOST:TESSERA_PORT, loopback by
 # default: give TESSERA_HOST=0.0.0.0 to let other machines in (and see docs/DEPLOY.md on TLS).
-# There is no web monitor yet, so the only port is the gRPC API. The health checks run on the
+# The web monitor and metrics are off (the master's --monitor-listen and --metrics-listen turn them
+# on; docs/DEPLOY.md). The health checks run on the
 # engine's schedule (podman needs systemd for that; without it, `podman healthcheck run NAME`).
 name: tessera
 

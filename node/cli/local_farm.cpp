@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "node/cli/farm_client.h"
+#include "node/cli/thread_share.h"
 #include "node/common/invalid_job.h"
 #include "node/master/master_server.h"
 #include "node/worker/farm_worker.h"
@@ -40,6 +41,10 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
   if (output.parent_path().string().find('#') != std::string::npos)
     throw InvalidJob("output", "'#' frame numbers belong in the file name, not the directory");
 
+  const std::vector<int> workerThreads = shareThreads(
+      options.threads, options.workers, static_cast<int>(std::thread::hardware_concurrency()));
+  const int workers = static_cast<int>(workerThreads.size());
+
   // The farm's own lines (registrations, assembled frames) are noise for a quiet render.
   struct ScopedLogLevel {
     spdlog::level::level_enum saved = spdlog::get_level();
@@ -63,13 +68,6 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
   MasterServer farm(master);
   const std::string address = fmt::format("127.0.0.1:{}", farm.port());
 
-  const int renderThreads =
-      options.threads > 0
-          ? options.threads
-          : std::max({1, options.workers, static_cast<int>(std::thread::hardware_concurrency())});
-  // More workers than threads would oversubscribe; each worker gets its share, the first ones
-  // one more when the split is uneven.
-  const int workers = std::clamp(options.workers > 0 ? options.workers : 1, 1, renderThreads);
   std::atomic<bool> stop{false};
   std::vector<std::unique_ptr<FarmWorker>> pool;
   std::vector<std::thread> threads;
@@ -77,7 +75,7 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
     WorkerOptions worker;
     worker.masterAddress = address;
     worker.token = master.workerToken;
-    worker.threads = renderThreads / workers + (i < renderThreads % workers ? 1 : 0);
+    worker.threads = workerThreads[i];
     worker.cacheDirectory = scratch.path / fmt::format("worker-{}", i);
     worker.hostname = fmt::format("local-{}", i);
     worker.backend = options.backend;

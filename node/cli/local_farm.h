@@ -17,11 +17,11 @@ struct LocalFarmOptions {
   std::string output;               // EXR path or pattern ("shot.####.exr"); '#' in the name only
   std::optional<int> frameStart;    // inclusive range; unset: the scene's timeline
   std::optional<int> frameEnd;
-  // Render threads in all, shared out among the workers (0: one per core). `--threads N` means
-  // N threads on the local farm as it does in-process.
-  // 0: one per core, or one per worker when more workers are asked for.
+  // Render threads in all, shared out among the workers by shareThreads (thread_share.h):
+  // 0 is one per core, or one per worker when more workers are asked for.
   int threads = 0;
   // 0: one worker with every thread, so the frame is prepared (BVH, textures, radiosity) once.
+  // More workers than an explicit `threads` is refused (std::invalid_argument).
   int workers = 0;
   bool writePreview = true;              // PNG beside each frame
   bool quiet = false;                    // no progress lines

@@ -212,7 +212,7 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--exposure", args->exposure, "PNG exposure in stops");
   cmd->add_option("--threads", args->threads,
-                  "Threads (in-process: total, default all cores; local farm: per worker)")
+                  "Render threads in all, in-process and on the local farm (default: one per core)")
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--frame", args->frame, "Render only this frame");
   cmd->add_flag("--quiet", args->quiet, "Print only warnings and errors");
@@ -223,7 +223,10 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--in-process", args->inProcess,
                 "Render in this process without the local farm (same pixels)");
-  cmd->add_option("--workers", args->workers, "Local farm workers sharing --threads (default: one)")
+  cmd->add_option(
+         "--workers", args->workers,
+         "Local farm workers sharing the --threads threads, the first ones one more when uneven "
+         "(default: one; at most --threads)")
       ->check(CLI::Range(1, 1024));
   addRenderOverrideFlags(*cmd, args->overrides);
   cmd->callback([args, &exitCode]() {

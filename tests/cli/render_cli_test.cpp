@@ -1,8 +1,11 @@
 // `tessera render` as a user runs it: outputs that other tools read, and clear errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "renderer/image_io/exr_file.h"
 #include "tests/support/run_command.h"
@@ -186,6 +189,51 @@ TEST_F(RenderCli, RadiositySnapshotsShowTheProgressiveSolve) {
   EXPECT_GE(pngs, 2);
   ExrImage final = readExrFile(dir_ / "cube.exr");
   EXPECT_EQ(final.image.width, 16);
+}
+
+// The master logs each registration with the worker's thread count; the local farm's workers
+// register as local-0, local-1, ...: their threads add up to --threads.
+int registeredThreads(const std::string& log, int* workers) {
+  int threads = 0;
+  *workers = 0;
+  const std::string marker = "registered: local-";
+  for (size_t at = log.find(marker); at != std::string::npos; at = log.find(marker, at + 1)) {
+    const size_t with = log.find(" with ", at);
+    threads += std::stoi(log.substr(with + 6));
+    ++*workers;
+  }
+  return threads;
+}
+
+TEST_F(RenderCli, ThreadsMeansThreadsInAllOnTheLocalFarm) {
+  auto scene = write("s.txtpb", std::string(kSmallScene) + kRenderBlock);
+  auto inProcess = dir_ / "in.exr";
+  auto r = runTessera("render " + scene.string() + " -o " + inProcess.string() +
+                      " --in-process --threads 2 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const ExrImage reference = readExrFile(inProcess);
+  for (const auto& [threads, workers] :
+       std::vector<std::pair<int, int>>{{2, 0}, {2, 2}, {3, 2}, {5, 3}, {1, 1}}) {
+    auto out = dir_ / ("farm" + std::to_string(threads) + "_" + std::to_string(workers) + ".exr");
+    std::string flags = " --threads " + std::to_string(threads);
+    if (workers > 0) flags += " --workers " + std::to_string(workers);
+    auto farm = runTessera("render " + scene.string() + " -o " + out.string() + flags);
+    ASSERT_EQ(farm.exitCode, 0) << farm.output;
+    int registered = 0;
+    EXPECT_EQ(registeredThreads(farm.output, &registered), threads) << flags << "\n" << farm.output;
+    EXPECT_EQ(registered, std::max(workers, 1)) << flags;
+    EXPECT_EQ(readExrFile(out).image.pixels, reference.image.pixels) << flags;
+  }
+}
+
+TEST_F(RenderCli, LocalFarmRefusesMoreWorkersThanThreads) {
+  auto scene = write("s.txtpb", std::string(kSmallScene) + kRenderBlock);
+  auto out = dir_ / "out.exr";
+  auto r =
+      runTessera("render " + scene.string() + " -o " + out.string() + " --threads 2 --workers 3");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("--workers 3"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(RenderCli, LocalFarmShipsEnvironmentMapsAndMatchesInProcess) {

@@ -8,7 +8,10 @@
 #
 # Two Services: the headless tessera-master gives the pod its stable DNS name
 # (tessera-master-0.tessera-master), which workers use; the ClusterIP tessera-api is the address
-# for clients inside the cluster (tessera submit --master tessera-api:7070).
+# for clients inside the cluster (tessera submit --master tessera-api:7070), the web monitor
+# (http://tessera-api:7074/, sign in with the client token) and the metrics
+# (http://tessera-api:7075/metrics, Authorization: Bearer <client token>). Both are plain HTTP:
+# keep them inside the cluster, or put a TLS proxy or ingress in front of the monitor.
 apiVersion: v1
 kind: Service
 metadata:
@@ -30,6 +33,8 @@ spec:
   selector: { app.kubernetes.io/name: tessera, app.kubernetes.io/component: master }
   ports:
     - { name: grpc, port: 7070, targetPort: grpc }
+    - { name: monitor, port: 7074, targetPort: monitor }
+    - { name: metrics, port: 7075, targetPort: metrics }
 ---
 apiVersion: apps/v1
 kind: StatefulSet
@@ -44,6 +49,13 @@ spec:
   template:
     metadata:
       labels: { app.kubernetes.io/name: tessera, app.kubernetes.io/component: master }
+      # For a Prometheus that discovers pods by these annotations. Every scrape must send the
+      # client token (Authorization: Bearer), so its scrape job needs `authorization:` with the
+      # tessera-tokens Secret's client-token mounted as a file (docs/DEPLOY.md, Metrics).
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "7075"
+        prometheus.io/path: /metrics
     spec:
       securityContext:
         runAsNonRoot: true
@@ -74,7 +86,8 @@ spec:
           image: localhost/tessera:0.1.0
           imagePullPolicy: IfNotPresent
           args: ["master", "--listen", "0.0.0.0:7070", "--data", "/data/store",
-                 "--output-root", "/data/output", "--asset-root", "/data/scenes"]
+                 "--output-root", "/data/output", "--asset-root", "/data/scenes",
+                 "--monitor-listen", "0.0.0.0:7074", "--metrics-listen", "0.0.0.0:7075"]
           env:
             - name: TESSERA_CLIENT_TOKEN
               valueFrom: { secretKeyRef: { name: tessera-tokens, key: client-token } }
@@ -82,6 +95,8 @@ spec:
               valueFrom: { secretKeyRef: { name: tessera-tokens, key: worker-token } }
           ports:
             - { name: grpc, containerPort: 7070 }
+            - { name: monitor, containerPort: 7074 }
+            - { name: metrics, containerPort: 7075 }
           # grpc.health.v1 on the API port: SERVING from the moment the master listens.
           readinessProbe:
             grpc: { port: 7070, service: "" }

@@ -190,6 +190,12 @@ class Manifests(unittest.TestCase):
         listen = port_of(flag_value(master["args"], "--listen"))
         ports = {p["name"]: p["containerPort"] for p in master["ports"]}
         self.assertIn(listen, ports.values())
+        # The gRPC API, and the web monitor and metrics when the master serves them.
+        served = {listen}
+        for flag in ("--monitor-listen", "--metrics-listen"):
+            if flag_value(master["args"], flag) is not None:
+                served.add(port_of(flag_value(master["args"], flag)))
+        self.assertEqual(served, set(ports.values()), "a containerPort for each listen flag")
         labels = master_set["spec"]["template"]["metadata"]["labels"]
         services = {s["metadata"]["name"]: s for s in self.by_kind["Service"]}
         headless = services[master_set["spec"]["serviceName"]]
@@ -200,7 +206,9 @@ class Manifests(unittest.TestCase):
             self.assertTrue(set(service["spec"]["selector"].items()) <= set(labels.items()))
             for port in service["spec"]["ports"]:
                 target = port.get("targetPort", port["port"])
-                self.assertEqual(ports.get(target, target), listen, service["metadata"]["name"])
+                self.assertIn(ports.get(target, target), served, service["metadata"]["name"])
+            self.assertIn(listen, [ports.get(p.get("targetPort", p["port"]), p.get("targetPort"))
+                                   for p in service["spec"]["ports"]], service["metadata"]["name"])
         worker_set, worker = self.roles["worker"]
         host, port = flag_value(worker["args"], "--master").rsplit(":", 1)
         first_pod = f"{master_set['metadata']['name']}-0.{headless['metadata']['name']}"

@@ -3,7 +3,9 @@
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "renderer/integrator.h"
 #include "renderer/prepared_frame.h"
@@ -47,7 +49,8 @@ struct PixelResult {
 
 // Renders one pixel: jittered sets of samples until the sample count (and, with adaptive
 // subdivision, the pixel's noise) is satisfied.
-PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* stats) {
+PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* stats,
+                        const std::optional<SampleRange>& range) {
   const EffectiveSettings& s = frame.settings();
   // A set is grid x grid; fewer samples than a full grid shrink the grid so every cell is used.
   uint32_t grid = std::min<uint32_t>(
@@ -59,14 +62,16 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
   const bool time = frame.plan().movingObjects > 0 || camera.moves();
   const uint32_t setSize = sampler.samplesPerSet();
   const uint32_t baseSamples = s.samplesPerPixel;
-  const uint32_t maxSamples = s.adaptiveThreshold > 0 ? s.adaptiveMaxSamples : baseSamples;
-  // Texture footprints shrink with the samples that share the pixel (1 / sqrt(n), as pbrt).
+  const uint32_t maxSamples =
+      range ? range->end : (s.adaptiveThreshold > 0 ? s.adaptiveMaxSamples : baseSamples);
+  // Texture footprints shrink with the samples that share the pixel (1 / sqrt(n), as pbrt); a
+  // sample pass keeps the scene's n, so that every pass of a pixel filters alike.
   const bool differentials = frame.hasSurfaceDetail();
   const float footprintScale = 1.0f / std::sqrt(static_cast<float>(baseSamples));
   PixelResult r;
   r.minDepth = std::numeric_limits<float>::max();
-  uint32_t index = 0;
-  uint32_t target = baseSamples;
+  uint32_t index = range ? range->begin : 0;
+  uint32_t target = range ? range->end : baseSamples;
   while (index < target) {
     sampler.startSample(index);
     Vec2 pos = sampler.pixelPosition();
@@ -120,12 +125,16 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
 }  // namespace
 
 ImageBuffer renderRect(const PreparedFrame& frame, PixelRect rect, RenderStats* stats,
-                       const std::atomic<bool>* cancel) {
+                       const std::atomic<bool>* cancel, std::optional<SampleRange> samples,
+                       TileStatistics* statistics) {
   const auto names = outputChannels(frame.scene());
   ImageBuffer image(rect.width(), rect.height(), names);
   const int iZ = image.channelIndex("Z"), iN = image.channelIndex("N.X"),
             iAlb = image.channelIndex("albedo.R"), iS = image.channelIndex("samples.Y"),
             iVar = image.channelIndex("variance.R");
+  // Per pixel, combined in row-major order afterwards so that the statistics, like the pixels,
+  // do not depend on how the blocks were split among threads.
+  std::vector<PixelSums> sums(statistics ? static_cast<size_t>(rect.width()) * rect.height() : 0);
   // Pixels are independent pure functions of their coordinates, so the split into blocks and
   // threads cannot change a single bit of the result.
   tbb::parallel_for(tbb::blocked_range2d<int>(rect.y0, rect.y1, 8, rect.x0, rect.x1, 8),
@@ -137,8 +146,14 @@ ImageBuffer renderRect(const PreparedFrame& frame, PixelRect rect, RenderStats* 
                       RenderStats* counters = stats ? &local : nullptr;
                       for (int y = block.rows().begin(); y < block.rows().end(); ++y) {
                         for (int x = block.cols().begin(); x < block.cols().end(); ++x) {
-                          PixelResult r = renderPixel(frame, x, y, counters);
+                          PixelResult r = renderPixel(frame, x, y, counters, samples);
                           int lx = x - rect.x0, ly = y - rect.y0;
+                          if (statistics) {
+                            PixelSums& p = sums[static_cast<size_t>(ly) * rect.width() + lx];
+                            std::copy(r.sum, r.sum + 3, p.sum);
+                            std::copy(r.sumSq, r.sumSq + 3, p.sumSquares);
+                            p.count = r.count;
+                          }
                           double n = std::max<uint32_t>(r.count, 1);
                           for (int c = 0; c < 3; ++c)
                             image.at(lx, ly, c) = static_cast<float>(r.sum[c] / n);
@@ -162,6 +177,7 @@ ImageBuffer renderRect(const PreparedFrame& frame, PixelRect rect, RenderStats* 
                       }
                       if (stats) addStats(*stats, local);
                     });
+  if (statistics) *statistics = tileStatistics(sums, rect.width(), rect.height());
   return image;
 }
 

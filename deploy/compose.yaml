@@ -9,9 +9,11 @@
 # Frames land in TESSERA_OUTPUT (a host folder writable by uid 10001); scenes and their assets
 # are read from TESSERA_SCENES. The master listens on TESSERA_HOST:TESSERA_PORT, loopback by
 # default: give TESSERA_HOST=0.0.0.0 to let other machines in (and see docs/DEPLOY.md on TLS).
-# The web monitor and metrics are off (the master's --monitor-listen and --metrics-listen turn them
-# on; docs/DEPLOY.md). The health checks run on the
-# engine's schedule (podman needs systemd for that; without it, `podman healthcheck run NAME`).
+# The master also serves the web monitor on TESSERA_HOST:TESSERA_MONITOR_PORT (default 7074; sign in
+# with the client token) and Prometheus /metrics on TESSERA_HOST:TESSERA_METRICS_PORT (default 7075;
+# every scrape sends Authorization: Bearer <client token>). Both are plain HTTP: keep them on
+# loopback or a private address (docs/DEPLOY.md). On the host network they need no port mapping.
+# The health checks run on the engine's schedule (podman needs systemd for that; without it, `podman healthcheck run NAME`).
 name: tessera
 
 x-common: &common
@@ -36,7 +38,9 @@ services:
     env_file: ["${TESSERA_TOKENS:-./tokens}/client.env", "${TESSERA_TOKENS:-./tokens}/worker.env"]
     command: ["master", "--listen", "${TESSERA_HOST:-127.0.0.1}:${TESSERA_PORT:-7070}",
               "--data", "/data/store", "--output-root", "/data/output",
-              "--asset-root", "/data/scenes"]
+              "--asset-root", "/data/scenes",
+              "--monitor-listen", "${TESSERA_HOST:-127.0.0.1}:${TESSERA_MONITOR_PORT:-7074}",
+              "--metrics-listen", "${TESSERA_HOST:-127.0.0.1}:${TESSERA_METRICS_PORT:-7075}"]
     environment:
       TESSERA_HEALTH: "127.0.0.1:${TESSERA_PORT:-7070}"
     volumes:

@@ -4,7 +4,8 @@
 # submits a 12-frame job from the host, kills a worker container's process while the job runs,
 # checks that the job still finishes with every frame, that a frame's pixels equal an in-process
 # render and that the fetched frames equal the written ones, that the killed worker was restarted
-# by its restart policy, restarts the master and finds the job in its persistent store, then
+# by its restart policy, that /metrics (client token only) counts the job's tiles and that the
+# web monitor signs in with the client token and lists the job, restarts the master and finds the job in its persistent store, then
 # tears everything down.
 #   sh deploy/test-compose.sh        (as root, after sh deploy/build.sh)
 # Installs podman, podman-compose, runc and debootstrap if they are missing. Not part of CI: a
@@ -49,7 +50,10 @@ export TESSERA_IMAGE="$IMAGE" TESSERA_TOKENS="$WORK/tokens" TESSERA_OUTPUT="$WOR
 export TESSERA_SCENES="$REPO/scenes" TESSERA_HOST=127.0.0.1 TESSERA_PORT="$(free_port)"
 export TESSERA_WORKER1_HEALTH="$(free_port)" TESSERA_WORKER2_HEALTH="$(free_port)"
 export TESSERA_WORKER3_HEALTH="$(free_port)"
+export TESSERA_MONITOR_PORT="$(free_port)" TESSERA_METRICS_PORT="$(free_port)"
 MASTER="127.0.0.1:$TESSERA_PORT"
+MONITOR="http://127.0.0.1:$TESSERA_MONITOR_PORT"
+METRICS="http://127.0.0.1:$TESSERA_METRICS_PORT/metrics"
 # Debian 12's podman-compose 1.0.3 puts host-network containers on its project network as well;
 # the wrapper takes that back out (see it). With a newer podman-compose it changes nothing.
 compose() {
@@ -112,7 +116,8 @@ umask 022
 chown 10001:10001 "$WORK/output"  # the image's tessera user writes the frames
 export TESSERA_CLIENT_TOKEN="$(cut -d= -f2 "$WORK/tokens/client.env")"
 
-say "farm up: master on $MASTER, three workers"
+say "farm up: master on $MASTER (monitor :$TESSERA_MONITOR_PORT, metrics" \
+  ":$TESSERA_METRICS_PORT), three workers"
 # podman-compose 1.0.3 exits 0 even when a container failed to start: look at each one.
 compose up -d > "$WORK/up.log" 2>&1 || fail "podman-compose up failed"
 for name in master worker-1 worker-2 worker-3; do
@@ -183,6 +188,39 @@ for frame in "$WORK"/output/compose/ball.*.exr; do
     || fail "fetched $(basename "$frame") differs from the written one"
 done
 say "tessera fetch from the host: the 12 frames byte for byte"
+
+# The counters start at zero with the master, so this comes before its restart.
+http_code() { curl -s -o "$WORK/http.body" -w '%{http_code}' "$@"; }
+code=$(http_code "$METRICS")
+[ "$code" = 401 ] || fail "/metrics without a token answered $code, not 401"
+code=$(http_code -H "Authorization: Bearer $(cut -d= -f2 "$WORK/tokens/worker.env")" "$METRICS")
+[ "$code" = 401 ] || fail "/metrics with the worker token answered $code, not 401"
+code=$(http_code -H "Authorization: Bearer $TESSERA_CLIENT_TOKEN" "$METRICS")
+[ "$code" = 200 ] || fail "/metrics with the client token answered $code, not 200"
+accepted=$(awk '$1 == "tessera_tiles_accepted_total" { print $2 }' "$WORK/http.body")
+job_tiles=$(tail -1 "$WORK/watch.log" | sed -n 's/.* [0-9]*\/\([0-9]*\) tiles.*/\1/p')
+[ -n "$accepted" ] && [ -n "$job_tiles" ] && [ "$(awk "BEGIN { print ($accepted == $job_tiles) }")" = 1 ] \
+  || fail "tessera_tiles_accepted_total is '$accepted', the job has '$job_tiles' tiles"
+say "/metrics: 401 without a token and with the worker token; with the client token" \
+  "tessera_tiles_accepted_total $accepted = the job's $job_tiles tiles"
+
+code=$(http_code "$MONITOR/login")
+[ "$code" = 200 ] || fail "the monitor's sign-in page answered $code"
+grep -q 'name="token"' "$WORK/http.body" || fail "the sign-in page has no token field"
+code=$(http_code "$MONITOR/jobs")
+[ "$code" = 303 ] || fail "the jobs page without signing in answered $code"
+# As a browser does: the form posted from the monitor's own origin, then the session cookie.
+code=$(http_code -c "$WORK/cookies" -H "Origin: $MONITOR" --data-urlencode "token=$TESSERA_CLIENT_TOKEN" \
+  "$MONITOR/login")
+[ "$code" = 303 ] || fail "signing in with the client token answered $code"
+code=$(http_code -b "$WORK/cookies" "$MONITOR/jobs")
+[ "$code" = 200 ] || fail "the jobs page after signing in answered $code"
+grep -q "data-job=\"$JOB\"" "$WORK/http.body" || fail "the monitor's jobs page does not list $JOB"
+code=$(http_code -H "Authorization: Bearer $TESSERA_CLIENT_TOKEN" "$MONITOR/jobs")
+[ "$code" = 200 ] && grep -q "data-job=\"$JOB\"" "$WORK/http.body" \
+  || fail "the jobs page with the bearer token answered $code without $JOB"
+say "web monitor: sign-in page 200; signed in with the client token (cookie, and bearer), the" \
+  "jobs page lists $JOB"
 
 # (podman, without systemd, complains here that it cannot schedule the health check again.)
 podman restart "$(container master)" >/dev/null 2>"$WORK/restart.log" \

@@ -61,6 +61,15 @@ class Compose(unittest.TestCase):
         ports = [self.flag(w["command"], "--health-listen") for w in self.workers.values()]
         self.assertEqual(len(ports), len(set(ports)), "each worker its own health port")
 
+    def test_every_listener_on_the_host_network_has_its_own_port(self):
+        master = self.services["master"]["command"]
+        addresses = [self.flag(master, flag)
+                     for flag in ("--listen", "--monitor-listen", "--metrics-listen")]
+        self.assertNotIn(None, addresses, "the master serves the API, the monitor and metrics")
+        addresses += [self.flag(w["command"], "--health-listen") for w in self.workers.values()]
+        ports = [address.rsplit(":", 1)[1] for address in addresses]
+        self.assertEqual(len(ports), len(set(ports)), addresses)
+
     def test_workers_reach_the_master(self):
         master = self.flag(self.services["master"]["command"], "--listen")
         for name, worker in self.workers.items():

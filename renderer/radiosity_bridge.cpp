@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "renderer/proto_conversions.h"
+#include "renderer/radiosity/quadric_mesh.h"
 #include "renderer/radiosity/radiosity_lookup.h"
 #include "renderer/radiosity/radiosity_settings_proto.h"
 #include "renderer/radiosity/radiosity_solve.h"
@@ -21,11 +22,40 @@ radiosity::SolutionCache& processCache() {
   return cache;
 }
 
+// The scene's own static spheres are meshed into the solve (sphere lights, appended after the
+// scene's objects, stay traced only).
+bool sphereInSolve(const FrameBuild& build, size_t object) {
+  const SceneObject& o = build.geometry.objects[object];
+  return o.kind == SceneObject::Kind::kSphere && !o.moving &&
+         object < static_cast<size_t>(build.scene.objects_size());
+}
+
+// Edges of 1/24 of the circumference, or the scene's patch size when smaller (the patch mesher
+// splits longer edges further), so the mesh follows the sphere closely at any patch size.
+radiosity::QuadricMesh sphereMesh(const FrameBuild& build, const SceneObject& o) {
+  double edge = 2.0 * M_PI * o.radius / 24.0;
+  const double patchSize = build.scene.render().radiosity().patch_size();
+  if (patchSize > 0) edge = std::min(edge, patchSize);
+  return radiosity::meshSphere(o.centre, o.radius, edge);
+}
+
+// Per object: the mesh of a sphere in the solve (null for other objects), as radiosityInput
+// made it, to find a hit on the exact sphere on it.
+using QuadricMeshes = std::vector<std::shared_ptr<const radiosity::QuadricMesh>>;
+QuadricMeshes quadricMeshes(const FrameBuild& build) {
+  QuadricMeshes meshes(build.geometry.objects.size());
+  for (size_t oi = 0; oi < meshes.size(); ++oi)
+    if (sphereInSolve(build, oi))
+      meshes[oi] =
+          std::make_shared<radiosity::QuadricMesh>(sphereMesh(build, build.geometry.objects[oi]));
+  return meshes;
+}
+
 class SolutionView final : public RadiositySolutionView {
  public:
   SolutionView(std::shared_ptr<const radiosity::RadiositySolution> solution,
-               std::vector<std::vector<RadiosityTriangleRef>> refs)
-      : solution_(std::move(solution)), refs_(std::move(refs)) {}
+               std::vector<std::vector<RadiosityTriangleRef>> refs, QuadricMeshes quadrics)
+      : solution_(std::move(solution)), refs_(std::move(refs)), quadrics_(std::move(quadrics)) {}
 
   Color radiance(const SurfaceHit& hit) const override {
     auto s = sample(hit);
@@ -54,6 +84,12 @@ class SolutionView final : public RadiositySolutionView {
     if (hit.primitive < 0 || hit.primitive >= static_cast<int>(perObject.size())) return {};
     const RadiosityTriangleRef& ref = perObject[hit.primitive];
     if (ref.surface < 0) return {};
+    if (hit.object < static_cast<int>(quadrics_.size()) && quadrics_[hit.object]) {
+      const radiosity::QuadricMeshPoint at =
+          radiosity::locateOnQuadric(*quadrics_[hit.object], hit.p);
+      return radiosity::lookupRadiosity(*solution_, ref.surface, at.triangle, at.u, at.v,
+                                        !hit.frontFace, !solution_->report.converged);
+    }
     float u = hit.barycentric.x, v = hit.barycentric.y;
     if (ref.swapped) std::swap(u, v);
     return radiosity::lookupRadiosity(*solution_, ref.surface, ref.triangle, u, v, !hit.frontFace,
@@ -62,6 +98,7 @@ class SolutionView final : public RadiositySolutionView {
 
   std::shared_ptr<const radiosity::RadiositySolution> solution_;
   std::vector<std::vector<RadiosityTriangleRef>> refs_;
+  QuadricMeshes quadrics_;
 };
 
 double surfacesDiagonal(const std::vector<radiosity::RadiositySurface>& surfaces) {
@@ -104,6 +141,25 @@ RadiosityInput radiosityInput(const FrameBuild& frame) {
   in.refs.resize(objects.size());
   for (size_t oi = 0; oi < objects.size(); ++oi) {
     const auto& o = objects[oi];
+    if (sphereInSolve(frame, oi)) {
+      // One surface of the sphere's mesh, front side out; the sphere's one primitive refers to
+      // it (the view finds the triangle under a hit with locateOnQuadric).
+      const Material& m = materials[o.material];
+      const radiosity::QuadricMesh mesh = sphereMesh(frame, o);
+      radiosity::RadiositySurface s;
+      s.name = fmt::format("{} / {}", o.name, m.name.empty() ? "material" : m.name);
+      const Color rho = frame.radiosityReflectivity(o.material);
+      for (int c = 0; c < 3; ++c) {
+        s.reflectivity[c] = std::clamp(rho[c], 0.0f, 0.999f);
+        s.emission[c] = kPi * m.emission[c];
+      }
+      s.positions = mesh.positions;
+      s.triangles = mesh.triangles;
+      if (m.isEmissive()) in.hasEmitters = true;
+      in.surfaces.push_back(std::move(s));
+      in.refs[oi] = {{static_cast<int>(in.surfaces.size() - 1), 0, false}};
+      continue;
+    }
     if (o.kind != SceneObject::Kind::kMesh || o.moving) continue;
     const auto& mesh = o.mesh;
     in.refs[oi].resize(mesh.triangleMaterial.size());
@@ -189,7 +245,7 @@ std::shared_ptr<const RadiositySolutionView> solveFrameRadiosity(
       const PreparedFrame frame(
           build, shown,
           std::make_shared<SolutionView>(std::make_shared<radiosity::RadiositySolution>(partial),
-                                         input.refs));
+                                         input.refs, quadricMeshes(*build)));
       snapshots->show(frame, partial.report.shots);
     };
     solution = std::make_shared<radiosity::RadiositySolution>(
@@ -199,7 +255,7 @@ std::shared_ptr<const RadiositySolutionView> solveFrameRadiosity(
     solution = radiosity::solveRadiosityCached(input.surfaces, settings, processCache(),
                                                input.pointLights);
   }
-  return std::make_shared<SolutionView>(solution, std::move(input.refs));
+  return std::make_shared<SolutionView>(solution, std::move(input.refs), quadricMeshes(*build));
 }
 
 std::shared_ptr<const RadiositySolutionView> radiosityViewOf(
@@ -215,7 +271,8 @@ std::shared_ptr<const RadiositySolutionView> radiosityViewOf(
         "key {}",
         build.frame, solution ? radiosity::keyToHex(solution->key) : std::string("(none)"),
         radiosity::keyToHex(key)));
-  return std::make_shared<SolutionView>(std::move(solution), std::move(input.refs));
+  return std::make_shared<SolutionView>(std::move(solution), std::move(input.refs),
+                                        quadricMeshes(build));
 }
 
 }  // namespace tessera

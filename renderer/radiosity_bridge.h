@@ -1,6 +1,7 @@
 #pragma once
 // Connects a built frame to the radiosity solver: the frame's static triangles become radiosity
-// surfaces (one per object and material), and the solution is computed once per distinct scene
+// surfaces (one per object and material), and each static sphere of the scene one surface of its
+// mesh (radiosity/quadric_mesh.h), and the solution is computed once per distinct scene
 // (a process-wide cache keyed by the solution hash). The prepared frame takes the solution as
 // an input, for the `radiosity` and `hybrid` integrators.
 #include <cstdint>
@@ -22,8 +23,8 @@ struct RadiositySolution;
 
 // Where each (object, primitive) of the frame went in the radiosity input.
 struct RadiosityTriangleRef {
-  int surface = -1;  // -1: not in the solution (moving, or not a triangle)
-  int triangle = -1;
+  int surface = -1;      // -1: not in the solution (moving, or a light's geometry)
+  int triangle = -1;     // a sphere's: its mesh's triangle under the hit (locateOnQuadric)
   bool swapped = false;  // vertices 1 and 2 exchanged so the front side is the renderer's
 };
 

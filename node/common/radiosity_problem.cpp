@@ -91,7 +91,8 @@ std::string prepareFarmSolve(const v1::Scene& scene, const std::filesystem::path
 bool mayTakeFarmSolve(const v1::Scene& scene) {
   if (!integratorTakesSolution(scene)) return false;
   for (const auto& object : scene.objects())
-    if (object.has_mesh() || object.has_quad() || object.has_polygon()) return true;
+    if (object.has_mesh() || object.has_quad() || object.has_polygon() || object.has_sphere())
+      return true;
   for (const auto& light : scene.lights())
     if (light.has_rect()) return true;  // meshed as a static emissive quad
   return false;

@@ -91,8 +91,10 @@ std::string prepareFarmSolve(const v1::Scene& scene, const std::filesystem::path
 bool mayTakeFarmSolve(const v1::Scene& scene) {
   if (!integratorTakesSolution(scene)) return false;
   for (const auto& object : scene.objects())
-    if (object.has_mesh() || object.has_quad() || object.has_polygon() || object.has_sphere())
-      return true;
+    if (object.has_mesh() || object.has_quad() || object.has_polygon()) return true;
+  // Spheres alone do not ask for a farm solve (its setup task would cost every sphere scene a
+  // round trip): they join the solve of the flat surfaces they sit among, and a scene of
+  // spheres only is solved by the worker that renders it.
   for (const auto& light : scene.lights())
     if (light.has_rect()) return true;  // meshed as a static emissive quad
   return false;

@@ -119,4 +119,19 @@ class ByteReader {
   size_t offset_ = 0;
 };
 
+// Reads the 8-byte magic and the version a radiosity wire format starts with; throws
+// RadiosityError naming `what` when either is not the one this build writes.
+inline void readMagicAndVersion(ByteReader& r, const std::vector<uint8_t>& bytes,
+                                const char (&magic)[8], uint32_t version, const char* what) {
+  r.need(sizeof(magic), "magic");
+  if (std::memcmp(bytes.data(), magic, sizeof(magic)) != 0)
+    throw RadiosityError(fmt::format("{}: offset 0 does not start with '{}'", what,
+                                     std::string(magic, sizeof(magic))));
+  for (size_t i = 0; i < sizeof(magic); ++i) r.get<char>("magic");
+  const uint32_t found = r.get<uint32_t>("version");
+  if (found != version)
+    throw RadiosityError(fmt::format("{}: version {} at offset 8, this build reads version {}",
+                                     what, found, version));
+}
+
 }  // namespace tessera::radiosity

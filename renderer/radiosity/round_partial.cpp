@@ -43,15 +43,7 @@ void putHeader(ByteWriter& w, const char (&magic)[8], uint64_t key, int64_t roun
 
 void readHeader(ByteReader& r, const std::vector<uint8_t>& bytes, const char (&magic)[8],
                 const char* what, uint64_t& key, int64_t& round) {
-  r.need(sizeof(magic), "magic");
-  if (std::memcmp(bytes.data(), magic, sizeof(magic)) != 0)
-    throw RadiosityError(fmt::format("{}: offset 0 does not start with '{}'", what,
-                                     std::string(magic, sizeof(magic))));
-  for (size_t i = 0; i < sizeof(magic); ++i) r.get<char>("magic");
-  const uint32_t version = r.get<uint32_t>("version");
-  if (version != kVersion)
-    throw RadiosityError(fmt::format("{}: version {} at offset 8, this build reads version {}",
-                                     what, version, kVersion));
+  readMagicAndVersion(r, bytes, magic, kVersion, what);
   key = r.get<uint64_t>("key");
   round = r.get<int64_t>("round");
 }

@@ -21,15 +21,7 @@ void putHeader(ByteWriter& w, const char (&magic)[8], uint64_t key) {
 
 uint64_t readHeader(ByteReader& r, const std::vector<uint8_t>& bytes, const char (&magic)[8],
                     const char* what) {
-  r.need(sizeof(magic), "magic");
-  if (std::memcmp(bytes.data(), magic, sizeof(magic)) != 0)
-    throw RadiosityError(fmt::format("{}: offset 0 does not start with '{}'", what,
-                                     std::string(magic, sizeof(magic))));
-  for (size_t i = 0; i < sizeof(magic); ++i) r.get<char>("magic");
-  const uint32_t version = r.get<uint32_t>("version");
-  if (version != kVersion)
-    throw RadiosityError(fmt::format("{}: version {} at offset 8, this build reads version {}",
-                                     what, version, kVersion));
+  readMagicAndVersion(r, bytes, magic, kVersion, what);
   return r.get<uint64_t>("key");
 }
 

@@ -17,26 +17,29 @@ RadiosityTaskInfo radiosityInfo(const Task& task) {
   return info;
 }
 
+namespace {
+
+Task radiosityTask(const std::string& jobId, int solve, int firstFrame, int round,
+                   TaskState state) {
+  Task task;
+  task.jobId = jobId;
+  task.kind = TaskKind::Radiosity;
+  task.frame = firstFrame;
+  task.x0 = solve;
+  task.y0 = round;
+  task.state = state;
+  return task;
+}
+
+}  // namespace
+
 Task radiosityGate(const std::string& jobId, int solve, int firstFrame) {
-  Task gate;
-  gate.jobId = jobId;
-  gate.kind = TaskKind::Radiosity;
-  gate.frame = firstFrame;
-  gate.x0 = solve;
-  gate.y0 = -1;
-  gate.state = TaskState::Waiting;  // done by the master, never leased
-  return gate;
+  // Done by the master, never leased.
+  return radiosityTask(jobId, solve, firstFrame, -1, TaskState::Waiting);
 }
 
 Task radiositySetup(const std::string& jobId, int solve, int firstFrame) {
-  Task setup;
-  setup.jobId = jobId;
-  setup.kind = TaskKind::Radiosity;
-  setup.frame = firstFrame;
-  setup.x0 = solve;
-  setup.y0 = -2;
-  setup.state = TaskState::Ready;
-  return setup;
+  return radiosityTask(jobId, solve, firstFrame, -2, TaskState::Ready);
 }
 
 std::vector<Task> radiosityRoundTasks(const std::string& jobId, int solve, int firstFrame,
@@ -45,15 +48,9 @@ std::vector<Task> radiosityRoundTasks(const std::string& jobId, int solve, int f
                                               std::max<uint32_t>(shooters, 1));
   std::vector<Task> tasks;
   for (uint32_t p = 0; p < count; ++p) {
-    Task task;
-    task.jobId = jobId;
-    task.kind = TaskKind::Radiosity;
-    task.frame = firstFrame;
-    task.x0 = solve;
-    task.y0 = round;
+    Task task = radiosityTask(jobId, solve, firstFrame, round, TaskState::Ready);
     task.x1 = static_cast<int>(p);
     task.y1 = static_cast<int>(count);
-    task.state = TaskState::Ready;
     tasks.push_back(task);
   }
   return tasks;

@@ -872,7 +872,7 @@ Task Scheduler::task(TaskId id) const {
 void Scheduler::waitForWork(std::chrono::milliseconds timeout) {
   std::unique_lock lock(mutex_);
   const uint64_t seen = changeCount_;
-  changed_.wait_for(lock, timeout, [&] { return changeCount_ != seen; });
+  changed_.wait_for(lock, timeout, [&] { return changeCount_ != seen || waitsInterrupted_; });
 }
 
 uint64_t Scheduler::changeCount() const {
@@ -882,7 +882,18 @@ uint64_t Scheduler::changeCount() const {
 
 void Scheduler::waitForChange(uint64_t seen, std::chrono::milliseconds timeout) {
   std::unique_lock lock(mutex_);
-  changed_.wait_for(lock, timeout, [&] { return changeCount_ != seen; });
+  changed_.wait_for(lock, timeout, [&] { return changeCount_ != seen || waitsInterrupted_; });
+}
+
+void Scheduler::interruptWaits() {
+  std::lock_guard lock(mutex_);
+  waitsInterrupted_ = true;
+  changed_.notify_all();
+}
+
+bool Scheduler::waitsInterrupted() const {
+  std::lock_guard lock(mutex_);
+  return waitsInterrupted_;
 }
 
 uint64_t Scheduler::tilesAccepted() const {

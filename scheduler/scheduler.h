@@ -235,6 +235,10 @@ class Scheduler {
   void waitForWork(std::chrono::milliseconds timeout);
   uint64_t changeCount() const;
   void waitForChange(uint64_t seen, std::chrono::milliseconds timeout);
+  // Ends every wait above, now and from then on, so a stopping master's long polls and
+  // housekeeping return at once instead of sleeping out their timeouts.
+  void interruptWaits();
+  bool waitsInterrupted() const;
 
   // Counters for tests and benchmarks.
   uint64_t tilesAccepted() const;
@@ -299,6 +303,7 @@ class Scheduler {
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   uint64_t changeCount_ = 0;
+  bool waitsInterrupted_ = false;
   std::map<std::string, JobEntry> jobs_;
   std::vector<std::string> jobOrder_;  // submission order
   std::unordered_map<TaskId, Task> tasks_;

@@ -83,14 +83,17 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
     pool.push_back(std::make_unique<FarmWorker>(worker));
   }
   for (auto& worker : pool) threads.emplace_back([&stop, w = worker.get()] { w->run(stop); });
+  // The stop flag first, so that a worker whose long poll ends asks for no further task.
   struct StopWorkers {
     std::atomic<bool>& stop;
+    MasterServer& farm;
     std::vector<std::thread>& threads;
     ~StopWorkers() {
       stop = true;
+      farm.endLongPolls();
       for (auto& thread : threads) thread.join();
     }
-  } stopWorkers{stop, threads};
+  } stopWorkers{stop, farm, threads};
 
   v1::JobSpec spec;
   spec.set_name(options.scenePath.filename().string());

@@ -126,6 +126,8 @@ grpc::Status JobService::WatchJob(grpc::ServerContext* context, const v1::WatchJ
       const auto next = sent + interval;
       const auto keepAlive = sent + std::max<std::chrono::milliseconds>(interval, kWatchKeepAlive);
       while (!context->IsCancelled()) {
+        if (scheduler.waitsInterrupted())
+          return {grpc::StatusCode::UNAVAILABLE, "master: shutting down; watch again later"};
         if (isFinal(core_.status(request->job_id()).state())) break;
         const auto now = std::chrono::steady_clock::now();
         const uint64_t current = scheduler.changeCount();

@@ -62,7 +62,7 @@ MasterServer::~MasterServer() {
 void MasterServer::housekeeping() {
   auto& scheduler = core_->scheduler();
   auto nextTidy = std::chrono::steady_clock::now();
-  while (!stopping_) {
+  while (!stopping_ && !scheduler.waitsInterrupted()) {
     const uint64_t seen = scheduler.changeCount();
     scheduler.expireLeases();
     try {
@@ -88,11 +88,16 @@ void MasterServer::housekeeping() {
   }
 }
 
+void MasterServer::endLongPolls() {
+  core_->scheduler().interruptWaits();
+}
+
 void MasterServer::shutdown() {
   if (stopping_.exchange(true)) return;
+  endLongPolls();
   if (server_) {
     server_->GetHealthCheckService()->SetServingStatus(false);
-    // Long polls (LeaseTask, WatchJob) end at the deadline instead of holding shutdown up.
+    // A call still running at the deadline (an upload, an asset stream) is cancelled then.
     server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   }
   if (housekeeper_.joinable()) housekeeper_.join();

@@ -31,7 +31,12 @@ class MasterServer {
   int metricsPort() const { return metrics_ ? metrics_->port() : 0; }
   // The web monitor's port; 0 when MasterOptions::monitorListen is empty.
   int monitorPort() const { return monitor_ ? monitor_->port() : 0; }
-  // Stops accepting calls, finishes the ones in flight, stops housekeeping. Idempotent.
+  // Ends the long polls (LeaseTask answers at once without a task, WatchJob with UNAVAILABLE)
+  // and housekeeping, while calls are still answered: a local farm calls it before it stops
+  // its workers, so that none waits out a poll. Idempotent.
+  void endLongPolls();
+  // Ends the long polls, stops accepting calls, finishes the ones in flight, stops
+  // housekeeping. Idempotent.
   void shutdown();
   // Blocks until shutdown() is called from another thread.
   void wait();

@@ -100,7 +100,8 @@ grpc::Status TaskService::LeaseTask(grpc::ServerContext* context,
       return grpc::Status::OK;
     }
     const auto now = std::chrono::steady_clock::now();
-    if (now >= deadline || context->IsCancelled()) return grpc::Status::OK;
+    if (now >= deadline || context->IsCancelled() || scheduler.waitsInterrupted())
+      return grpc::Status::OK;
     // Backoff delays end without any event, so the wait is capped.
     scheduler.waitForWork(
         std::min(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now),

@@ -198,14 +198,27 @@ struct FarmWorker::Impl {
     return it == held.end() ? std::make_shared<std::atomic<bool>>(true) : it->second;
   }
 
-  void heartbeatLoop(const std::atomic<bool>& stop, std::atomic<bool>& done) {
+  // Set when work() returns; wakes the heartbeat thread at once.
+  struct WorkEnded {
+    std::mutex mutex;
+    std::condition_variable changed;
+    bool ended = false;
+  };
+
+  void heartbeatLoop(const std::atomic<bool>& stop, WorkEnded& done) {
     auto next = Clock::now();
-    while (!stop && !done) {
+    while (!stop) {
       // After a pause (a slow call, the process stopped) one beat goes at once, then the
       // rhythm resumes: beats missed meanwhile are not made up in a burst.
       next = std::max(next + std::chrono::milliseconds(heartbeatMs), Clock::now());
-      while (!stop && !done && Clock::now() < next)
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      {
+        std::unique_lock lock(done.mutex);
+        // `stop` is polled: whoever sets it has no way to notify this thread.
+        while (!stop && !done.ended && Clock::now() < next)
+          done.changed.wait_for(lock, std::chrono::milliseconds(20));
+        if (done.ended) return;
+      }
+      if (stop) return;
       v1::HeartbeatRequest request;
       request.set_worker_id(workerId);
       {
@@ -405,13 +418,17 @@ struct FarmWorker::Impl {
   }
 
   void work(const std::atomic<bool>& stop) {
-    std::atomic<bool> done{false};
+    WorkEnded done;
     std::thread heartbeats([&] { heartbeatLoop(stop, done); });
     struct JoinOnExit {
-      std::atomic<bool>& done;
+      WorkEnded& done;
       std::thread& thread;
       ~JoinOnExit() {
-        done = true;
+        {
+          std::lock_guard lock(done.mutex);
+          done.ended = true;
+        }
+        done.changed.notify_all();
         thread.join();
       }
     } joinOnExit{done, heartbeats};

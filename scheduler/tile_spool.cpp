@@ -114,6 +114,7 @@ TileSpool::Staged::~Staged() {
 TileSpool::Staged::Staged(Staged&& other) noexcept
     : temporary_(std::move(other.temporary_)),
       target_(std::move(other.target_)),
+      ops_(std::move(other.ops_)),
       done_(other.done_) {
   other.done_ = true;
 }
@@ -127,7 +128,7 @@ void TileSpool::Staged::publish() {
   // The rename reaches the disk with the directory; a lost rename only costs a re-render.
   const int fd = ::open(target_.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd >= 0) {
-    ::fsync(fd);
+    ops_->fsync(fd);
     ::close(fd);
   }
 }
@@ -143,7 +144,7 @@ TileSpool::Staged TileSpool::stage(const std::string& jobId, TaskId taskId,
   const std::filesystem::path temporary =
       target.parent_path() / fmt::format("{}.{}-{}{}", target.filename().string(), ::getpid(),
                                          stagingCounter.fetch_add(1), kStagingSuffix);
-  Staged staged(temporary, target);  // removes the temporary file on any error below
+  Staged staged(temporary, target, ops_);  // removes the temporary file on any error below
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
   if (fd < 0)
     throw SpoolWriteError(

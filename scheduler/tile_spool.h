@@ -41,8 +41,9 @@ class TileSpool {
   // A verified temporary file; removed on destruction unless published.
   class Staged {
    public:
-    Staged(std::filesystem::path temporary, std::filesystem::path target)
-        : temporary_(std::move(temporary)), target_(std::move(target)) {}
+    Staged(std::filesystem::path temporary, std::filesystem::path target,
+           std::shared_ptr<const FileOps> ops)
+        : temporary_(std::move(temporary)), target_(std::move(target)), ops_(std::move(ops)) {}
     ~Staged();
     Staged(Staged&& other) noexcept;
     Staged(const Staged&) = delete;
@@ -53,6 +54,7 @@ class TileSpool {
 
    private:
     std::filesystem::path temporary_, target_;
+    std::shared_ptr<const FileOps> ops_;
     bool done_ = false;
   };
 

@@ -14,6 +14,7 @@
 #include "node/master/master_server.h"
 #include "node/worker/farm_worker.h"
 #include "renderer/scene_loader.h"
+#include "scheduler/file_ops.h"
 
 namespace tessera::node {
 namespace {
@@ -65,6 +66,8 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
   master.clientToken = randomToken();
   master.workerToken = randomToken();
   master.heartbeatIntervalMs = 1000;
+  // The scratch directory goes with the process, so tiles need not reach the disk.
+  master.spoolFileOps = std::make_shared<scheduler::UnsyncedFileOps>();
   MasterServer farm(master);
   const std::string address = fmt::format("127.0.0.1:{}", farm.port());
 
@@ -104,6 +107,8 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
     spec.set_frame_end(options.frameEnd.value_or(*options.frameStart));
   }
   spec.set_write_preview(options.writePreview);
+  // Tiles cross loopback only: compressing them costs time and saves nothing.
+  spec.set_compression(v1::TILE_COMPRESSION_NONE);
   FarmClient client(address, master.clientToken);
   std::string jobId;
   try {

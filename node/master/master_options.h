@@ -27,7 +27,8 @@ struct MasterOptions {
   FarmLimits limits;
   // Ended jobs remembered (status, retry); older ones are forgotten, oldest first.
   uint32_t keepEndedJobs = 1000;
-  // System calls of the tile spool; null: the real ones (tests inject failures here).
+  // System calls of the tile spool; null: the real ones (tests inject failures here, a
+  // throwaway local farm skips the fsyncs).
   std::shared_ptr<const scheduler::FileOps> spoolFileOps;
   // HOST:PORT of the Prometheus /metrics endpoint; empty: not served.
   std::string metricsListen;

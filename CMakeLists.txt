@@ -39,6 +39,9 @@ get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DI
 list(FILTER _oiio_includes EXCLUDE REGEX "opencv4")
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES
                                                           "${_oiio_includes}")
+# Where the build tree puts the image module (renderer/CMakeLists.txt): the install layout's
+# lib/tessera, relative to build/node/ and build/tests/ as to <prefix>/bin/.
+set(TESSERA_MODULE_BUILD_DIR ${PROJECT_BINARY_DIR}/lib/tessera)
 find_package(GTest REQUIRED)
 find_package(benchmark CONFIG REQUIRED)
 

@@ -3,11 +3,6 @@
 // MTL's texture fields: image maps (map_Kd, map_Ks, map_Ns, bump, normal map) opened in the
 // frame's one textures::ImageTextures, the projection mapping and linear (s, t) map, solid
 // textures, a procedural bump field and the anisotropic lobe's grain. Immutable afterwards.
-// Protobuf's headers must come before OpenImageIO's, which leave bswap_32 defined in a way
-// protobuf's port.h cannot use.
-#include "tessera/v1/scene.pb.h"
-// (separate block: keep this order)
-
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -20,6 +15,7 @@
 #include "renderer/textures/procedural_texture.h"
 #include "renderer/textures/texture_mapping.h"
 #include "renderer/util/math.h"
+#include "tessera/v1/scene.pb.h"
 
 namespace tessera {
 

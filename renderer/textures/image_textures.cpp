@@ -1,12 +1,15 @@
 #include "renderer/textures/image_textures.h"
 
-#include <OpenImageIO/imagebufalgo.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <stdexcept>
 #include <system_error>
 
+#include "renderer/textures/image_library_module.h"
 #include "renderer/textures/texture_error.h"
 
 namespace tessera::textures {
@@ -14,8 +17,7 @@ namespace tessera::textures {
 struct ImageTextures::Entry {
   std::filesystem::path source;
   TextureEncoding encoding = TextureEncoding::kColor;
-  OIIO::ustring textureFile;  // the tiled mip-mapped file the TextureSystem reads
-  OIIO::TextureSystem::TextureHandle* handle = nullptr;
+  int texture = -1;  // in the cache: the tiled mip-mapped file it reads
   int width = 0, height = 0, channels = 0;
   Imath::C3f mean{0.0f, 0.0f, 0.0f};
 };
@@ -32,25 +34,38 @@ std::string ownerName(const std::string& material, const std::string& slot) {
   return fmt::format("material '{}' {}", material, slot);
 }
 
+// Per-channel mean over the finite texels (a NaN texel does not poison the albedo).
+Imath::C3f meanOfFiniteTexels(const DecodedImage& image) {
+  double sum[4] = {0, 0, 0, 0};
+  size_t count[4] = {0, 0, 0, 0};
+  const size_t channels = static_cast<size_t>(image.channels);
+  for (size_t i = 0; i < image.pixels.size(); ++i) {
+    const float v = image.pixels[i];
+    if (!std::isfinite(v)) continue;
+    sum[i % channels] += v;
+    ++count[i % channels];
+  }
+  Imath::C3f mean(0.0f);
+  for (int c = 0; c < 3; ++c) {
+    const size_t k = static_cast<size_t>(std::min(c, image.channels < 3 ? 0 : c));
+    mean[c] = count[k] ? static_cast<float>(sum[k] / static_cast<double>(count[k])) : 0.0f;
+  }
+  return mean;
+}
+
 }  // namespace
 
 ImageTextures::ImageTextures(std::filesystem::path cacheDirectory, float maxCacheMegabytes)
-    : cacheDirectory_(std::move(cacheDirectory)) {
+    : cacheDirectory_(std::move(cacheDirectory)), maxCacheMegabytes_(maxCacheMegabytes) {
   if (cacheDirectory_.empty()) {
     cacheDirectory_ = freshCacheDirectory();
     ownsCacheDirectory_ = true;
   }
   std::filesystem::create_directories(cacheDirectory_);
-  // A private system (shared = false): two scenes in one process never see each other's files.
-  system_ = OIIO::TextureSystem::create(false);
-  system_->attribute("max_memory_MB", maxCacheMegabytes);
-  // Every file it sees is already tiled and mip-mapped (ours or maketx's); automip only guards
-  // against a user file that claims to be a texture but lacks levels.
-  system_->attribute("automip", 1);
 }
 
 ImageTextures::~ImageTextures() {
-  if (system_) OIIO::TextureSystem::destroy(system_);
+  cache_.reset();  // closes its files before the directory goes
   if (ownsCacheDirectory_) {
     std::error_code ec;
     std::filesystem::remove_all(cacheDirectory_, ec);
@@ -69,40 +84,25 @@ TextureId ImageTextures::load(const std::filesystem::path& file, const std::stri
   auto entry = std::make_unique<Entry>();
   entry->source = file;
   entry->encoding = encoding;
-  const OIIO::ImageSpec& spec = image.pixels.spec();
-  entry->width = spec.width;
-  entry->height = spec.height;
-  entry->channels = spec.nchannels;
+  entry->width = image.image.width;
+  entry->height = image.image.height;
+  entry->channels = image.image.channels;
+  entry->mean = meanOfFiniteTexels(image.image);
 
-  const auto stats = OIIO::ImageBufAlgo::computePixelStats(image.pixels);
-  for (int c = 0; c < 3; ++c)
-    entry->mean[c] = static_cast<float>(stats.avg[std::min(c, entry->channels < 3 ? 0 : c)]);
-
-  if (image.fileIsMipmapped && !image.wasDecodedFromSrgb) {
-    entry->textureFile = OIIO::ustring(file.string());
-  } else {
-    const std::filesystem::path out =
-        cacheDirectory_ / fmt::format("texture-{}.exr", entries_.size());
-    OIIO::ImageSpec config;
-    config.tile_width = 64;
-    config.tile_height = 64;
-    // Half keeps 8-bit sources exactly enough (its step near 1 is 2^-11 against 8-bit's 2^-8)
-    // at half the disk and cache of float; 16-bit and float sources stay float.
-    config.format = image.storedFormat.basetype == OIIO::TypeDesc::UINT8 ? OIIO::TypeDesc::HALF
-                                                                         : OIIO::TypeDesc::FLOAT;
-    config.attribute("compression", "zip");
-    config.attribute("maketx:filtername", "box");
-    if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, image.pixels,
-                                          out.string(), config)) {
-      throw TextureError(fmt::format("{}: texture file '{}' could not be mip-mapped into '{}': {}",
-                                     owner, file.string(), out.string(), OIIO::geterror()));
+  try {
+    // readLinearImage loaded the module, so this cannot fail on it.
+    if (!cache_) cache_ = imageLibrary().createTextureCache(maxCacheMegabytes_);
+    if (image.image.mipmapped && !image.wasDecodedFromSrgb) {
+      entry->texture = cache_->openTexture(file.string(), owner);
+    } else {
+      const std::filesystem::path out =
+          cacheDirectory_ / fmt::format("texture-{}.exr", entries_.size());
+      entry->texture = cache_->makeTexture(image.image, file.string(), out.string(), owner);
     }
-    entry->textureFile = OIIO::ustring(out.string());
-  }
-  entry->handle = system_->get_texture_handle(entry->textureFile);
-  if (!entry->handle || !system_->good(entry->handle)) {
-    throw TextureError(fmt::format("{}: texture file '{}' cannot be opened for filtering: {}",
-                                   owner, file.string(), system_->geterror()));
+  } catch (const TextureError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw TextureError(e.what());  // the module's message names the owner and the file
   }
   entries_.push_back(std::move(entry));
   return TextureId{static_cast<int>(entries_.size() - 1)};
@@ -117,28 +117,10 @@ const ImageTextures::Entry& ImageTextures::entry(TextureId id) const {
 void ImageTextures::lookup(TextureId id, const Imath::V2f& st, const TextureFootprint& fp,
                            TextureFilter filter, int channels, float* result) const {
   const Entry& e = entry(id);
-  OIIO::TextureOpt options;
-  options.swrap = OIIO::TextureOpt::WrapPeriodic;
-  options.twrap = OIIO::TextureOpt::WrapPeriodic;
-  switch (filter) {
-    case TextureFilter::kAnisotropic:
-      options.mipmode = OIIO::TextureOpt::MipModeAniso;
-      break;
-    case TextureFilter::kTrilinear:
-      options.mipmode = OIIO::TextureOpt::MipModeTrilinear;
-      break;
-    case TextureFilter::kNearestLevel:
-      options.mipmode = OIIO::TextureOpt::MipModeNoMIP;
-      break;
-  }
-  options.interpmode = OIIO::TextureOpt::InterpBilinear;
-  const bool ok = system_->texture(e.handle, nullptr, options, st.x, st.y, fp.dsdx, fp.dtdx,
-                                   fp.dsdy, fp.dtdy, channels, result);
-  if (!ok) {
+  if (!cache_->lookup(e.texture, st.x, st.y, fp, filter, channels, result)) {
     // Only a file that vanished or broke after loading gets here; shade it visibly wrong
     // (magenta) rather than crash a render that is hours in.
     for (int c = 0; c < channels; ++c) result[c] = (c == 1) ? 0.0f : 1.0f;
-    (void)system_->geterror();
   }
 }
 

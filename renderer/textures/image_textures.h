@@ -1,5 +1,6 @@
 #pragma once
-// Image textures for a scene, through OpenImageIO's TextureSystem: mip-mapped, tile-cached,
+// Image textures for a scene, through the image module's texture cache (OpenImageIO's
+// TextureSystem, loaded on the first load(): see image_library_module.h): mip-mapped, tile-cached,
 // filtered over the footprint ellipse (anisotropic / EWA-like, or trilinear). The renderer
 // holds one ImageTextures per prepared scene, loads every texture while preparing it, and then
 // looks them up from any number of threads.
@@ -12,7 +13,6 @@
 // t = 1 - v (see objTextureCoordinates).
 #include <Imath/ImathColor.h>
 #include <Imath/ImathVec.h>
-#include <OpenImageIO/texture.h>
 
 #include <filesystem>
 #include <memory>
@@ -21,15 +21,11 @@
 #include <vector>
 
 #include "renderer/textures/linear_image_reader.h"
+#include "renderer/textures/texture_cache.h"
+#include "renderer/textures/texture_filter.h"
 #include "renderer/textures/texture_footprint.h"
 
 namespace tessera::textures {
-
-enum class TextureFilter {
-  kAnisotropic,   // elliptical footprint, mip level from its minor axis (sharp and alias-free)
-  kTrilinear,     // isotropic: mip level from the major axis (blurrier where seen at an angle)
-  kNearestLevel,  // no mip-mapping: bilinear on the full-resolution level (aliases; tests)
-};
 
 // An opened texture; cheap to copy. Invalid (-1) until returned by ImageTextures::load.
 struct TextureId {
@@ -81,7 +77,8 @@ class ImageTextures {
 
   std::filesystem::path cacheDirectory_;
   bool ownsCacheDirectory_ = false;
-  OIIO::TextureSystem* system_ = nullptr;
+  float maxCacheMegabytes_;
+  std::unique_ptr<TextureCache> cache_;  // made by the first load()
   std::vector<std::unique_ptr<Entry>> entries_;
   std::mutex loadMutex_;
 };

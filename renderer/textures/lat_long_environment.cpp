@@ -68,21 +68,20 @@ std::vector<float> samplingWeights(const std::vector<float>& rgb, int width, int
 LatLongEnvironment LatLongEnvironment::load(const std::filesystem::path& file,
                                             const std::string& owner,
                                             const LatLongEnvironmentOptions& options) {
-  LinearImage image = readLinearImage(file, owner, TextureEncoding::kColor);
-  const OIIO::ImageSpec& spec = image.pixels.spec();
-  if (spec.height < 2)
+  const DecodedImage image = readLinearImage(file, owner, TextureEncoding::kColor).image;
+  if (image.height < 2)
     throw TextureError(fmt::format("{}: environment map '{}' is {} x {}, expected at least 2 rows",
-                                   owner, file.string(), spec.width, spec.height));
-  const int channels = spec.nchannels;
-  std::vector<float> rgb(static_cast<size_t>(spec.width) * spec.height * 3);
-  size_t i = 0;
-  for (OIIO::ImageBuf::ConstIterator<float> it(image.pixels); !it.done(); ++it, ++i) {
+                                   owner, file.string(), image.width, image.height));
+  const size_t channels = static_cast<size_t>(image.channels);
+  const size_t texels = static_cast<size_t>(image.width) * static_cast<size_t>(image.height);
+  std::vector<float> rgb(texels * 3);
+  for (size_t i = 0; i < texels; ++i) {
     // Grey (+ alpha) replicates to RGB; RGBA drops alpha.
     const bool grey = channels < 3;
-    for (int c = 0; c < 3; ++c) rgb[3 * i + c] = it[grey ? 0 : c];
+    for (size_t c = 0; c < 3; ++c) rgb[3 * i + c] = image.pixels[i * channels + (grey ? 0 : c)];
   }
   try {
-    return LatLongEnvironment(std::move(rgb), spec.width, spec.height, options);
+    return LatLongEnvironment(std::move(rgb), image.width, image.height, options);
   } catch (const TextureError& e) {
     throw TextureError(fmt::format("{}: '{}': {}", owner, file.string(), e.what()));
   }

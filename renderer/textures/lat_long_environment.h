@@ -30,7 +30,7 @@ struct LatLongEnvironmentOptions {
 
 class LatLongEnvironment : public Environment {
  public:
-  // From a file (any format OpenImageIO reads; HDR and EXR are linear already, 8-bit formats
+  // From a file (any format the image module reads; HDR and EXR are linear already, 8-bit formats
   // are decoded from sRGB). Throws TextureError naming the file and `owner` (e.g.
   // "environment") when it is missing, unreadable, or has fewer than 2 rows.
   static LatLongEnvironment load(const std::filesystem::path& file, const std::string& owner,

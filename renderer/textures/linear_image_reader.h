@@ -3,10 +3,11 @@
 // become pixels. Colour images stored display-encoded (8/16-bit PNG, JPEG, or files tagged
 // sRGB) are decoded to linear so that filtering, mip-map averages and mean albedos are
 // physically right; data images (bump heights, normal maps, roughness) are left untouched.
-#include <OpenImageIO/imagebuf.h>
-
+// The file is decoded by the image module (image_library_module.h), loaded on the first call.
 #include <filesystem>
 #include <string>
+
+#include "renderer/textures/decoded_image.h"
 
 namespace tessera::textures {
 
@@ -16,14 +17,13 @@ enum class TextureEncoding {
 };
 
 struct LinearImage {
-  OIIO::ImageBuf pixels;  // float, the file's channels (at most 4)
+  DecodedImage image;  // float, the file's channels (at most 4); linear after decoding
   bool wasDecodedFromSrgb = false;
-  bool fileIsMipmapped = false;  // tiled with several MIP levels (e.g. made by maketx)
-  OIIO::TypeDesc storedFormat;   // the file's own pixel type (UINT8, HALF, FLOAT, ...)
 };
 
 // Throws TextureError "<owner>: texture file '<file>' ..." when the file is missing, cannot be
-// read, or has no pixels. `owner` names who asked for it, e.g. "material 'brass' map_Kd".
+// read, or has no pixels, or when the image module cannot be loaded. `owner` names who asked
+// for it, e.g. "material 'brass' map_Kd".
 LinearImage readLinearImage(const std::filesystem::path& file, const std::string& owner,
                             TextureEncoding encoding);
 

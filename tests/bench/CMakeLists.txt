@@ -5,7 +5,9 @@ foreach(_src ${_bench_srcs})
   add_executable(${_name} ${_src})
   if(_name MATCHES "^bench_textures")
     # Texture benchmarks need only their library (no node, no gRPC build).
-    target_link_libraries(${_name} PRIVATE tessera_textures benchmark::benchmark)
+    # It writes its test images with OpenImageIO itself.
+    target_link_libraries(${_name} PRIVATE tessera_textures OpenImageIO::OpenImageIO
+                          benchmark::benchmark)
   elseif(_name MATCHES "^farm_sim")
     # The farm simulation drives the scheduler alone (no node, no gRPC build).
     target_link_libraries(${_name} PRIVATE tessera_scheduler)

@@ -2,7 +2,8 @@
 // Scenes and files the surface-detail tests build on the fly: textured materials, environment
 // maps written as small HDR/EXR or PNG images, and helpers to read regions of a render.
 #include "tessera/v1/scene.pb.h"
-// Protobuf's headers before OpenImageIO's (see renderer/surface_detail.h).
+// Protobuf's headers must come before OpenImageIO's, which leave bswap_32 defined in a way
+// protobuf's port.h cannot use.
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>

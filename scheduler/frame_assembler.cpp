@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <map>
 #include <stdexcept>
 
 #include "renderer/image_io/exr_memory.h"
@@ -12,6 +14,7 @@
 #include "renderer/image_io/tiled_frame_writer.h"
 #include "renderer/util/confined_path.h"
 #include "scheduler/output_pattern.h"
+#include "scheduler/sample_pass_merge.h"
 
 namespace tessera::scheduler {
 namespace {
@@ -37,6 +40,20 @@ void removeStaleTemporaries(const std::filesystem::path& finalPath) {
 
 }  // namespace
 
+std::vector<std::vector<Task>> samplePassesByTile(const std::vector<Task>& tiles) {
+  std::vector<std::vector<Task>> groups;
+  std::map<std::pair<int, int>, size_t> groupOf;
+  for (const Task& tile : tiles) {
+    auto [it, added] = groupOf.try_emplace({tile.x0, tile.y0}, groups.size());
+    if (added) groups.emplace_back();
+    groups[it->second].push_back(tile);
+  }
+  for (auto& passes : groups)
+    std::sort(passes.begin(), passes.end(),
+              [](const Task& a, const Task& b) { return a.sampleStart < b.sampleStart; });
+  return groups;
+}
+
 std::string FrameAssembler::assemble(const JobRecord& job, const Task& assembly,
                                      const std::vector<Task>& tiles) const {
   const std::string relative =
@@ -55,25 +72,34 @@ std::string FrameAssembler::assemble(const JobRecord& job, const Task& assembly,
   TiledFrameWriter writer(target, spec);
   std::vector<TaskId> redo;
   std::string firstProblem;
-  for (const Task& tile : tiles) {
-    if (tile.state != TaskState::Done)
-      throw std::runtime_error(fmt::format("frame {} of job {}: tile task {} is not done",
-                                           assembly.frame, job.id, tile.id));
+  for (const std::vector<Task>& passes : samplePassesByTile(tiles)) {
     // Every unusable tile is found in one pass, so they are all rendered again together.
-    try {
-      const ExrImage decoded = decodeExr(spool_.read(job.id, tile.id));
-      if (decoded.origin.x != tile.x0 || decoded.origin.y != tile.y0 ||
-          decoded.image.width != tile.width() || decoded.image.height != tile.height())
-        throw SpoolTileUnusable(tile.id,
-                                fmt::format("spooled tile of task {} is not its tile", tile.id));
-      if (redo.empty()) writer.writeTile(decoded.image, {tile.x0, tile.y0});
-    } catch (const SpoolTileUnusable& unusable) {
-      if (redo.empty()) firstProblem = unusable.what();
-      redo.push_back(tile.id);
-    } catch (const ImageIoError& damaged) {
-      if (redo.empty()) firstProblem = damaged.what();
-      redo.push_back(tile.id);
+    std::vector<ImageBuffer> images;
+    std::vector<TilePass> weighted;
+    images.reserve(passes.size());
+    for (const Task& tile : passes) {
+      if (tile.state != TaskState::Done)
+        throw std::runtime_error(fmt::format("frame {} of job {}: tile task {} is not done",
+                                             assembly.frame, job.id, tile.id));
+      try {
+        ExrImage decoded = decodeExr(spool_.read(job.id, tile.id));
+        if (decoded.origin.x != tile.x0 || decoded.origin.y != tile.y0 ||
+            decoded.image.width != tile.width() || decoded.image.height != tile.height())
+          throw SpoolTileUnusable(tile.id,
+                                  fmt::format("spooled tile of task {} is not its tile", tile.id));
+        images.push_back(std::move(decoded.image));
+        weighted.push_back({&images.back(), std::max(tile.sampleEnd - tile.sampleStart, 1u)});
+      } catch (const SpoolTileUnusable& unusable) {
+        if (redo.empty()) firstProblem = unusable.what();
+        redo.push_back(tile.id);
+      } catch (const ImageIoError& damaged) {
+        if (redo.empty()) firstProblem = damaged.what();
+        redo.push_back(tile.id);
+      }
     }
+    if (redo.empty())
+      writer.writeTile(weighted.size() == 1 ? images.front() : mergeSamplePasses(weighted),
+                       {passes.front().x0, passes.front().y0});
   }
   if (!redo.empty()) {
     writer.abort();

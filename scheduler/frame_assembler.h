@@ -20,12 +20,17 @@ struct TilesToRedo : std::runtime_error {
   std::vector<TaskId> taskIds;
 };
 
+// A frame's finished tile tasks grouped by tile, in the order of each tile's first task, each
+// group in sample order: the tile's sample passes (one per tile without adaptive sampling).
+std::vector<std::vector<Task>> samplePassesByTile(const std::vector<Task>& tiles);
+
 class FrameAssembler {
  public:
   FrameAssembler(std::filesystem::path outputRoot, const TileSpool& spool)
       : outputRoot_(std::move(outputRoot)), spool_(spool) {}
 
-  // Writes frame `assembly.frame` of `job` from `tiles` (all done, in graph order) and returns
+  // Writes frame `assembly.frame` of `job` from `tiles` (all done, in graph order; a tile's
+  // sample passes are merged by sample count, mergeSamplePasses) and returns
   // its path relative to the output root. Throws TilesToRedo listing every unusable spooled
   // tile, ImageIoError / std::runtime_error naming the file on other failures; nothing partial
   // is left at the output path.

@@ -7,6 +7,7 @@
 
 #include "scheduler/output_pattern.h"
 #include "scheduler/radiosity_task.h"
+#include "scheduler/sample_pass_decision.h"
 #include "scheduler/secure_random.h"
 #include "scheduler/task_graph.h"
 
@@ -74,11 +75,13 @@ void Scheduler::restore() {
     JobEntry& job = jobs_[record.id];
     job.record = std::move(record);
   }
-  // Tasks come ordered by id, so dependencies are indexed before their dependents.
+  // Every task first, then the edges: a frame's assembly depends on sample passes added after
+  // it, with higher ids.
   for (const Task& task : stored.tasks) {
     nextTaskId_ = std::max(nextTaskId_, task.id + 1);
-    indexTask(task);
+    tasks_[task.id] = task;
   }
+  for (const Task& task : stored.tasks) indexTask(task);
   std::set<TaskId> heldByLease;
   for (Lease& lease : stored.leases) {
     auto task = tasks_.find(lease.taskId);
@@ -107,6 +110,10 @@ void Scheduler::restore() {
     if (task.kind == TaskKind::Tile) {
       job.tilesTotal++;
       if (task.state == TaskState::Done) job.tilesDone++;
+      if (task.sampleStart > 0) {
+        job.samplePasses++;
+        if (task.state == TaskState::Done) job.samplePassesDone++;
+      }
     } else if (task.kind == TaskKind::Assembly) {
       if (task.state == TaskState::Done) {
         job.framesDone++;
@@ -466,6 +473,7 @@ void Scheduler::markDone(Task& task, JobEntry& job) {
   if (task.kind == TaskKind::Tile) {
     job.tilesDone++;
     counters_.tilesAccepted++;
+    if (task.sampleStart > 0) job.samplePassesDone++;
   }
   auto dependents = dependents_.find(task.id);
   if (dependents == dependents_.end()) return;
@@ -486,7 +494,8 @@ void Scheduler::makeReady(Task& task, JobEntry& job) {
     job.ready.push_back(task.id);
 }
 
-void Scheduler::complete(const std::string& leaseId, const std::function<void()>& commitResult) {
+void Scheduler::complete(const std::string& leaseId, const std::function<void()>& commitResult,
+                         std::optional<double> relativeError) {
   SyncOnReturn durable(store_);
   std::lock_guard lock(mutex_);
   const int64_t now = clock_.nowMs();
@@ -501,8 +510,66 @@ void Scheduler::complete(const std::string& leaseId, const std::function<void()>
   JobEntry& job = entry(lease.jobId);
   const double took = static_cast<double>(now - lease.grantedMs);
   job.meanTaskMs = job.meanTaskMs == 0 ? took : 0.95 * job.meanTaskMs + 0.05 * took;
-  markDone(tasks_.at(lease.taskId), job);
+  Task& task = tasks_.at(lease.taskId);
+  if (relativeError && job.record.spec.has_adaptive() && task.kind == TaskKind::Tile) {
+    task.relativeError = *relativeError;
+    addSamplePassIfNeeded(task, job);  // before markDone, so the assembly keeps waiting
+  }
+  markDone(task, job);
   notifyChange();
+}
+
+// Decided only by the tile's last pass (a requeued earlier pass renders the same samples, so
+// its estimate, and so the decision, would be the same again) and only from the estimates its
+// workers uploaded, so the graph does not depend on the workers or the arrival order.
+void Scheduler::addSamplePassIfNeeded(const Task& finished, JobEntry& job) {
+  std::vector<TaskId> assemblies;
+  if (auto it = dependents_.find(finished.id); it != dependents_.end()) assemblies = it->second;
+  if (assemblies.empty()) return;
+  const Task& assembly = tasks_.at(assemblies.front());
+  std::vector<PassStatistics> passes;
+  for (TaskId id : assembly.dependencies) {
+    const Task& pass = tasks_.at(id);
+    if (pass.kind != TaskKind::Tile || pass.x0 != finished.x0 || pass.y0 != finished.y0) continue;
+    if (pass.sampleEnd > finished.sampleEnd) return;  // a later pass exists already
+    if (pass.relativeError < 0) return;               // an earlier pass not rendered yet
+    passes.push_back({pass.sampleStart, pass.sampleEnd, pass.relativeError});
+  }
+  const v1::AdaptiveSampling& adaptive = job.record.spec.adaptive();
+  std::optional<SamplePass> next;
+  try {
+    next = nextSamplePass(passes, {adaptive.target_error(), adaptive.max_samples_per_pixel()});
+  } catch (const std::invalid_argument& error) {
+    // The passes are the scheduler's own; a broken chain is a bug, not a reason to fail a job.
+    spdlog::error("job {} task {}: no further sample pass: {}", job.record.id, finished.id,
+                  error.what());
+    return;
+  }
+  if (!next) return;
+  Task pass;
+  pass.id = nextTaskId_++;
+  pass.jobId = finished.jobId;
+  pass.kind = TaskKind::Tile;
+  pass.frame = finished.frame;
+  pass.x0 = finished.x0;
+  pass.y0 = finished.y0;
+  pass.x1 = finished.x1;
+  pass.y1 = finished.y1;
+  pass.sampleStart = next->sampleStart;
+  pass.sampleEnd = next->sampleEnd;
+  pass.state = TaskState::Ready;
+  if (store_) store_->insertTasks({pass});
+  indexTask(pass);
+  for (TaskId id : assemblies) {
+    Task& waiting = tasks_.at(id);
+    waiting.dependencies.push_back(pass.id);
+    dependents_[pass.id].push_back(id);
+    pendingDependencies_[id]++;
+    if (store_) store_->updateTask(waiting);
+  }
+  job.tilesTotal++;
+  job.samplePasses++;
+  job.ready.push_front(pass.id);  // its frame waits for it
 }
 
 bool Scheduler::failLocked(Task& task, const std::string& workerId, const std::string& error,
@@ -803,6 +870,8 @@ v1::JobStatus Scheduler::statusLocked(const JobEntry& job) const {
   status.set_frame_end(job.record.frameEnd);
   status.set_frame_count(static_cast<uint32_t>(job.record.frameCount()));
   status.set_tiles_total(job.tilesTotal);
+  status.set_sample_passes(job.samplePasses);
+  status.set_sample_passes_done(job.samplePassesDone);
   status.set_tiles_done(job.tilesDone);
   status.set_frames_done(job.framesDone);
   status.set_tasks_running(static_cast<uint32_t>(std::max(job.running, 0)));

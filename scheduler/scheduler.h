@@ -152,7 +152,11 @@ class Scheduler {
   // under the scheduler's lock after the lease is checked, so a result is published only under
   // a valid lease. Throws LeaseRefused when the lease is no longer valid (nothing published),
   // or whatever `commitResult` throws (the lease stays as it was).
-  void complete(const std::string& leaseId, const std::function<void()>& commitResult = {});
+  // `relativeError`: a sample pass's uploaded estimate (a job with adaptive sampling); when the
+  // tile's passes are still above the job's target, the next pass (nextSamplePass) is added in
+  // the same commit, and the frame's assembly waits for it.
+  void complete(const std::string& leaseId, const std::function<void()>& commitResult = {},
+                std::optional<double> relativeError = std::nullopt);
 
   // A leased task failed (worker error or a refused result). Returns true when it will be
   // retried, false when its attempts are exhausted and the job failed. Throws LeaseRefused.
@@ -260,7 +264,8 @@ class Scheduler {
     std::set<std::string> blocklist;
     int64_t firstLeaseMs = -1;
     uint64_t tilesDoneAtFirstLease = 0;
-    double meanTaskMs = 0;  // moving mean of lease-to-result times
+    double meanTaskMs = 0;                            // moving mean of lease-to-result times
+    uint64_t samplePasses = 0, samplePassesDone = 0;  // adaptive passes after the first
     // Worker -> the part of the radiosity round it leased last (radiosity_task.h).
     std::map<std::string, int> radiosityPartOf;
   };
@@ -284,6 +289,7 @@ class Scheduler {
                   bool withBackoff);
   bool forgiveExpiryLocked(const std::string& leaseId, const std::string& workerId);
   void markDone(Task& task, JobEntry& job);
+  void addSamplePassIfNeeded(const Task& finished, JobEntry& job);
   void endJob(JobEntry& job, v1::JobState state, const std::string& error);
   // True (and the assembly no longer counted as running) when its job has ended.
   bool settleAssemblyOfEndedJob(Task& assembly, JobEntry& job);

@@ -79,16 +79,19 @@ SqliteJobStore::SqliteJobStore(const std::filesystem::path& path, Options option
       "CREATE TABLE IF NOT EXISTS tasks (id INTEGER PRIMARY KEY, job_id TEXT, kind INTEGER,"
       " frame INTEGER, x0 INTEGER, y0 INTEGER, x1 INTEGER, y1 INTEGER, sample_start INTEGER,"
       " sample_end INTEGER, deps TEXT, state INTEGER, attempts INTEGER, not_before INTEGER,"
-      " last_error TEXT)");
+      " last_error TEXT, rel_error REAL DEFAULT -1)");
+  addColumnIfMissing("tasks", "rel_error", "REAL DEFAULT -1");
   exec(
       "CREATE TABLE IF NOT EXISTS leases (id TEXT PRIMARY KEY, task_id INTEGER, job_id TEXT,"
       " worker_id TEXT, deadline_ms INTEGER)");
   insertJob_ = prepare("INSERT INTO jobs VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   updateJob_ = prepare("UPDATE jobs SET state=?, error=? WHERE id=?");
   updateJobPriority_ = prepare("UPDATE jobs SET priority=? WHERE id=?");
-  insertTask_ = prepare("INSERT INTO tasks VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
-  updateTask_ =
-      prepare("UPDATE tasks SET state=?, attempts=?, not_before=?, last_error=? WHERE id=?");
+  insertTask_ = prepare("INSERT INTO tasks VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  // Dependencies too: adaptive sampling adds sample passes that a frame's assembly waits for.
+  updateTask_ = prepare(
+      "UPDATE tasks SET state=?, attempts=?, not_before=?, last_error=?, deps=?, rel_error=?"
+      " WHERE id=?");
   insertLease_ = prepare("INSERT OR REPLACE INTO leases VALUES (?,?,?,?,?)");
   deleteLease_ = prepare("DELETE FROM leases WHERE id=?");
   deleteJob_ = prepare("DELETE FROM jobs WHERE id=?");
@@ -107,6 +110,15 @@ SqliteJobStore::~SqliteJobStore() {
                           insertLease_, deleteLease_, deleteJob_, deleteTasks_, deleteJobLeases_})
     sqlite3_finalize(statement);
   sqlite3_close(db_);
+}
+
+// A store written by an older master lacks the columns added since; they get their defaults.
+void SqliteJobStore::addColumnIfMissing(const char* table, const char* column, const char* type) {
+  sqlite3_stmt* info = prepare(fmt::format("PRAGMA table_info({})", table).c_str());
+  bool present = false;
+  while (sqlite3_step(info) == SQLITE_ROW) present |= columnText(info, 1) == column;
+  sqlite3_finalize(info);
+  if (!present) exec(fmt::format("ALTER TABLE {} ADD COLUMN {} {}", table, column, type).c_str());
 }
 
 void SqliteJobStore::exec(const char* sql) {
@@ -282,6 +294,7 @@ void SqliteJobStore::writeTask(const Task& task) {
   sqlite3_bind_int(insertTask_, 13, task.attempts);
   sqlite3_bind_int64(insertTask_, 14, task.notBeforeMs);
   bindText(insertTask_, 15, task.lastError);
+  sqlite3_bind_double(insertTask_, 16, task.relativeError);
   step(insertTask_, "insert task");
 }
 
@@ -318,12 +331,15 @@ void SqliteJobStore::deleteJob(const std::string& jobId, TaskId firstTask, TaskI
 
 void SqliteJobStore::updateTask(const Task& task) {
   record([this, id = task.id, state = task.state, attempts = task.attempts,
-          notBefore = task.notBeforeMs, error = task.lastError] {
+          notBefore = task.notBeforeMs, error = task.lastError, deps = joinIds(task.dependencies),
+          relativeError = task.relativeError] {
     sqlite3_bind_int(updateTask_, 1, static_cast<int>(state));
     sqlite3_bind_int(updateTask_, 2, attempts);
     sqlite3_bind_int64(updateTask_, 3, notBefore);
     bindText(updateTask_, 4, error);
-    sqlite3_bind_int64(updateTask_, 5, static_cast<sqlite3_int64>(id));
+    bindText(updateTask_, 5, deps);
+    sqlite3_bind_double(updateTask_, 6, relativeError);
+    sqlite3_bind_int64(updateTask_, 7, static_cast<sqlite3_int64>(id));
     step(updateTask_, "update task");
   });
 }
@@ -380,7 +396,7 @@ StoredState SqliteJobStore::load() {
 
   sqlite3_stmt* tasks = prepare(
       "SELECT id, job_id, kind, frame, x0, y0, x1, y1, sample_start, sample_end, deps, state,"
-      " attempts, not_before, last_error FROM tasks ORDER BY id");
+      " attempts, not_before, last_error, rel_error FROM tasks ORDER BY id");
   while (sqlite3_step(tasks) == SQLITE_ROW) {
     Task task;
     task.id = static_cast<TaskId>(sqlite3_column_int64(tasks, 0));
@@ -398,6 +414,7 @@ StoredState SqliteJobStore::load() {
     task.attempts = sqlite3_column_int(tasks, 12);
     task.notBeforeMs = sqlite3_column_int64(tasks, 13);
     task.lastError = columnText(tasks, 14);
+    task.relativeError = sqlite3_column_double(tasks, 15);
     state.tasks.push_back(std::move(task));
   }
   sqlite3_finalize(tasks);

@@ -60,6 +60,7 @@ class SqliteJobStore final : public JobStore {
   void apply(std::vector<Write>& writes, bool fsync);
   void writeTask(const Task& task);  // inside a recorded write
   void exec(const char* sql);
+  void addColumnIfMissing(const char* table, const char* column, const char* type);
   sqlite3_stmt* prepare(const char* sql);
   void step(sqlite3_stmt* statement, const char* what);
 

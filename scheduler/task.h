@@ -38,6 +38,9 @@ struct Task {
   int attempts = 0;         // failed or expired attempts so far
   int64_t notBeforeMs = 0;  // retry backoff: not leased before this time
   std::string lastError;
+  // A sample pass of adaptive sampling, once done: the tile statistics' relative error its
+  // worker uploaded (renderer/tile_statistics.h); -1 when none was.
+  double relativeError = -1;
 
   int width() const { return x1 - x0; }
   int height() const { return y1 - y0; }

@@ -23,7 +23,10 @@ class TileIntake {
 
   // Throws LeaseRefused (nothing changes), TileRejected (the task is requeued) or
   // SpoolWriteError (nothing stored; the lease stands and the upload may be sent again).
-  void accept(const std::string& leaseId, std::string_view exrBytes);
+  // `statistics` are required for the tiles of a job with adaptive sampling (and its decision
+  // whether the tile gets another pass is taken from them), ignored otherwise.
+  void accept(const std::string& leaseId, std::string_view exrBytes,
+              const v1::TileStatistics* statistics = nullptr);
 
  private:
   Scheduler& scheduler_;
@@ -37,5 +40,10 @@ ExrTileExpectation tileExpectation(const Task& task, const JobRecord& job);
 // The checks alone: throws TileRejected describing the first mismatch, naming the EXR header
 // field (dataWindow, channels, compression, tiles, version) when the header is what differs.
 void validateTile(const Task& task, const JobRecord& job, std::string_view exrBytes);
+
+// The uploaded statistics of a sample pass: present, for the task's sample range, a finite
+// estimate, no more samples than the pass has. Returns the relative error; throws TileRejected
+// naming the field.
+double checkedRelativeError(const Task& task, const v1::TileStatistics* statistics);
 
 }  // namespace tessera::scheduler

@@ -294,6 +294,9 @@ std::string describeStatus(const v1::JobStatus& status) {
       fmt::format("{} '{}' {} {}/{} tiles, {}/{} frames", status.job_id(), status.name(),
                   v1::JobState_Name(status.state()).substr(4), status.tiles_done(),
                   status.tiles_total(), status.frames_done(), status.frame_count());
+  if (status.sample_passes() > 0)
+    line += fmt::format(", {}/{} adaptive sample passes", status.sample_passes_done(),
+                        status.sample_passes());
   if (status.eta_seconds() > 0) line += fmt::format(", ETA {:.0f} s", status.eta_seconds());
   for (const auto& solve : status.radiosity()) {
     if (solve.done()) continue;

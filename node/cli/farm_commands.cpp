@@ -12,6 +12,7 @@
 #include <memory>
 #include <thread>
 
+#include "node/cli/adaptive_options.h"
 #include "node/cli/asset_upload.h"
 #include "node/cli/client_options.h"
 #include "node/cli/commands.h"
@@ -232,6 +233,7 @@ struct SubmitArgs {
   std::string name;
   std::string frames;
   RenderOverrides overrides;  // the scene and quality flags of `tessera render`
+  AdaptiveOptions adaptive;
   std::optional<double> fps, shutterOpen, shutterClose;
   uint32_t priority = 1;
   std::string compression = "zip";
@@ -258,6 +260,7 @@ void registerSubmit(CLI::App& app, int& exitCode) {
   cmd->add_option("--frames", args->frames,
                   "Frames: 1-100, 1-100x5 (every 5th), 1,5,9, 1-10,20-30x2");
   addRenderOverrideFlags(*cmd, args->overrides);
+  addAdaptiveFlags(*cmd, args->adaptive);
   cmd->add_option("--fps", args->fps, "Frames per second");
   cmd->add_option("--shutter-open", args->shutterOpen, "Shutter open, seconds after frame start");
   cmd->add_option("--shutter-close", args->shutterClose, "Shutter close, seconds");
@@ -280,6 +283,7 @@ void registerSubmit(CLI::App& app, int& exitCode) {
     *spec.mutable_scene() = loadSceneFile(args->scene);
     try {
       applyOverrides(args->overrides, *spec.mutable_scene());
+      if (auto adaptive = adaptiveSampling(args->adaptive)) *spec.mutable_adaptive() = *adaptive;
     } catch (const std::invalid_argument&) {
       exitCode = 2;
       throw;

@@ -109,6 +109,7 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
   spec.set_write_preview(options.writePreview);
   // Tiles cross loopback only: compressing them costs time and saves nothing.
   spec.set_compression(v1::TILE_COMPRESSION_NONE);
+  if (options.adaptive) *spec.mutable_adaptive() = *options.adaptive;
   FarmClient client(address, master.clientToken);
   std::string jobId;
   try {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "node/worker/tile_backend.h"
+#include "tessera/v1/farm.pb.h"
 #include "tessera/v1/scene.pb.h"
 
 namespace tessera::node {
@@ -23,9 +24,10 @@ struct LocalFarmOptions {
   // 0: one worker with every thread, so the frame is prepared (BVH, textures, radiosity) once.
   // More workers than an explicit `threads` is refused (std::invalid_argument).
   int workers = 0;
-  bool writePreview = true;              // PNG beside each frame
-  bool quiet = false;                    // no progress lines
-  std::shared_ptr<TileBackend> backend;  // null: the renderer library (tests plug a double)
+  bool writePreview = true;                      // PNG beside each frame
+  bool quiet = false;                            // no progress lines
+  std::shared_ptr<TileBackend> backend;          // null: the renderer library (tests plug a double)
+  std::optional<v1::AdaptiveSampling> adaptive;  // farm-level adaptive sampling
 };
 
 struct LocalFarmReport {

@@ -2,6 +2,7 @@
 // scene's geometry (OBJ files included) but builds no BVH and solves no radiosity.
 #include <fmt/format.h>
 
+#include "node/cli/adaptive_options.h"
 #include "node/cli/commands.h"
 #include "node/cli/render_options.h"
 #include "renderer/camera.h"
@@ -17,12 +18,14 @@ void registerPlanCommand(CLI::App& app, int& exitCode) {
     std::string scene;
     int frame = 0;
     RenderOverrides overrides;
+    AdaptiveOptions adaptive;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("plan", "Print the render plan of a scene and the reasons");
   cmd->add_option("scene", args->scene, "Scene file")->required();
   cmd->add_option("--frame", args->frame, "Frame to plan");
   addRenderOverrideFlags(*cmd, args->overrides);
+  addAdaptiveFlags(*cmd, args->adaptive);
   cmd->callback([args, &exitCode]() {
     v1::Scene scene = loadSceneFile(args->scene);
     applyOverrides(args->overrides, scene);
@@ -41,6 +44,13 @@ void registerPlanCommand(CLI::App& app, int& exitCode) {
                                                      s.adaptiveMaxSamples, s.adaptiveThreshold)
                                        : std::string(", no adaptive subdivision"),
                s.maxDepth);
+    if (const auto adaptive = adaptiveSampling(args->adaptive)) {
+      fmt::print("{}\n", describeAdaptiveSampling(*adaptive, s.samplesPerPixel));
+      if (s.adaptiveThreshold > 0)
+        fmt::print(
+            "adaptive sampling: the scene's per-pixel adaptive subdivision is off in "
+            "sample passes (each pass renders exactly its samples)\n");
+    }
     for (const auto& n : plan.notes) fmt::print("{}\n", n);
     for (const auto& w : geometry.warnings) fmt::print("warning: {}\n", w);
     exitCode = 0;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "node/cli/adaptive_options.h"
 #include "node/cli/commands.h"
 #include "node/cli/local_farm.h"
 #include "node/cli/render_options.h"
@@ -39,6 +40,7 @@ struct RenderArgs {
   int workers = 0;
   std::optional<int> frame;
   RenderOverrides overrides;
+  AdaptiveOptions adaptive;
 };
 
 // A progress bar with ETA on a terminal, a plain line every 10% otherwise.
@@ -99,6 +101,7 @@ int runOnLocalFarm(const RenderArgs& args, const v1::Scene& scene, const std::ve
   options.threads = args.threads;
   options.writePreview = false;  // written below with this command's display mapping
   options.quiet = args.quiet;
+  options.adaptive = adaptiveSampling(args.adaptive);
   LocalFarmReport report;
   int rc = runLocalFarm(options, &report);
   if (rc != 0) {
@@ -142,6 +145,10 @@ int runRender(const RenderArgs& args) {
           findLimitViolation(scene, frames.front(), frames.back(), RenderLimits{}, "scene."))
     throw SceneError(args.scenePath + ": " + violation->field + ": " + violation->message);
   if (!args.inProcess && args.snapshotDir.empty()) return runOnLocalFarm(args, scene, frames);
+  if (args.adaptive.targetError)
+    throw std::invalid_argument(
+        "--target-error: adaptive sample passes are scheduled by the farm; drop --in-process "
+        "and --radiosity-snapshots");
   const ExrWriteOptions options = exrWriteOptions(scene.render().output());
   for (int f : frames) {
     auto start = std::chrono::steady_clock::now();
@@ -229,6 +236,7 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
          "(default: one; at most --threads)")
       ->check(CLI::Range(1, 1024));
   addRenderOverrideFlags(*cmd, args->overrides);
+  addAdaptiveFlags(*cmd, args->adaptive);
   cmd->callback([args, &exitCode]() {
     try {
       exitCode = runRender(*args);

@@ -56,6 +56,30 @@ void checkFrameNumbers(const v1::JobSpec& spec, const std::vector<int>& frames,
   }
 }
 
+// Farm-level adaptive sampling: a positive target, a variance to estimate it from (two samples
+// at least), and a cap between the first pass and the render limits. Fills in the default cap.
+void resolveAdaptive(v1::JobSpec& spec, uint32_t samplesPerPixel, const RenderLimits& limits) {
+  v1::AdaptiveSampling& adaptive = *spec.mutable_adaptive();
+  if (!std::isfinite(adaptive.target_error()) || adaptive.target_error() <= 0)
+    throw InvalidJob("spec.adaptive.target_error",
+                     fmt::format("{} must be a finite number > 0", adaptive.target_error()));
+  const char* sppField = spec.has_samples_per_pixel() ? "spec.samples_per_pixel"
+                                                      : "spec.scene.render.samples_per_pixel";
+  if (samplesPerPixel < 2)
+    throw InvalidJob(sppField, fmt::format("{} with adaptive sampling: at least 2 samples are "
+                                           "needed to estimate a tile's variance",
+                                           samplesPerPixel));
+  if (adaptive.max_samples_per_pixel() == 0)
+    adaptive.set_max_samples_per_pixel(static_cast<uint32_t>(
+        std::min<uint64_t>(16ull * samplesPerPixel, limits.maxSamplesPerPixel)));
+  if (adaptive.max_samples_per_pixel() < samplesPerPixel ||
+      adaptive.max_samples_per_pixel() > limits.maxSamplesPerPixel)
+    throw InvalidJob(
+        "spec.adaptive.max_samples_per_pixel",
+        fmt::format("{} is outside [{} (samples_per_pixel), {}]", adaptive.max_samples_per_pixel(),
+                    samplesPerPixel, limits.maxSamplesPerPixel));
+}
+
 }  // namespace
 
 void checkOutputLocation(const std::filesystem::path& outputRoot, const scheduler::JobRecord& job) {
@@ -137,6 +161,7 @@ scheduler::JobRecord resolveJob(const v1::JobSpec& spec, const FarmLimits& limit
   job.height = static_cast<int>(camera.height());
   job.tileSize = static_cast<int>(settings.tileSize);
   job.samplesPerPixel = settings.samplesPerPixel;
+  if (spec.has_adaptive()) resolveAdaptive(job.spec, job.samplesPerPixel, limits.render);
 
   if (!endsWith(spec.output_pattern(), ".exr"))
     throw InvalidJob("spec.output_pattern", "'" + spec.output_pattern() + "' must end in .exr");

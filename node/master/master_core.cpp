@@ -261,6 +261,12 @@ v1::TaskAssignment MasterCore::assignment(const scheduler::LeaseGrant& grant) co
     }
   }
   task.set_pixel_type(job.spec.scene().render().output().pixel_type());
+  if (job.spec.has_adaptive() && grant.task.kind == scheduler::TaskKind::Tile) {
+    // A sample pass: its range, and float pixels since the master merges the passes.
+    task.set_sample_start(grant.task.sampleStart);
+    task.set_sample_end(grant.task.sampleEnd);
+    task.set_pixel_type(v1::PIXEL_FLOAT);
+  }
   task.set_compression(compressionOf(job));
   task.set_deadline_unix_ms(grant.lease.deadlineMs);
   radiosity_.fillAssignment(grant.task, task);

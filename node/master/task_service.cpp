@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <optional>
+
 #include "node/common/call_auth.h"
 
 namespace tessera::node {
@@ -151,6 +153,8 @@ grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
     return leaseStatus(refused);
   }
   const uint64_t total = message.total_bytes();
+  const std::optional<v1::TileStatistics> statistics =
+      message.has_statistics() ? std::optional(message.statistics()) : std::nullopt;
   // The whole tile is held until it is checked and spooled; all uploads together stay within
   // the budget, and one that finds no room soon is told to come back (the worker sends again).
   if (total > core_.uploadBudget().capacity())
@@ -181,7 +185,7 @@ grpc::Status TaskService::UploadResult(grpc::ServerContext* context,
     if (task.kind == scheduler::TaskKind::Radiosity)
       core_.acceptRadiosity(task, leaseId, bytes);
     else
-      core_.intake().accept(leaseId, bytes);
+      core_.intake().accept(leaseId, bytes, statistics ? &*statistics : nullptr);
   } catch (const scheduler::LeaseRefused& refused) {
     return leaseStatus(refused);
   } catch (const RadiosityResultRejected& rejected) {

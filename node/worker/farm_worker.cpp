@@ -253,13 +253,15 @@ struct FarmWorker::Impl {
   }
 
   // One attempt to send the tile.
-  grpc::Status uploadOnce(const v1::TaskAssignment& task, const std::string& bytes) {
+  grpc::Status uploadOnce(const v1::TaskAssignment& task, const std::string& bytes,
+                          const v1::TileStatistics* statistics) {
     auto call = context(std::chrono::minutes(2));
     v1::UploadResultResponse response;
     auto writer = stub->UploadResult(call.get(), &response);
     v1::UploadResultRequest message;
     message.set_lease_id(task.lease_id());
     message.set_total_bytes(bytes.size());
+    if (statistics) *message.mutable_statistics() = *statistics;
     for (size_t offset = 0; offset < bytes.size(); offset += chunkBytes) {
       message.set_chunk(bytes.substr(offset, chunkBytes));
       if (!writer->Write(message)) break;  // the master answered early; Finish says why
@@ -274,10 +276,10 @@ struct FarmWorker::Impl {
   // other refusal that leaves the lease standing is reported with FailTask at once, so the
   // task does not wait out its lease.
   void upload(const v1::TaskAssignment& task, const std::string& bytes,
-              const std::atomic<bool>& stop) {
+              const v1::TileStatistics* statistics, const std::atomic<bool>& stop) {
     RetryPause pause(std::chrono::milliseconds(200), std::chrono::milliseconds(5000));
     for (int attempt = 1;; ++attempt) {
-      const grpc::Status status = uploadOnce(task, bytes);
+      const grpc::Status status = uploadOnce(task, bytes, statistics);
       if (status.error_code() == grpc::StatusCode::UNAUTHENTICATED)
         throw Unauthenticated("UploadResult: " + status.error_message());
       if (status.ok()) {
@@ -361,9 +363,16 @@ struct FarmWorker::Impl {
       if (!task.radiosity_solution_hash().empty()) giveSolution(task);
       RenderStats stats;
       const auto started = Clock::now();
-      ImageBuffer tile = options.backend->render(
-          task.scene_hash(), *scene, assetRoot, task.frame(),
-          PixelRect{task.x0(), task.y0(), task.x1(), task.y1()}, *stop, stats);
+      const PixelRect rect{task.x0(), task.y0(), task.x1(), task.y1()};
+      // A sample pass (adaptive sampling) renders its range and reports the tile's noise.
+      const bool pass = task.sample_end() > 0;
+      TileStatistics measured;
+      ImageBuffer tile =
+          pass ? options.backend->renderPass(
+                     task.scene_hash(), *scene, assetRoot, task.frame(), rect,
+                     SampleRange{task.sample_start(), task.sample_end()}, *stop, stats, measured)
+               : options.backend->render(task.scene_hash(), *scene, assetRoot, task.frame(), rect,
+                                         *stop, stats);
       const auto micros =
           std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - started).count();
       if (*stop) {
@@ -378,7 +387,13 @@ struct FarmWorker::Impl {
                     task.job_id(), task.frame(), task.x0(), task.y0(), micros / 1000);
       const EncodedExr encoded =
           encodeExr(tile, {task.x0(), task.y0()}, tileWriteOptions(task, *scene));
-      upload(task, encoded.bytes, *stop);
+      v1::TileStatistics statistics;
+      statistics.set_relative_error(measured.relativeError);
+      statistics.set_samples(measured.samples);
+      statistics.set_sample_start(task.sample_start());
+      statistics.set_sample_end(task.sample_end());
+      statistics.set_pixels_without_estimate(measured.pixelsWithoutEstimate);
+      upload(task, encoded.bytes, pass ? &statistics : nullptr, *stop);
     } catch (const Unauthenticated&) {
       release(task.lease_id());
       throw;

@@ -4,6 +4,7 @@
 #include <list>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <utility>
 
 #include "node/common/radiosity_problem.h"
@@ -47,6 +48,17 @@ class RendererBackend final : public TileBackend {
                             std::shared_ptr<const radiosity::RadiositySolution> solution) override {
     std::lock_guard lock(mutex_);
     solutions_[{sceneHash, frame}] = std::move(solution);
+  }
+
+  ImageBuffer renderPass(const std::string& sceneHash, const v1::Scene& scene,
+                         const std::filesystem::path& assetRoot, int frame, PixelRect rect,
+                         SampleRange samples, const std::atomic<bool>& cancel, RenderStats& stats,
+                         TileStatistics& statistics) override {
+    const auto prepared = preparedFrame(sceneHash, scene, assetRoot, frame);
+    ImageBuffer tile;
+    arena_.execute(
+        [&] { tile = renderRect(*prepared, rect, &stats, &cancel, samples, &statistics); });
+    return tile;
   }
 
  private:
@@ -100,6 +112,12 @@ class RendererBackend final : public TileBackend {
 };
 
 }  // namespace
+
+ImageBuffer TileBackend::renderPass(const std::string&, const v1::Scene&,
+                                    const std::filesystem::path&, int, PixelRect, SampleRange,
+                                    const std::atomic<bool>&, RenderStats&, TileStatistics&) {
+  throw std::runtime_error("this worker's renderer cannot render sample passes");
+}
 
 std::shared_ptr<TileBackend> makeRendererBackend(int threads) {
   return std::make_shared<RendererBackend>(threads);

@@ -35,6 +35,12 @@ class TileBackend {
   // solve.
   virtual std::string prepareRadiosity(const std::string& sceneHash, const v1::Scene& scene,
                                        const std::filesystem::path& assetRoot, int frame);
+  // A sample pass of adaptive sampling: exactly the sample indices `samples` of every pixel,
+  // with the tile's noise statistics. Backends that cannot say how noisy their tile is refuse.
+  virtual ImageBuffer renderPass(const std::string& sceneHash, const v1::Scene& scene,
+                                 const std::filesystem::path& assetRoot, int frame, PixelRect rect,
+                                 SampleRange samples, const std::atomic<bool>& cancel,
+                                 RenderStats& stats, TileStatistics& statistics);
 };
 
 // The renderer library on a oneTBB arena of `threads` threads (0: every core).

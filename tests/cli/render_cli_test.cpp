@@ -118,6 +118,39 @@ TEST_F(RenderCli, NegativeSampleCountIsRefused) {
   EXPECT_NE(r.output.find("samples_per_pixel"), std::string::npos) << r.output;
 }
 
+TEST_F(RenderCli, TargetErrorIsCheckedAndNeedsTheFarm) {
+  auto scene = write("s.txtpb", std::string(kSmallScene) + kRenderBlock);
+  const std::string render = "render " + scene.string() + " -o " + (dir_ / "o.exr").string();
+  auto negative = runTessera(render + " --target-error -0.5");
+  EXPECT_NE(negative.exitCode, 0);
+  EXPECT_NE(negative.output.find("--target-error: -0.5 must be a finite number > 0"),
+            std::string::npos)
+      << negative.output;
+  auto inProcess = runTessera(render + " --target-error 0.01 --in-process");
+  EXPECT_NE(inProcess.exitCode, 0);
+  EXPECT_NE(inProcess.output.find("--target-error"), std::string::npos) << inProcess.output;
+  auto cap = runTessera(render + " --adaptive-max-spp 64");
+  EXPECT_NE(cap.exitCode, 0);
+  EXPECT_NE(cap.output.find("--adaptive-max-spp: needs --target-error"), std::string::npos)
+      << cap.output;
+  auto low = runTessera(render + " --target-error 0.01 --adaptive-max-spp 2");
+  EXPECT_NE(low.exitCode, 0);
+  EXPECT_NE(low.output.find("spec.adaptive.max_samples_per_pixel"), std::string::npos)
+      << low.output;
+  EXPECT_FALSE(fs::exists(dir_ / "o.exr"));
+  // Accepted on the local farm; plan says what the target means.
+  auto ok = runTessera(render + " --target-error 0.05 --adaptive-max-spp 16");
+  EXPECT_EQ(ok.exitCode, 0) << ok.output;
+  EXPECT_TRUE(fs::exists(dir_ / "o.exr"));
+  auto plan = runTessera("plan " + scene.string() + " --target-error 0.05");
+  EXPECT_EQ(plan.exitCode, 0) << plan.output;
+  EXPECT_NE(plan.output.find("adaptive sampling: every tile first takes 4 samples per pixel"),
+            std::string::npos)
+      << plan.output;
+  EXPECT_NE(plan.output.find("64 samples per pixel (at most 4 extra passes)"), std::string::npos)
+      << plan.output;
+}
+
 // One set of limits: what the local farm refuses, the in-process renderer refuses too, with the
 // same field named, and nothing is written.
 TEST_F(RenderCli, LimitsAreTheSameInProcessAndOnTheLocalFarm) {

@@ -38,6 +38,29 @@ TEST(FarmInputChecks, TheLargestFrameNumberIsRefusedInsteadOfLoopingForever) {
   EXPECT_TRUE(farm.client().list(true).empty());
 }
 
+TEST(FarmInputChecks, BadAdaptiveSamplingIsRefusedNamingTheField) {
+  FarmHarness farm;
+  farm.startMaster();
+  auto adaptive = [](double target, uint32_t cap, uint32_t spp) {
+    v1::JobSpec spec = testing::smallJob("a.exr");
+    spec.set_samples_per_pixel(spp);
+    spec.mutable_adaptive()->set_target_error(target);
+    spec.mutable_adaptive()->set_max_samples_per_pixel(cap);
+    return spec;
+  };
+  expectRefused(farm, adaptive(0, 0, 4), "spec.adaptive.target_error");
+  expectRefused(farm, adaptive(-0.1, 0, 4), "spec.adaptive.target_error");
+  expectRefused(farm, adaptive(std::numeric_limits<double>::quiet_NaN(), 0, 4),
+                "spec.adaptive.target_error");
+  expectRefused(farm, adaptive(0.01, 2, 4), "spec.adaptive.max_samples_per_pixel");
+  expectRefused(farm, adaptive(0.01, 1u << 20, 4), "spec.adaptive.max_samples_per_pixel");
+  expectRefused(farm, adaptive(0.01, 0, 1), "spec.samples_per_pixel");
+  EXPECT_TRUE(farm.client().list(true).empty());
+  // A good one is stored with the default cap filled in: 16 x spp.
+  const std::string id = farm.client().submit(adaptive(0.01, 0, 4));
+  EXPECT_EQ(farm.master->core().scheduler().job(id).spec.adaptive().max_samples_per_pixel(), 64u);
+}
+
 TEST(FarmInputChecks, AnAbsurdShutterIsRefused) {
   FarmHarness farm;
   farm.startMaster();

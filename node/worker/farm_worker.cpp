@@ -325,7 +325,7 @@ struct FarmWorker::Impl {
     counters.radiosityPartsShot++;
     spdlog::debug("worker {}: shot radiosity solve {} round {} part {} of {} in {} ms", workerId,
                   shot.solve(), shot.round(), shot.part(), shot.parts(), micros / 1000);
-    upload(task, partial, *stop);
+    upload(task, partial, nullptr, *stop);
   }
 
   void giveSolution(const v1::TaskAssignment& task) {
@@ -356,7 +356,7 @@ struct FarmWorker::Impl {
       if (task.radiosity_setup()) {
         const std::string prepared =
             options.backend->prepareRadiosity(task.scene_hash(), *scene, assetRoot, task.frame());
-        if (!*stop) upload(task, prepared, *stop);
+        if (!*stop) upload(task, prepared, nullptr, *stop);
         release(task.lease_id());
         return;
       }

@@ -161,5 +161,105 @@ TEST_F(MasterCoreTest, ARestartedMasterResumesWithoutLeasingDoneTilesAgain) {
   EXPECT_EQ(core.scheduler().status(jobId).state(), v1::JOB_DONE);
 }
 
+// Adaptive sampling through the master: passes are handed out with their sample range and float
+// pixels, a pass without its statistics or of another range is refused, a pass added before a
+// restart is leased after it, and the frame holds each tile's passes merged by sample count.
+TEST_F(MasterCoreTest, SamplePassesAreCheckedSurviveARestartAndAreMergedBySampleCount) {
+  v1::JobSpec spec = testing::smallJob("adaptive.exr");
+  spec.set_samples_per_pixel(4);
+  spec.mutable_scene()->mutable_render()->mutable_output()->set_pixel_type(v1::PIXEL_FLOAT);
+  spec.mutable_adaptive()->set_target_error(0.01);
+  spec.mutable_adaptive()->set_max_samples_per_pixel(16);
+  // A pass's pixels: the tile pattern plus its first sample index, so the merge is visible.
+  auto passBytes = [](const v1::TaskAssignment& task, const std::vector<std::string>& channels) {
+    ImageBuffer image(task.x1() - task.x0(), task.y1() - task.y0(), channels);
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x)
+        for (size_t c = 0; c < image.channelCount(); ++c)
+          image.at(x, y, c) =
+              tileValue(task.frame(), task.x0() + x, task.y0() + y, c) + task.sample_start();
+    ExrWriteOptions options;
+    options.pixelType = ExrPixelType::Float;
+    return encodeExr(image, {task.x0(), task.y0()}, options).bytes;
+  };
+  auto statistics = [](const v1::TaskAssignment& task, double error) {
+    v1::TileStatistics s;
+    s.set_relative_error(error);
+    s.set_sample_start(task.sample_start());
+    s.set_sample_end(task.sample_end());
+    s.set_samples(uint64_t(task.x1() - task.x0()) * (task.y1() - task.y0()) *
+                  (task.sample_end() - task.sample_start()));
+    return s;
+  };
+  std::string jobId;
+  std::vector<std::string> channels;
+  {
+    MasterCore core(options_, clock_);
+    jobId = core.submit(spec);
+    channels = core.scheduler().job(jobId).channels;
+    const std::string worker = core.registerWorker(v1::RegisterWorkerRequest{});
+    int refused = 0;
+    while (auto grant = core.scheduler().lease(worker)) {
+      const v1::TaskAssignment task = core.assignment(*grant);
+      EXPECT_EQ(task.pixel_type(), v1::PIXEL_FLOAT);
+      if (task.sample_start() > 0) continue;  // a pass; its worker dies with the master
+      EXPECT_EQ(task.sample_end(), 4u);
+      if (task.x0() != 0 && refused == 0) {
+        // Refused, and requeued after a backoff: no statistics...
+        EXPECT_THROW(core.intake().accept(task.lease_id(), passBytes(task, channels)),
+                     scheduler::TileRejected);
+        ++refused;
+        continue;
+      }
+      if (task.x0() != 0 && refused == 1) {
+        // ...and statistics of another range than the task's.
+        v1::TileStatistics wrong = statistics(task, 0.0);
+        wrong.set_sample_end(8);
+        EXPECT_THROW(core.intake().accept(task.lease_id(), passBytes(task, channels), &wrong),
+                     scheduler::TileRejected);
+        ++refused;
+        continue;
+      }
+      // The left column is noisy: 0.04 at 4 spp predicts 16 samples, one pass [4, 16).
+      const v1::TileStatistics s = statistics(task, task.x0() == 0 ? 0.04 : 0.001);
+      core.intake().accept(task.lease_id(), passBytes(task, channels), &s);
+    }
+    EXPECT_EQ(refused, 2);
+    EXPECT_EQ(core.scheduler().status(jobId).sample_passes(), 3u);
+  }  // the master stops with the passes added and not rendered
+  MasterCore core(options_, clock_);
+  clock_.advanceMs(20'000);  // the passes' leases, kept by the orderly stop, run out
+  EXPECT_EQ(core.scheduler().status(jobId).sample_passes(), 3u);
+  EXPECT_FALSE(core.assembleNextFrame());
+  const std::string worker = core.registerWorker(v1::RegisterWorkerRequest{});
+  int passes = 0, firsts = 0;
+  while (auto grant = core.scheduler().lease(worker)) {
+    const v1::TaskAssignment task = core.assignment(*grant);
+    if (task.sample_start() > 0) {
+      EXPECT_EQ(task.x0(), 0);
+      EXPECT_EQ(task.sample_start(), 4u);
+      EXPECT_EQ(task.sample_end(), 16u);
+      ++passes;
+    } else {
+      ++firsts;  // the two refused first passes
+    }
+    const v1::TileStatistics s =
+        statistics(task, task.x0() == 0 && task.sample_start() == 0 ? 0.04 : 0.0);
+    core.intake().accept(task.lease_id(), passBytes(task, channels), &s);
+  }
+  EXPECT_EQ(passes, 3);
+  EXPECT_EQ(firsts, 2);
+  EXPECT_TRUE(core.assembleNextFrame());
+  EXPECT_EQ(core.scheduler().status(jobId).state(), v1::JOB_DONE);
+  const ExrImage frame = readExrFile(options_.outputRoot / "adaptive.exr");
+  for (int y : {0, 40, 69})
+    for (int x : {0, 31, 32, 99}) {
+      // Left column: (4 x pattern + 12 x (pattern + 4)) / 16; elsewhere the first pass alone.
+      const float pattern = tileValue(1, x, y, 0);
+      const float expected = x < 32 ? (4 * pattern + 12 * (pattern + 4)) / 16 : pattern;
+      EXPECT_FLOAT_EQ(frame.image.at(x, y, 0), expected) << x << "," << y;
+    }
+}
+
 }  // namespace
 }  // namespace tessera::node

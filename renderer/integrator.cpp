@@ -115,6 +115,11 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSa
   const bool diffuseBounces = kind == IntegratorKind::kPath;
   const LobeSet lobes = diffuseBounces ? LobeSet::kAll : LobeSet::kNonDiffuse;
   const RadiositySolutionView* radiosity = frame.radiosity();
+  const bool hybrid = kind == IntegratorKind::kHybrid && radiosity;
+  // The gathering hybrid traces this many diffuse bounces before it reads the radiosity
+  // solution: the patches' error is then averaged over the hemisphere of the first diffuse hit
+  // instead of showing in it (a final gather).
+  uint32_t gatherBounces = hybrid ? frame.plan().gatherBounces : 0;
   const bool envLight = frame.environmentLight() != nullptr;
   Color L(0, 0, 0);
   Color throughput(1, 1, 1);
@@ -158,22 +163,26 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSa
     if (depth >= maxDepth) break;
     Bsdf bsdf(m, textured ? shading.shadingNormal : hit->ns, hit->ng, hit->frontFace, textured);
     Vec3 wo = -ray.direction;
+    const bool gathering = gatherBounces > 0;
+    const LobeSet lobesHere = gathering ? LobeSet::kAll : lobes;
     if (bsdf.hasNeeLobes()) {
       L += throughput * directLight(frame, *hit, bsdf, wo, ray.time, sampler, stats);
       if (envLight)
-        L += throughput * environmentLight(frame, *hit, bsdf, wo, ray.time, lobes, sampler, stats);
+        L += throughput *
+             environmentLight(frame, *hit, bsdf, wo, ray.time, lobesHere, sampler, stats);
     }
     // Radiosity's patches carry the mean albedo; the pixel gets the texture's own.
-    if (kind == IntegratorKind::kHybrid && radiosity && !isBlack(albedo))
+    if (hybrid && !gathering && !isBlack(albedo))
       L += throughput * albedo * radiosity->indirectIrradiance(*hit) * kInvPi;
     float uLobe = sampler.next1D();
     Vec2 u = sampler.next2D();
-    auto s = bsdf.sample(wo, uLobe, u, lobes);
+    auto s = bsdf.sample(wo, uLobe, u, lobesHere);
     if (!s) break;
     throughput *= s->weight;
     if (isBlack(throughput) || !isFinite(throughput)) break;
     countEmission = s->specular;
     lastPdf = s->pdf;
+    if (gathering && !s->specular) --gatherBounces;
     if (s->specular && frame.reflectionMapping()) {
       // The seed's fast mode: the mirror or glass direction reads the map, nothing is traced.
       L += throughput * frame.background(s->wi);

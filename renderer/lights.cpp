@@ -196,6 +196,48 @@ float SphereLight::estimate(const Vec3& p, const Vec3& n) const {
   return std::min(e * std::max(c, sinMax * 0.5f), kPi * luminance(radiance_));
 }
 
+std::optional<PlanarShape> parallelogramOf(const PlanarShape& first, const PlanarShape& second) {
+  if (first.kind != PlanarShape::Kind::kTriangle || second.kind != PlanarShape::Kind::kTriangle)
+    return std::nullopt;
+  if (first.normal.dot(second.normal) < 0.99999f) return std::nullopt;
+  const Vec3 p[3] = {first.a, first.b, first.c};
+  const Vec3 q[3] = {second.a, second.b, second.c};
+  float longest = 0;
+  for (int k = 0; k < 3; ++k) longest = std::max(longest, (p[k] - p[(k + 1) % 3]).length());
+  const float tolerance = 1e-5f * longest;
+  auto same = [&](const Vec3& x, const Vec3& y) { return (x - y).length() <= tolerance; };
+  // The vertex of each triangle that the other does not share.
+  int ownFirst = -1, ownSecond = -1, shared = 0;
+  for (int i = 0; i < 3; ++i) {
+    bool found = false;
+    for (int j = 0; j < 3; ++j) found |= same(p[i], q[j]);
+    if (found)
+      ++shared;
+    else
+      ownFirst = i;
+  }
+  for (int j = 0; j < 3; ++j) {
+    bool found = false;
+    for (int i = 0; i < 3; ++i) found |= same(q[j], p[i]);
+    if (!found) ownSecond = j;
+  }
+  if (shared != 2 || ownFirst < 0 || ownSecond < 0) return std::nullopt;
+  const Vec3& corner = p[ownFirst];
+  const Vec3& s0 = p[(ownFirst + 1) % 3];
+  const Vec3& s1 = p[(ownFirst + 2) % 3];
+  if (!same(q[ownSecond], s0 + s1 - corner)) return std::nullopt;
+  PlanarShape quad;
+  quad.kind = PlanarShape::Kind::kRectangle;
+  quad.a = corner;
+  quad.b = s0 - corner;
+  quad.c = s1 - corner;
+  const Vec3 cr = quad.b.cross(quad.c);
+  quad.area = cr.length();
+  if (!(quad.area > 0)) return std::nullopt;
+  quad.normal = first.normal;
+  return quad;
+}
+
 SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTable& materials,
                        std::vector<SceneObject>& objects) {
   SceneLights out;
@@ -293,9 +335,7 @@ SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTa
     rec.emittersSampled = true;
     int zonesPerTriangle =
         std::max<int>(1, static_cast<int>(defaultZones / std::max<size_t>(1, emissive)));
-    for (size_t t = 0; t < rec.mesh.triangleMaterial.size(); ++t) {
-      const Material& m = materials.materials[rec.mesh.triangleMaterial[t]];
-      if (!m.isEmissive()) continue;
+    auto triangleShape = [&](size_t t) {
       PlanarShape s;
       s.kind = PlanarShape::Kind::kTriangle;
       Vec3 v[3];
@@ -315,6 +355,25 @@ SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTa
                    rec.mesh.normals[rec.mesh.indices[3 * t + 2]];
         if (rec.moving) avg = transformNormal(rec.worldToObject, avg);  // steps[0]
         if (avg.dot(s.normal) < 0) s.normal = -s.normal;  // the author's normals say the front
+      }
+      return s;
+    };
+    for (size_t t = 0; t < rec.mesh.triangleMaterial.size(); ++t) {
+      const int material = rec.mesh.triangleMaterial[t];
+      const Material& m = materials.materials[material];
+      if (!m.isEmissive()) continue;
+      const PlanarShape s = triangleShape(t);
+      // A quad split into two triangles (the usual OBJ light) is sampled as one parallelogram:
+      // one shadow ray and one zone grid instead of two.
+      if (t + 1 < rec.mesh.triangleMaterial.size() &&
+          rec.mesh.triangleMaterial[t + 1] == material) {
+        if (auto quad = parallelogramOf(s, triangleShape(t + 1))) {
+          out.lights.push_back(
+              std::make_unique<AreaLight>(*quad, m.emission, m.twoSided, 2 * zonesPerTriangle));
+          out.areaLights++;
+          ++t;
+          continue;
+        }
       }
       out.lights.push_back(
           std::make_unique<AreaLight>(s, m.emission, m.twoSided, zonesPerTriangle));

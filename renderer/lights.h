@@ -78,6 +78,10 @@ struct PlanarShape {
   Vec3 pointAt(Vec2 u) const;
 };
 
+// The parallelogram that two triangles sharing an edge make, when they make one (same facing,
+// the fourth corner where the parallelogram puts it, within 1e-5 of the longest edge).
+std::optional<PlanarShape> parallelogramOf(const PlanarShape& first, const PlanarShape& second);
+
 class AreaLight final : public Light {
  public:
   // `zones` is rounded to a square grid over the shape's unit square.

@@ -84,16 +84,19 @@ class SolutionView final : public RadiositySolutionView {
     if (hit.primitive < 0 || hit.primitive >= static_cast<int>(perObject.size())) return {};
     const RadiosityTriangleRef& ref = perObject[hit.primitive];
     if (ref.surface < 0) return {};
+    // Cohen et al.'s ambient term stands in for the power still unshot, also when the solve
+    // stopped at its threshold: without it the image lacks that share of the indirect light
+    // (1 to 2% of the mean in rooms at the cheap hybrid's 1% threshold, HybridBias tests).
     if (hit.object < static_cast<int>(quadrics_.size()) && quadrics_[hit.object]) {
       const radiosity::QuadricMeshPoint at =
           radiosity::locateOnQuadric(*quadrics_[hit.object], hit.p);
       return radiosity::lookupRadiosity(*solution_, ref.surface, at.triangle, at.u, at.v,
-                                        !hit.frontFace, !solution_->report.converged);
+                                        !hit.frontFace, true);
     }
     float u = hit.barycentric.x, v = hit.barycentric.y;
     if (ref.swapped) std::swap(u, v);
     return radiosity::lookupRadiosity(*solution_, ref.surface, ref.triangle, u, v, !hit.frontFace,
-                                      !solution_->report.converged);
+                                      true);
   }
 
   std::shared_ptr<const radiosity::RadiositySolution> solution_;

@@ -181,18 +181,28 @@ RenderPlan planFrame(const v1::Scene& scene, int frame, const GeometrySummary& g
         plan.integrator = IntegratorKind::kPath;
         plan.notes.push_back(fmt::format(
             "integrator: path (auto; diffuse interreflection at {} samples per pixel, more than "
-            "{}: there the path tracer's noise falls below the cheap hybrid's radiosity bias, "
-            "and it converges without bias)",
+            "{}: there the path tracer's noise falls below the gathering hybrid's radiosity "
+            "bias, and it converges without bias)",
             spp, kAutoHybridMaxSamples));
       } else {
         plan.integrator = IntegratorKind::kHybrid;
         plan.radiosity = true;
         plan.cheapRadiosity = true;
-        plan.notes.push_back(fmt::format(
-            "integrator: hybrid (auto; diffuse interreflection at {} samples per pixel, at most "
-            "{}: coarse radiosity for diffuse indirect light, distributed ray tracing for direct "
-            "light and specular paths, the fastest way to this image's noise level)",
-            spp, kAutoHybridMaxSamples));
+        if (spp >= kAutoGatherMinSamples) {
+          plan.gatherBounces = 1;
+          plan.notes.push_back(fmt::format(
+              "integrator: hybrid with a final gather (auto; diffuse interreflection at {} "
+              "samples per pixel, from {} to {}: one traced diffuse bounce with direct light at "
+              "its end, coarse radiosity beyond it; the patches' error is averaged over each "
+              "point's hemisphere, so the bias stays below the noise at these sample counts)",
+              spp, kAutoGatherMinSamples, kAutoHybridMaxSamples));
+        } else {
+          plan.notes.push_back(fmt::format(
+              "integrator: hybrid (auto; diffuse interreflection at {} samples per pixel, fewer "
+              "than {}: coarse radiosity for diffuse indirect light, distributed ray tracing for "
+              "direct light and specular paths, the fastest way to this image's noise level)",
+              spp, kAutoGatherMinSamples));
+        }
       }
     }
   }

@@ -13,9 +13,12 @@ class Scene;
 }
 struct SceneGeometry;
 
-// `auto` picks the cheap hybrid up to this many samples per pixel, the path tracer above: there
-// the path tracer's noise falls below the cheap hybrid's radiosity bias.
-inline constexpr uint32_t kAutoHybridMaxSamples = 64;
+// `auto` picks the cheap hybrid below kAutoGatherMinSamples samples per pixel, the hybrid with a
+// final gather (one traced diffuse bounce, radiosity beyond) from there up to
+// kAutoHybridMaxSamples, and the path tracer above, where its noise falls below the gathering
+// hybrid's bias (about 5e-5 relMSE on the Cornell box; docs/PERFORMANCE.md).
+inline constexpr uint32_t kAutoGatherMinSamples = 64;
+inline constexpr uint32_t kAutoHybridMaxSamples = 1024;
 // The cheap hybrid's radiosity defaults, for the fields the scene leaves unset: patches of
 // 1/kHybridPatchDivisor of the surfaces' diagonal, a coarse hemicube, an early stop.
 inline constexpr double kHybridPatchDivisor = 8.0;
@@ -52,6 +55,7 @@ struct RenderPlan {
   IntegratorKind integrator = IntegratorKind::kDistributed;
   bool radiosity = false;             // the frame takes a radiosity solution as input
   bool cheapRadiosity = false;        // with the cheap hybrid's defaults (auto, few samples)
+  uint32_t gatherBounces = 0;         // hybrid: diffuse bounces traced before radiosity is read
   std::vector<std::string> notes;     // one line per decision, with its reason
   std::vector<std::string> channels;  // the EXR channels, as outputChannels
   int movingObjects = 0;

@@ -82,14 +82,27 @@ ImageBuffer render(v1::Scene s, v1::Integrator integrator, uint32_t spp, Integra
 
 void expectSmallBias(const std::string& name, const v1::Scene& s) {
   const ImageBuffer path = render(s, v1::INTEGRATOR_PATH, 1024, IntegratorKind::kPath);
-  const ImageBuffer hybrid = render(s, v1::INTEGRATOR_AUTO, 64, IntegratorKind::kHybrid);
-  const ImageError e = compareImages(hybrid, path, 1.5);
-  std::printf("%s: hybrid vs path relMSE %.3g (2x2 blocks), mean %.4g vs %.4g\n", name.c_str(),
-              e.relMse, e.meanTest, e.meanRef);
-  // Measured 2.4e-4, 3.2e-4 and 7.6e-4 (docs/PERFORMANCE.md): above the 2e-4 that an accurate
-  // indirect term would give, far below a lost or doubled bounce (direct light alone: ~1e-1).
-  EXPECT_LT(e.relMse, 1e-3) << name;
-  EXPECT_NEAR(e.meanTest, e.meanRef, 0.03 * e.meanRef) << name;
+  {
+    const ImageBuffer hybrid =
+        render(s, v1::INTEGRATOR_AUTO, kAutoGatherMinSamples - 1, IntegratorKind::kHybrid);
+    const ImageError e = compareImages(hybrid, path, 1.5);
+    std::printf("%s: hybrid vs path relMSE %.3g (2x2 blocks), mean %.4g vs %.4g\n", name.c_str(),
+                e.relMse, e.meanTest, e.meanRef);
+    // Measured 2.4e-4, 3.2e-4 and 7.6e-4 (docs/PERFORMANCE.md): above the 2e-4 that an accurate
+    // indirect term would give, far below a lost or doubled bounce (direct light alone: ~1e-1).
+    EXPECT_LT(e.relMse, 1e-3) << name;
+    EXPECT_NEAR(e.meanTest, e.meanRef, 0.03 * e.meanRef) << name;
+  }
+  {
+    // From kAutoGatherMinSamples auto gathers one traced diffuse bounce before it reads the
+    // coarse solution: the patches' error is averaged over each point's hemisphere.
+    const ImageBuffer gathered = render(s, v1::INTEGRATOR_AUTO, 256, IntegratorKind::kHybrid);
+    const ImageError e = compareImages(gathered, path, 1.5);
+    std::printf("%s: gathering hybrid vs path relMSE %.3g (2x2 blocks), mean %.4g vs %.4g\n",
+                name.c_str(), e.relMse, e.meanTest, e.meanRef);
+    EXPECT_LT(e.relMse, 2e-4) << name;
+    EXPECT_NEAR(e.meanTest, e.meanRef, 0.01 * e.meanRef) << name;
+  }
 }
 
 TEST(HybridBias, TallRoomWithASmallCeilingLight) {

@@ -3,10 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "renderer/lights.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/scene_error.h"
 #include "renderer/scene_loader.h"
@@ -34,10 +36,11 @@ TEST(ObjImport, CornellBoxMaterialsAndEmissionComeFromTheMtl) {
       EXPECT_NEAR(mat.diffuse().r(), 0.63, 1e-6);
     }
   EXPECT_TRUE(light);
-  // Emissive triangles become area lights facing down into the room.
+  // Emissive triangles become area lights facing down into the room (the panel's two
+  // triangles, one quad, one light).
   v1::Scene s = loadSceneFile(cornellDir() / "cornell_box.txtpb");
   PreparedFrame f(s, cornellDir(), 0);
-  EXPECT_EQ(f.lights().size(), 2u);
+  EXPECT_EQ(f.lights().size(), 1u);
   auto ls = f.lights()[0]->sample(Imath::V3f(278, 0, 278), Imath::V3f(0, 1, 0), 0.5f,
                                   Imath::V2f(0.5f, 0.5f));
   ASSERT_TRUE(ls);
@@ -116,6 +119,40 @@ TEST(ObjImport, MtlIllumModesMapToMirrorAndGlass) {
   EXPECT_DOUBLE_EQ(glass.ior(), 1.5);
   v1::Material faded = materialFromMtl("d", kd, ks, tf, ke, 10, 1, 0.25f, 2);
   EXPECT_NEAR(faded.transmission().r(), 0.75, 1e-6);
+}
+
+TEST(ObjImport, TheCornellLightPanelIsOneLightThatLightsAsMuchAsItsTwoTriangles) {
+  // The Cornell box's light panel is one light now; its irradiance on the floor is the sum of
+  // what its two triangles gave (quadrature over each triangle as the reference).
+  v1::Scene s = loadSceneFile(cornellDir() / "cornell_box.txtpb");
+  PreparedFrame frame(s, cornellDir(), 0);
+  ASSERT_EQ(frame.lights().size(), 1u);
+  const auto* light = dynamic_cast<const AreaLight*>(frame.lights()[0].get());
+  ASSERT_NE(light, nullptr);
+  const PlanarShape& q = light->shape();
+  for (const Vec3& p : {Vec3(278, 0, 278), Vec3(50, 0, 500), Vec3(500, 300, 100)}) {
+    const Vec3 n = p.y > 0 ? Vec3(-1, 0, 0) : Vec3(0, 1, 0);
+    double estimate = 0;
+    const int g = 64;
+    for (int i = 0; i < g * g; ++i) {
+      auto ls = light->sample(p, n, (i + 0.5f) / (g * g),
+                              Vec2(((i * 7) % g + 0.5f) / g, ((i * 13) % g + 0.5f) / g));
+      if (ls) estimate += ls->contribution.x * std::max(0.0f, ls->wi.dot(n));
+    }
+    estimate /= g * g;
+    double reference = 0;
+    const int k = 200;
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < k; ++j) {
+        const Vec3 x = q.a + q.b * ((i + 0.5f) / k) + q.c * ((j + 0.5f) / k);
+        const Vec3 d = x - p;
+        const float r2 = d.length2();
+        const Vec3 w = d / std::sqrt(r2);
+        reference += std::max(0.0f, w.dot(n)) * std::max(0.0f, -w.dot(q.normal)) / r2;
+      }
+    reference *= 17.0 * q.area / (k * k);  // the panel's red radiance
+    EXPECT_NEAR(estimate, reference, 0.01 * reference) << p.x << " " << p.y << " " << p.z;
+  }
 }
 
 }  // namespace

@@ -126,6 +126,19 @@ TEST(Plan, PlanningEstimatesTheRadiositySolveWithoutSolvingIt) {
   EXPECT_TRUE(estimated);
   // The same decision as the render's.
   EXPECT_EQ(prepareFrame(s, ".", 0)->plan().integrator, plan.integrator);
+  EXPECT_EQ(plan.gatherBounces, 0u);
+  // From kAutoGatherMinSamples it gathers one traced diffuse bounce before reading the solution.
+  s.mutable_render()->set_samples_per_pixel(kAutoGatherMinSamples - 1);
+  EXPECT_EQ(planFrame(s, 0, summarizeGeometry(s, geometry)).gatherBounces, 0u);
+  s.mutable_render()->set_samples_per_pixel(kAutoGatherMinSamples);
+  const RenderPlan gathering = planFrame(s, 0, summarizeGeometry(s, geometry));
+  EXPECT_EQ(gathering.integrator, IntegratorKind::kHybrid);
+  EXPECT_TRUE(gathering.cheapRadiosity);
+  EXPECT_EQ(gathering.gatherBounces, 1u);
+  // An explicit hybrid keeps reading the solution at the first diffuse hit.
+  s.mutable_render()->set_integrator(v1::INTEGRATOR_HYBRID);
+  EXPECT_EQ(planFrame(s, 0, summarizeGeometry(s, geometry)).gatherBounces, 0u);
+  s.mutable_render()->set_integrator(v1::INTEGRATOR_AUTO);
   // Above kAutoHybridMaxSamples auto takes the path tracer, and plans no solve.
   s.mutable_render()->set_samples_per_pixel(kAutoHybridMaxSamples + 1);
   const RenderPlan many = planFrame(s, 0, summarizeGeometry(s, geometry));

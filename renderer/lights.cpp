@@ -238,6 +238,51 @@ std::optional<PlanarShape> parallelogramOf(const PlanarShape& first, const Plana
   return quad;
 }
 
+std::vector<MeshEmitter> meshEmitters(const SceneObject& rec, const MaterialTable& materials) {
+  std::vector<MeshEmitter> out;
+  if (rec.kind != SceneObject::Kind::kMesh) return out;
+  auto triangleShape = [&](size_t t) {
+    PlanarShape s;
+    s.kind = PlanarShape::Kind::kTriangle;
+    Vec3 v[3];
+    for (int k = 0; k < 3; ++k) {
+      v[k] = rec.mesh.positions[rec.mesh.indices[3 * t + k]];
+      if (rec.moving) v[k] = transformPoint(rec.steps[0], v[k]);
+    }
+    s.a = v[0];
+    s.b = v[1];
+    s.c = v[2];
+    Vec3 cr = (v[1] - v[0]).cross(v[2] - v[0]);
+    s.area = 0.5f * cr.length();
+    s.normal = normalizedSafe(cr);
+    if (!rec.mesh.normals.empty()) {
+      Vec3 avg = rec.mesh.normals[rec.mesh.indices[3 * t]] +
+                 rec.mesh.normals[rec.mesh.indices[3 * t + 1]] +
+                 rec.mesh.normals[rec.mesh.indices[3 * t + 2]];
+      if (rec.moving) avg = transformNormal(rec.worldToObject, avg);  // steps[0]
+      if (avg.dot(s.normal) < 0) s.normal = -s.normal;  // the author's normals say the front
+    }
+    return s;
+  };
+  const auto& triangleMaterial = rec.mesh.triangleMaterial;
+  for (size_t t = 0; t < triangleMaterial.size(); ++t) {
+    const int material = triangleMaterial[t];
+    if (!materials.materials[material].isEmissive()) continue;
+    const PlanarShape s = triangleShape(t);
+    // A quad split into two triangles (the usual OBJ light) is sampled as one parallelogram:
+    // one shadow ray and one zone grid instead of two.
+    if (t + 1 < triangleMaterial.size() && triangleMaterial[t + 1] == material) {
+      if (auto quad = parallelogramOf(s, triangleShape(t + 1))) {
+        out.push_back({*quad, material, 2});
+        ++t;
+        continue;
+      }
+    }
+    out.push_back({s, material, 1});
+  }
+  return out;
+}
+
 SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTable& materials,
                        std::vector<SceneObject>& objects) {
   SceneLights out;
@@ -335,48 +380,10 @@ SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTa
     rec.emittersSampled = true;
     int zonesPerTriangle =
         std::max<int>(1, static_cast<int>(defaultZones / std::max<size_t>(1, emissive)));
-    auto triangleShape = [&](size_t t) {
-      PlanarShape s;
-      s.kind = PlanarShape::Kind::kTriangle;
-      Vec3 v[3];
-      for (int k = 0; k < 3; ++k) {
-        v[k] = rec.mesh.positions[rec.mesh.indices[3 * t + k]];
-        if (rec.moving) v[k] = transformPoint(rec.steps[0], v[k]);
-      }
-      s.a = v[0];
-      s.b = v[1];
-      s.c = v[2];
-      Vec3 cr = (v[1] - v[0]).cross(v[2] - v[0]);
-      s.area = 0.5f * cr.length();
-      s.normal = normalizedSafe(cr);
-      if (!rec.mesh.normals.empty()) {
-        Vec3 avg = rec.mesh.normals[rec.mesh.indices[3 * t]] +
-                   rec.mesh.normals[rec.mesh.indices[3 * t + 1]] +
-                   rec.mesh.normals[rec.mesh.indices[3 * t + 2]];
-        if (rec.moving) avg = transformNormal(rec.worldToObject, avg);  // steps[0]
-        if (avg.dot(s.normal) < 0) s.normal = -s.normal;  // the author's normals say the front
-      }
-      return s;
-    };
-    for (size_t t = 0; t < rec.mesh.triangleMaterial.size(); ++t) {
-      const int material = rec.mesh.triangleMaterial[t];
-      const Material& m = materials.materials[material];
-      if (!m.isEmissive()) continue;
-      const PlanarShape s = triangleShape(t);
-      // A quad split into two triangles (the usual OBJ light) is sampled as one parallelogram:
-      // one shadow ray and one zone grid instead of two.
-      if (t + 1 < rec.mesh.triangleMaterial.size() &&
-          rec.mesh.triangleMaterial[t + 1] == material) {
-        if (auto quad = parallelogramOf(s, triangleShape(t + 1))) {
-          out.lights.push_back(
-              std::make_unique<AreaLight>(*quad, m.emission, m.twoSided, 2 * zonesPerTriangle));
-          out.areaLights++;
-          ++t;
-          continue;
-        }
-      }
-      out.lights.push_back(
-          std::make_unique<AreaLight>(s, m.emission, m.twoSided, zonesPerTriangle));
+    for (const MeshEmitter& e : meshEmitters(rec, materials)) {
+      const Material& m = materials.materials[e.material];
+      out.lights.push_back(std::make_unique<AreaLight>(e.shape, m.emission, m.twoSided,
+                                                       e.triangles * zonesPerTriangle));
       out.areaLights++;
     }
   }

@@ -82,6 +82,15 @@ struct PlanarShape {
 // the fourth corner where the parallelogram puts it, within 1e-5 of the longest edge).
 std::optional<PlanarShape> parallelogramOf(const PlanarShape& first, const PlanarShape& second);
 
+// The area lights a mesh's emissive triangles make (moving meshes at shutter open): one per
+// triangle, or one parallelogram for two consecutive triangles of one material that form it.
+struct MeshEmitter {
+  PlanarShape shape;
+  int material = 0;
+  int triangles = 1;  // 1, or 2 for a parallelogram
+};
+std::vector<MeshEmitter> meshEmitters(const SceneObject& mesh, const MaterialTable& materials);
+
 class AreaLight final : public Light {
  public:
   // `zones` is rounded to a square grid over the shape's unit square.

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "renderer/camera.h"
+#include "renderer/lights.h"
 #include "renderer/proto_conversions.h"
 #include "renderer/radiosity/radiosity_settings_proto.h"
 #include "renderer/scene_geometry.h"
@@ -105,11 +106,10 @@ GeometrySummary summarizeGeometry(const v1::Scene& scene, const SceneGeometry& g
       if (o.moving && !o.mesh.indices.empty()) s.movingObjects++;
       for (int m : o.mesh.triangleMaterial) {
         if (materials[m].hasDiffuse()) s.anyDiffuse = true;
-        if (materials[m].isEmissive()) {
-          s.areaLights++;
-          if (!o.moving) s.radiosityEmitters = true;
-        }
+        if (materials[m].isEmissive() && !o.moving) s.radiosityEmitters = true;
       }
+      // Counted as the renderer makes them (an emissive quad is one light).
+      s.areaLights += static_cast<int>(meshEmitters(o, g.materials).size());
     } else {
       if (o.moving) s.movingObjects++;
       if (materials[o.material].hasDiffuse()) s.anyDiffuse = true;

@@ -41,6 +41,7 @@ TEST(ObjImport, CornellBoxMaterialsAndEmissionComeFromTheMtl) {
   v1::Scene s = loadSceneFile(cornellDir() / "cornell_box.txtpb");
   PreparedFrame f(s, cornellDir(), 0);
   EXPECT_EQ(f.lights().size(), 1u);
+  EXPECT_EQ(f.plan().areaLights, 1);  // the plan counts them as the renderer makes them
   auto ls = f.lights()[0]->sample(Imath::V3f(278, 0, 278), Imath::V3f(0, 1, 0), 0.5f,
                                   Imath::V2f(0.5f, 0.5f));
   ASSERT_TRUE(ls);

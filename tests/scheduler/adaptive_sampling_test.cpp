@@ -15,6 +15,7 @@
 #include "scheduler/manual_clock.h"
 #include "scheduler/scheduler.h"
 #include "scheduler/sqlite_job_store.h"
+#include "scratch_store_test.h"
 #include "test_job.h"
 
 namespace tessera::scheduler {
@@ -129,21 +130,7 @@ TEST(AdaptiveSampling, WithoutTheSpecOrAnEstimateNoPassIsAdded) {
   EXPECT_EQ(scheduler.status(plain).tiles_total(), 12u);
 }
 
-class AdaptiveRestart : public ::testing::Test {
- protected:
-  void SetUp() override {
-    directory = std::filesystem::temp_directory_path() /
-                ("tessera-adaptive-" + std::to_string(getpid()) + "-" +
-                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(directory);
-    std::filesystem::create_directories(directory);
-  }
-  void TearDown() override { std::filesystem::remove_all(directory); }
-  std::filesystem::path database() const { return directory / "jobs.db"; }
-
-  std::filesystem::path directory;
-  ManualClock clock;
-};
+class AdaptiveRestart : public ScratchStoreTest {};
 
 TEST_F(AdaptiveRestart, PassTasksAndTheirEstimatesSurviveARestart) {
   std::string id;

@@ -9,31 +9,19 @@
 #include "scheduler/manual_clock.h"
 #include "scheduler/scheduler.h"
 #include "scheduler/sqlite_job_store.h"
+#include "scratch_store_test.h"
 #include "test_job.h"
 
 namespace tessera::scheduler {
 namespace {
 
-class JobRetention : public ::testing::Test {
+class JobRetention : public ScratchStoreTest {
  protected:
-  void SetUp() override {
-    directory = std::filesystem::temp_directory_path() /
-                ("tessera-retention-" + std::to_string(getpid()) + "-" +
-                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(directory);
-    std::filesystem::create_directories(directory);
-  }
-  void TearDown() override { std::filesystem::remove_all(directory); }
-  std::filesystem::path database() const { return directory / "jobs.db"; }
-
   // Renders and assembles every frame of every job.
   static void finishAll(Scheduler& scheduler) {
     while (auto grant = scheduler.lease("w1")) scheduler.complete(grant->lease.id);
     while (auto assembly = scheduler.takeAssembly()) scheduler.finishAssembly(assembly->id, "f");
   }
-
-  std::filesystem::path directory;
-  ManualClock clock;
 };
 
 TEST_F(JobRetention, OnlyTheNewestEndedJobsAreKeptAndTheForgottenStayGoneAfterARestart) {

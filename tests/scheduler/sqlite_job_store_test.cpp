@@ -8,26 +8,13 @@
 
 #include "scheduler/manual_clock.h"
 #include "scheduler/scheduler.h"
+#include "scratch_store_test.h"
 #include "test_job.h"
 
 namespace tessera::scheduler {
 namespace {
 
-class RestartTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    directory = std::filesystem::temp_directory_path() /
-                ("tessera-store-" + std::to_string(getpid()) + "-" +
-                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(directory);
-    std::filesystem::create_directories(directory);
-  }
-  void TearDown() override { std::filesystem::remove_all(directory); }
-  std::filesystem::path database() const { return directory / "jobs.db"; }
-
-  std::filesystem::path directory;
-  ManualClock clock;
-};
+class RestartTest : public ScratchStoreTest {};
 
 TEST_F(RestartTest, RestartedMasterResumesWithoutRedoingFinishedTiles) {
   std::string id;

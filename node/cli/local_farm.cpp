@@ -14,7 +14,6 @@
 #include "node/master/master_server.h"
 #include "node/worker/farm_worker.h"
 #include "renderer/scene_loader.h"
-#include "scheduler/file_ops.h"
 
 namespace tessera::node {
 namespace {
@@ -66,8 +65,7 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
   master.clientToken = randomToken();
   master.workerToken = randomToken();
   master.heartbeatIntervalMs = 1000;
-  // The scratch directory goes with the process, so tiles need not reach the disk.
-  master.spoolFileOps = std::make_shared<scheduler::UnsyncedFileOps>();
+  master.throwawayState = true;  // the scratch directory goes with the process
   MasterServer farm(master);
   const std::string address = fmt::format("127.0.0.1:{}", farm.port());
 

@@ -24,7 +24,13 @@ namespace {
 std::filesystem::path databasePath(const MasterOptions& options) {
   if (options.dataDirectory.empty()) throw std::runtime_error("master: no data directory given");
   std::filesystem::create_directories(options.dataDirectory);
-  return options.dataDirectory / "jobs.db";
+  return options.throwawayState ? ":memory:" : options.dataDirectory / "jobs.db";
+}
+
+std::shared_ptr<const scheduler::FileOps> spoolFileOps(const MasterOptions& options) {
+  if (options.spoolFileOps) return options.spoolFileOps;
+  if (options.throwawayState) return std::make_shared<scheduler::UnsyncedFileOps>();
+  return std::make_shared<scheduler::FileOps>();
 }
 
 v1::TileCompression compressionOf(const scheduler::JobRecord& job) {
@@ -44,16 +50,14 @@ MasterCore::MasterCore(MasterOptions options, const scheduler::Clock& clock)
       clock_(clock),
       store_(databasePath(options_)),
       scheduler_(clock, &store_, options_.scheduling),
-      spool_(options_.dataDirectory / "spool", options_.spoolFileOps
-                                                   ? options_.spoolFileOps
-                                                   : std::make_shared<scheduler::FileOps>()),
+      spool_(options_.dataDirectory / "spool", spoolFileOps(options_)),
       intake_(scheduler_, spool_),
       assembler_(options_.outputRoot, spool_),
       uploadBudget_(options_.limits.maxInFlightUploadBytes),
       outputs_(options_.outputRoot),
       assetStore_(options_.dataDirectory / "assets", options_.limits.maxAssetBytes,
                   options_.limits.maxAssetStoreBytes),
-      radiosity_(scheduler_, blobs_, options_.dataDirectory) {
+      radiosity_(scheduler_, blobs_, options_.dataDirectory, options_.throwawayState) {
   std::filesystem::create_directories(options_.outputRoot);
   radiosity_.setSnapshotWriter(
       [this](const scheduler::JobRecord& job, int frame, const std::string& bytes, int64_t shots) {

@@ -27,9 +27,13 @@ struct MasterOptions {
   FarmLimits limits;
   // Ended jobs remembered (status, retry); older ones are forgotten, oldest first.
   uint32_t keepEndedJobs = 1000;
-  // System calls of the tile spool; null: the real ones (tests inject failures here, a
-  // throwaway local farm skips the fsyncs).
+  // System calls of the tile spool; null: the real ones (tests inject failures here).
   std::shared_ptr<const scheduler::FileOps> spoolFileOps;
+  // The state dies with the process (a local farm in its scratch directory): the job and
+  // radiosity stores and the worker-session secret are kept in memory, and spooled tiles are
+  // not forced to the disk. Nothing could resume from them after a crash, so writing them
+  // durably only costs time.
+  bool throwawayState = false;
   // HOST:PORT of the Prometheus /metrics endpoint; empty: not served.
   std::string metricsListen;
   // Serve /metrics without the client token (for a scraper on a trusted network).

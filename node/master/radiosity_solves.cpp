@@ -97,11 +97,12 @@ double roundsLeft(const std::vector<double>& history, double threshold) {
 }  // namespace
 
 RadiositySolves::RadiositySolves(scheduler::Scheduler& scheduler, BlobStore& blobs,
-                                 const fs::path& dataDirectory)
+                                 const fs::path& dataDirectory, bool indexInMemory)
     : scheduler_(scheduler),
       blobs_(blobs),
       directory_(dataDirectory / "radiosity"),
-      store_((fs::create_directories(dataDirectory), dataDirectory / "radiosity.db")) {
+      store_((fs::create_directories(dataDirectory),
+              indexInMemory ? fs::path(":memory:") : dataDirectory / "radiosity.db")) {
   fs::create_directories(directory_ / "blobs");
 }
 

@@ -35,8 +35,9 @@ struct RadiosityResultRejected : std::runtime_error {
 
 class RadiositySolves {
  public:
+  // `indexInMemory`: radiosity.db is not kept on disk (a throwaway master).
   RadiositySolves(scheduler::Scheduler& scheduler, BlobStore& blobs,
-                  const std::filesystem::path& dataDirectory);
+                  const std::filesystem::path& dataDirectory, bool indexInMemory = false);
   ~RadiositySolves();
 
   // Opens the solves of a stored job (its gates are in the graph), whose assets have these

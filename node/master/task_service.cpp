@@ -50,7 +50,10 @@ std::string metadataValue(const grpc::ServerContext& context, const char* key) {
 }  // namespace
 
 TaskService::TaskService(MasterCore& core)
-    : core_(core), sessions_(core.options().dataDirectory / "worker-session.key") {}
+    : core_(core),
+      sessions_(core.options().throwawayState
+                    ? std::filesystem::path()
+                    : core.options().dataDirectory / "worker-session.key") {}
 
 grpc::Status TaskService::authorizeWorker(const grpc::ServerContext& context,
                                           std::string* workerId) const {

@@ -69,6 +69,10 @@ std::string createSecret(const std::filesystem::path& file) {
 }  // namespace
 
 WorkerSessions::WorkerSessions(const std::filesystem::path& secretFile) {
+  if (secretFile.empty()) {
+    secret_ = scheduler::secureRandomBytes(kSecretBytes);
+    return;
+  }
   std::filesystem::create_directories(secretFile.parent_path());
   secret_ = readSecret(secretFile);
   if (secret_.empty()) secret_ = createSecret(secretFile);

@@ -13,7 +13,9 @@ namespace tessera::node {
 class WorkerSessions {
  public:
   // Reads the secret from `secretFile`, or creates it (32 random bytes, mode 0600). Throws
-  // std::runtime_error naming the file when it is damaged or readable by others.
+  // std::runtime_error naming the file when it is damaged or readable by others. An empty
+  // path keeps a new secret in memory only: sessions then end with the process (a throwaway
+  // master, which no worker outlives).
   explicit WorkerSessions(const std::filesystem::path& secretFile);
 
   // The session key of `workerId` (64 hex digits).

@@ -87,16 +87,17 @@ class SolutionView final : public RadiositySolutionView {
     // Cohen et al.'s ambient term stands in for the power still unshot, also when the solve
     // stopped at its threshold: without it the image lacks that share of the indirect light
     // (1 to 2% of the mean in rooms at the cheap hybrid's 1% threshold, HybridBias tests).
+    constexpr bool kWithAmbient = true;
     if (hit.object < static_cast<int>(quadrics_.size()) && quadrics_[hit.object]) {
       const radiosity::QuadricMeshPoint at =
           radiosity::locateOnQuadric(*quadrics_[hit.object], hit.p);
       return radiosity::lookupRadiosity(*solution_, ref.surface, at.triangle, at.u, at.v,
-                                        !hit.frontFace, true);
+                                        !hit.frontFace, kWithAmbient);
     }
     float u = hit.barycentric.x, v = hit.barycentric.y;
     if (ref.swapped) std::swap(u, v);
     return radiosity::lookupRadiosity(*solution_, ref.surface, ref.triangle, u, v, !hit.frontFace,
-                                      true);
+                                      kWithAmbient);
   }
 
   std::shared_ptr<const radiosity::RadiositySolution> solution_;

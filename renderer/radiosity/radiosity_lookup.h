@@ -17,9 +17,10 @@ struct RadiositySample {
 };
 
 // `back` selects the back side (only two-sided surfaces have one). With `withAmbient`, the
-// solution's ambient term times the patch reflectivity is added to both values (for previews of
-// an unconverged progressive solve). Throws RadiosityError for a surface or triangle id that the
-// solution does not have; (u, v) outside the triangle are clamped onto it.
+// solution's ambient term times the patch reflectivity is added to both values (the power still
+// unshot, for an unconverged solve and for one stopped at its threshold alike). Throws
+// RadiosityError for a surface or triangle id that the solution does not have; (u, v) outside the
+// triangle are clamped onto it.
 RadiositySample lookupRadiosity(const RadiositySolution& solution, int surface, int triangle,
                                 float u, float v, bool back = false, bool withAmbient = false);
 

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -25,15 +26,30 @@ namespace {
 
 using namespace tessera;
 
-const char* const kMethods[] = {
-    "/tessera.v1.JobService/SubmitJob",     "/tessera.v1.JobService/GetJob",
-    "/tessera.v1.JobService/ListJobs",      "/tessera.v1.JobService/CancelJob",
-    "/tessera.v1.JobService/WatchJob",      "/tessera.v1.TaskService/RegisterWorker",
-    "/tessera.v1.TaskService/LeaseTask",    "/tessera.v1.TaskService/Heartbeat",
-    "/tessera.v1.TaskService/UploadResult", "/tessera.v1.TaskService/FailTask",
-    "/tessera.v1.TaskService/GetAsset",     "/tessera.v1.JobService/RetryJob",
-};
-constexpr size_t kMethodCount = sizeof(kMethods) / sizeof(kMethods[0]);
+// Every RPC of both services. The first twelve keep the order the seeds' first byte was written
+// for; RPCs added since follow in the proto's order, so a new RPC is fuzzed without an edit here.
+const std::vector<std::string>& methods() {
+  static const std::vector<std::string> all = [] {
+    std::vector<std::string> names = {
+        "/tessera.v1.JobService/SubmitJob",     "/tessera.v1.JobService/GetJob",
+        "/tessera.v1.JobService/ListJobs",      "/tessera.v1.JobService/CancelJob",
+        "/tessera.v1.JobService/WatchJob",      "/tessera.v1.TaskService/RegisterWorker",
+        "/tessera.v1.TaskService/LeaseTask",    "/tessera.v1.TaskService/Heartbeat",
+        "/tessera.v1.TaskService/UploadResult", "/tessera.v1.TaskService/FailTask",
+        "/tessera.v1.TaskService/GetAsset",     "/tessera.v1.JobService/RetryJob",
+    };
+    for (const std::string service : {"JobService", "TaskService"}) {
+      const auto* descriptor = v1::JobSpec::descriptor()->file()->FindServiceByName(service);
+      if (!descriptor) std::abort();
+      for (int i = 0; i < descriptor->method_count(); ++i) {
+        const std::string name = "/tessera.v1." + service + "/" + descriptor->method(i)->name();
+        if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+      }
+    }
+    return names;
+  }();
+  return all;
+}
 
 struct Farm {
   std::filesystem::path root;
@@ -148,7 +164,7 @@ grpc::Status call(const char* method, uint8_t credentials,
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 2) return 0;
-  const char* method = kMethods[data[0] % kMethodCount];
+  const char* method = methods()[data[0] % methods().size()].c_str();
   const std::string rest(reinterpret_cast<const char*>(data) + 2, size - 2);
   std::vector<std::string> messages;
   const std::string separator("\0MSG", 4);

@@ -2,7 +2,8 @@
 # Builds the libFuzzer targets with clang (address and undefined-behaviour sanitizers) in
 # build-fuzz/ and runs each one, starting from its seed corpus.
 #   tests/fuzz/run.sh              long mode: 600 s per target
-#   FUZZ_SECONDS=10 tests/fuzz/run.sh   short mode (10 s per target)
+#   CI=true tests/fuzz/run.sh      CI's short mode: 20 s per target (deploy/test.sh runs it)
+#   FUZZ_SECONDS=N tests/fuzz/run.sh   N s per target
 #   tests/fuzz/run.sh TARGET...    only these targets
 # Inputs that add coverage go to build-fuzz/corpus/TARGET (the seeds in the repository are left
 # alone); a crash leaves build-fuzz/TARGET-crash-* and a non-zero exit. Without clang it says so
@@ -13,7 +14,8 @@ if ! command -v clang++ >/dev/null 2>&1; then
   echo "tests/fuzz/run.sh: clang++ not found (deploy/install-deps.sh installs it); not fuzzing"
   exit 0
 fi
-seconds=${FUZZ_SECONDS:-600}
+if [ "${CI:-}" = true ]; then default_seconds=20; else default_seconds=600; fi
+seconds=${FUZZ_SECONDS:-$default_seconds}
 # An input slower than this is a finding; the short mode allows for a loaded CI machine.
 if [ "$seconds" -le 60 ]; then per_input=120; else per_input=30; fi
 targets=${*:-"fuzz_scene_text fuzz_obj_mtl fuzz_exr_tile fuzz_farm_requests"}

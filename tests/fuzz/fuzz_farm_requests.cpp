@@ -1,9 +1,11 @@
 // Fuzz target: every farm request message, as raw bytes, handed to the master's services over
 // loopback gRPC, with and without valid credentials. The first input byte picks the RPC, the
-// second the credentials; the rest is one message (several for UploadResult, split at "\0MSG").
+// second the credentials; the rest is one message (several for a client stream such as
+// UploadResult or UploadAsset, split at "\0MSG").
 // The master must answer every call with a status that says what was wrong: an undecodable
 // request is INVALID_ARGUMENT, never INTERNAL without a message, and a handler never throws
 // (UNKNOWN). Either aborts the run as a finding.
+#include <google/protobuf/descriptor.h>
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <spdlog/spdlog.h>
@@ -49,6 +51,16 @@ const std::vector<std::string>& methods() {
     return names;
   }();
   return all;
+}
+
+// Whether METHOD ("/tessera.v1.Service/Name") takes a stream of requests.
+bool clientStreaming(const std::string& method) {
+  std::string fullName = method.substr(1);
+  fullName[fullName.find('/')] = '.';
+  const auto* descriptor =
+      google::protobuf::DescriptorPool::generated_pool()->FindMethodByName(fullName);
+  if (!descriptor) std::abort();
+  return descriptor->client_streaming();
 }
 
 struct Farm {
@@ -177,7 +189,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     start = end + separator.size();
   }
   // Only a client stream takes several messages; a unary or server-streaming call takes one.
-  if (std::string(method).find("UploadResult") == std::string::npos) messages.resize(1);
+  if (!clientStreaming(method)) messages.resize(1);
   const grpc::Status status = call(method, data[1], messages);
   const bool silentInternal =
       status.error_code() == grpc::StatusCode::INTERNAL && status.error_message().empty();

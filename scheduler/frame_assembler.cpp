@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 #include <stdexcept>
+#include <string_view>
 
 #include "renderer/image_io/exr_memory.h"
 #include "renderer/image_io/exr_output_settings.h"
@@ -23,19 +24,38 @@ ExrWriteOptions frameWriteOptions(const JobRecord& job) {
   return exrWriteOptions(job.spec.scene().render().output());
 }
 
-// A master killed while writing `finalPath` left "<name>.<pid>-<n>.partial.exr" or ".tmp" files
-// beside it (atomic_output_path.h); only this master writes there, so those of other processes
-// are dead.
+// The temporary files of AtomicOutputPath (atomic_output_path.h) are "<name>.<pid>-<n><suffix>",
+// with the suffixes the frame and preview writers pass: exr_file.cpp, tiled_frame_writer.cpp
+// (".partial.exr" while tiles arrive, ".tmp.exr" while it recompresses), png_preview.cpp.
+constexpr std::string_view kTemporarySuffixes[] = {".tmp", ".tmp.exr", ".tmp.png", ".partial.exr"};
+
+// Whether `name` is a temporary of `finalName` made by a process other than this one.
+bool isStaleTemporary(std::string_view name, const std::string& finalName) {
+  if (!name.starts_with(finalName + ".")) return false;
+  name.remove_prefix(finalName.size() + 1);
+  auto takeNumber = [&name] {
+    size_t digits = 0;
+    while (digits < name.size() && name[digits] >= '0' && name[digits] <= '9') ++digits;
+    const std::string_view number = name.substr(0, digits);
+    name.remove_prefix(digits);
+    return number;
+  };
+  const std::string_view pid = takeNumber();
+  if (pid.empty() || pid == std::to_string(::getpid()) || !name.starts_with('-')) return false;
+  name.remove_prefix(1);
+  if (takeNumber().empty()) return false;
+  return std::find(std::begin(kTemporarySuffixes), std::end(kTemporarySuffixes), name) !=
+         std::end(kTemporarySuffixes);
+}
+
+// A master killed while writing `finalPath` left its temporaries beside it; only this master
+// writes there, so those of other processes are dead.
 void removeStaleTemporaries(const std::filesystem::path& finalPath) {
-  const std::string prefix = finalPath.filename().string() + ".";
-  const std::string ours = prefix + std::to_string(::getpid()) + "-";
+  const std::string finalName = finalPath.filename().string();
   std::error_code error;
-  for (const auto& entry : std::filesystem::directory_iterator(finalPath.parent_path(), error)) {
-    const std::string name = entry.path().filename().string();
-    if (name.starts_with(prefix) && !name.starts_with(ours) &&
-        (name.ends_with(".tmp") || name.ends_with(".partial.exr")))
+  for (const auto& entry : std::filesystem::directory_iterator(finalPath.parent_path(), error))
+    if (isStaleTemporary(entry.path().filename().string(), finalName))
       std::filesystem::remove(entry.path(), error);
-  }
 }
 
 }  // namespace

@@ -110,5 +110,29 @@ TEST(FrameAssembler, MissingSpooledTileIsAClearErrorAndNothingIsPlaced) {
   std::filesystem::remove_all(root);
 }
 
+// A master SIGKILLed while it wrote a frame or its preview left its temporary file; the next
+// master assembling that frame removes every kind (the EXR's partial and recompressed files and
+// the PNG's), and nothing that only looks like one.
+TEST(FrameAssembler, TemporariesOfAKilledMasterAreRemovedWhenTheFrameIsAssembledAgain) {
+  const auto root = testing::scratchDirectory("assemble-stale");
+  const auto directory = root / "out/out";
+  std::filesystem::create_directories(directory);
+  const std::vector<std::string> stale = {
+      "shot.0001.exr.999999-3.partial.exr", "shot.0001.exr.999999-4.tmp.exr",
+      "shot.0001.png.999999-5.tmp.png", "shot.0002.exr.999999-6.tmp"};
+  const std::vector<std::string> kept = {"shot.0001.png.notes.tmp.png", "shot.0001.exr.1-2.bak"};
+  for (const auto& name : stale) std::ofstream(directory / name) << "left by a killed master";
+  for (const auto& name : kept) std::ofstream(directory / name) << "not a temporary";
+  renderJob(1, root);
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(directory))
+    names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"shot.0001.exr", "shot.0001.exr.1-2.bak",
+                                             "shot.0001.png", "shot.0001.png.notes.tmp.png",
+                                             "shot.0002.exr", "shot.0002.png"}));
+  std::filesystem::remove_all(root);
+}
+
 }  // namespace
 }  // namespace tessera::scheduler

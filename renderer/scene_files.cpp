@@ -40,10 +40,11 @@ class FileList {
  public:
   explicit FileList(std::filesystem::path root) : root_(std::move(root)) {}
 
-  std::filesystem::path add(const std::string& relative, const std::string& field) {
+  std::filesystem::path add(const std::string& relative, const std::string& field,
+                            SceneFileRole role) {
     std::filesystem::path file = resolveSceneFile(root_, relative, field);
     std::string path = std::filesystem::path(relative).lexically_normal().generic_string();
-    if (seen_.insert(path).second) files_.push_back({path, file, field});
+    if (seen_.insert(path).second) files_.push_back({path, file, field, role});
     return file;
   }
   std::vector<SceneFile> take() { return std::move(files_); }
@@ -64,7 +65,8 @@ std::vector<SceneFile> sceneFiles(const v1::Scene& scene, const std::filesystem:
     if (!o.has_mesh()) continue;
     const std::string field = fmt::format("{}objects[{}]{}", fieldPrefix, i,
                                           o.name().empty() ? "" : fmt::format(" ('{}')", o.name()));
-    const std::filesystem::path objFile = list.add(o.mesh().path(), field + ".mesh.path");
+    const std::filesystem::path objFile =
+        list.add(o.mesh().path(), field + ".mesh.path", SceneFileRole::Obj);
     std::shared_ptr<const ObjModel> model;
     try {
       model = loadObjCached(objFile, root);
@@ -75,22 +77,25 @@ std::vector<SceneFile> sceneFiles(const v1::Scene& scene, const std::filesystem:
     const std::filesystem::path objDir = std::filesystem::path(o.mesh().path()).parent_path();
     for (const auto& library : model->mtlLibraries)
       list.add((objDir / library).lexically_normal().string(),
-               fmt::format("{}.mesh '{}' mtllib", field, o.mesh().path()));
+               fmt::format("{}.mesh '{}' mtllib", field, o.mesh().path()), SceneFileRole::Mtl);
     for (const auto& m : model->materials)
       for (const auto& [name, path] : materialFiles(m))
         if (!path->empty())
           list.add(
               (objDir / *path).lexically_normal().string(),
-              fmt::format("{}.mesh '{}' material '{}'.{}", field, o.mesh().path(), m.name(), name));
+              fmt::format("{}.mesh '{}' material '{}'.{}", field, o.mesh().path(), m.name(), name),
+              SceneFileRole::Texture);
   }
   for (int i = 0; i < scene.materials_size(); ++i) {
     const auto& m = scene.materials(i);
     for (const auto& [name, path] : materialFiles(m))
       if (!path->empty())
-        list.add(*path, fmt::format("{}materials[{}] ('{}').{}", fieldPrefix, i, m.name(), name));
+        list.add(*path, fmt::format("{}materials[{}] ('{}').{}", fieldPrefix, i, m.name(), name),
+                 SceneFileRole::Texture);
   }
   if (!scene.environment().map().empty())
-    list.add(scene.environment().map(), fieldPrefix + "environment.map");
+    list.add(scene.environment().map(), fieldPrefix + "environment.map",
+             SceneFileRole::Environment);
   return list.take();
 }
 

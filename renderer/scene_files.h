@@ -11,10 +11,15 @@
 
 namespace tessera {
 
+// Why the scene needs a file: an OBJ mesh, an MTL library an OBJ reads, an image map of a
+// material (the scene's or an MTL's), or the environment map.
+enum class SceneFileRole { Obj, Mtl, Texture, Environment };
+
 struct SceneFile {
   std::string path;            // as the scene names it (relative to the root), normalised, '/'
   std::filesystem::path file;  // the file it resolves to, beneath the root
   std::string field;           // what names it, e.g. "objects[0].mesh.path"
+  SceneFileRole role = SceneFileRole::Obj;  // of its first naming
 };
 
 // Each file once, in the order first named. Throws SceneError naming the field when a path

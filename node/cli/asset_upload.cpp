@@ -1,32 +1,10 @@
 #include "node/cli/asset_upload.h"
 
-#include <fmt/format.h>
-
-#include <fstream>
 #include <set>
 
-#include "node/common/content_hash.h"
-#include "renderer/scene_files.h"
+#include "node/cli/hashed_scene_files.h"
 
 namespace tessera::node {
-namespace {
-
-std::pair<std::string, uint64_t> hashAndSize(const std::filesystem::path& file) {
-  std::ifstream stream(file, std::ios::binary);
-  if (!stream) throw std::runtime_error(fmt::format("{}: cannot read", file.string()));
-  ContentHasher hasher;
-  uint64_t size = 0;
-  std::string buffer(1u << 20, '\0');
-  while (stream) {
-    stream.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    const auto got = static_cast<size_t>(stream.gcount());
-    hasher.update(std::string_view(buffer.data(), got));
-    size += got;
-  }
-  return {hasher.finish(), size};
-}
-
-}  // namespace
 
 std::vector<v1::AssetRef> uploadSceneAssets(FarmClient& client, const v1::Scene& scene,
                                             const std::filesystem::path& sceneDirectory,
@@ -34,15 +12,16 @@ std::vector<v1::AssetRef> uploadSceneAssets(FarmClient& client, const v1::Scene&
   std::vector<v1::AssetRef> assets;
   std::vector<std::filesystem::path> files;
   std::vector<std::string> hashes;
-  for (const SceneFile& file : sceneFiles(scene, sceneDirectory)) {
-    const auto [hash, size] = hashAndSize(file.file);
+  // Every file is listed and hashed before the master is asked anything, so a bad scene is
+  // refused here before a byte goes up.
+  for (HashedSceneFile& needed : hashSceneFiles(scene, sceneDirectory)) {
     v1::AssetRef ref;
-    ref.set_path(file.path);
-    ref.set_content_hash(hash);
-    ref.set_size(size);
+    ref.set_path(needed.file.path);
+    ref.set_content_hash(needed.hash.contentHash);
+    ref.set_size(needed.hash.size);
     assets.push_back(std::move(ref));
-    files.push_back(file.file);
-    hashes.push_back(hash);
+    files.push_back(needed.file.file);
+    hashes.push_back(needed.hash.contentHash);
   }
   UploadReport local;
   UploadReport& counts = report ? *report : local;

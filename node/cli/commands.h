@@ -14,5 +14,7 @@ void registerJobControlCommands(CLI::App& app, int& exitCode);
 // tradeoff_command.cpp
 void registerTradeoffCommand(CLI::App& app, int& exitCode);
 void registerHealthCommand(CLI::App& app, int& exitCode);  // health_command.cpp
+// scene_files_command.cpp
+void registerSceneFilesCommand(CLI::App& app, int& exitCode);
 
 }  // namespace tessera::node

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   tessera::node::registerJobControlCommands(app, exitCode);
   tessera::node::registerTradeoffCommand(app, exitCode);
   tessera::node::registerHealthCommand(app, exitCode);
+  tessera::node::registerSceneFilesCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

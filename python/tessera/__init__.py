@@ -8,20 +8,24 @@ fetch their frames, list jobs and workers, pause, resume and cancel.
         print(tessera.describe(status))
     farm.fetch(job, "frames/")
 
+Scenes are read, and the files they need listed and hashed, by the `tessera` binary
+(`tessera scene-files`; tessera.check_scene), found as tessera_binary=, $TESSERA_BINARY or on PATH.
 The messages returned (JobStatus, WorkerStatus, ...) are those of proto/tessera/v1/farm.proto,
 generated into tessera.v1 at build time.
 """
 
-from tessera.errors import FarmError, FetchError, SceneError
+from tessera.errors import FarmError, FetchError, SceneError, TesseraBinaryError
 from tessera.farm import Farm, FetchReport, UploadReport, describe
 from tessera.frame_spec import parse_frame_spec
-from tessera.scene_files import SceneFile, load_scene, scene_files
+from tessera.scene_check import (CheckedScene, SceneFile, check_scene, find_tessera_binary,
+                                 load_scene, scene_files)
 from tessera.v1 import farm_pb2, scene_pb2
 
 JobState = farm_pb2.JobState
 WorkerState = farm_pb2.WorkerState
 
 __all__ = [
+    "CheckedScene",
     "Farm",
     "FarmError",
     "FetchError",
@@ -29,10 +33,13 @@ __all__ = [
     "JobState",
     "SceneError",
     "SceneFile",
+    "TesseraBinaryError",
     "UploadReport",
     "WorkerState",
+    "check_scene",
     "describe",
     "farm_pb2",
+    "find_tessera_binary",
     "load_scene",
     "parse_frame_spec",
     "scene_files",

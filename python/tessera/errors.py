@@ -1,6 +1,7 @@
 """What the client raises: FarmError for a call the master refused or could not answer (its gRPC
-status and the master's message, which names the offending field or limit), SceneError for a
-scene or scene file that cannot be read here, before anything is sent."""
+status and the master's message, which names the offending field or limit) or for a missing
+`tessera` binary, SceneError for a scene or scene file the renderer refuses here, before anything
+is sent."""
 
 import grpc
 
@@ -71,9 +72,21 @@ def from_rpc_error(call, error):
     return farm_error(call, error.code(), error.details())
 
 
+class TesseraBinaryError(FarmError):
+    """The `tessera` binary the client reads scenes with (tessera.scene_check) is missing, not
+    executable, or printed what the client cannot read. `code` is None."""
+
+    def __init__(self, details):
+        Exception.__init__(self, details)
+        self.call = "tessera scene-files"
+        self.code = None
+        self.details = details
+
+
 class SceneError(ValueError):
-    """A scene file that cannot be read, or a file it names that is missing or leaves the scene's
-    directory. The message starts with the file or the scene field."""
+    """A scene the renderer refuses: a file that cannot be read or parsed, a bad render flag, or a
+    file it names that is missing or leaves the scene's directory. The message is the renderer's:
+    it starts with the file (and line) or the scene field."""
 
 
 class FetchError(RuntimeError):

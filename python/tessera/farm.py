@@ -13,8 +13,7 @@ import time
 import grpc
 
 from tessera.errors import DeadlineExceededError, FetchError, from_rpc_error
-from tessera.frame_spec import parse_frame_spec
-from tessera.scene_files import load_scene, scene_files
+from tessera.scene_check import RENDER_FLAG_KEYWORDS, check_scene
 from tessera.v1 import farm_pb2, farm_pb2_grpc, scene_pb2
 
 # As the C++ client: a scene up to the master's 64 MiB scene limit fits one SubmitJob, and
@@ -84,9 +83,11 @@ class Farm:
     token: the client token (default: $TESSERA_CLIENT_TOKEN, as `tessera --token` reads it).
     tls_ca: a PEM root certificate file: connect with TLS, as `tessera --tls-ca`.
     timeout: seconds a call may take (a watch: may stay silent) before it fails, as `--timeout`.
+    tessera_binary: the `tessera` binary that reads scenes for submit (tessera.scene_check;
+      default: $TESSERA_BINARY, else `tessera` on PATH).
     """
 
-    def __init__(self, address, token=None, *, tls_ca=None, timeout=30.0):
+    def __init__(self, address, token=None, *, tls_ca=None, timeout=30.0, tessera_binary=None):
         token = token if token is not None else os.environ.get("TESSERA_CLIENT_TOKEN", "")
         if not token:
             raise ValueError("token: empty (give the master's client token, or set "
@@ -94,6 +95,7 @@ class Farm:
         if not timeout > 0:
             raise ValueError(f"timeout: must be > 0 seconds (got {timeout})")
         self.address = address
+        self._tessera_binary = tessera_binary
         self._timeout = float(timeout)
         self._metadata = (("authorization", "Bearer " + token),)
         options = [("grpc.max_send_message_length", _MAX_MESSAGE_BYTES),
@@ -134,88 +136,93 @@ class Farm:
     # Submitting.
 
     def upload_assets(self, scene, directory):
-        """Uploads the files `scene` needs from `directory` that the master lacks (by content
-        hash, in chunks); returns an UploadReport whose `assets` name them for the job."""
-        report = UploadReport()
-        files = []
-        for needed in scene_files(scene, directory):
-            content_hash, size = file_hash(needed.file)
-            report.assets.append(farm_pb2.AssetRef(path=needed.path, content_hash=content_hash,
-                                                   size=size))
-            files.append(needed.file)
-        report.files = len(files)
+        """Uploads the files `scene` (a file or a scene_pb2.Scene) needs from `directory` that
+        the master lacks (by content hash, in chunks); returns an UploadReport whose `assets`
+        name them for the job."""
+        checked = check_scene(scene, root=directory, tessera_binary=self._tessera_binary)
+        return self._upload(checked.assets)
+
+    def _upload(self, files):
+        """Uploads the tessera.scene_check.SceneFile `files` the master lacks."""
+        report = UploadReport(files=len(files))
+        report.assets = [farm_pb2.AssetRef(path=f.path, content_hash=f.content_hash, size=f.size)
+                         for f in files]
         if not files:
             return report
         missing = set(self._call("FindMissingAssets", farm_pb2.FindMissingAssetsRequest(
-            content_hashes=[asset.content_hash for asset in report.assets])).missing)
-        for asset, file in zip(report.assets, files):
-            if asset.content_hash not in missing:
+            content_hashes=[f.content_hash for f in files])).missing)
+        for needed in files:
+            if needed.content_hash not in missing:
                 continue
-            missing.discard(asset.content_hash)  # a file named twice goes up once
-            self._call("UploadAsset", self._upload_messages(file, asset), _STREAM_SECONDS)
+            missing.discard(needed.content_hash)  # a file named twice goes up once
+            self._call("UploadAsset", self._upload_messages(needed), _STREAM_SECONDS)
             report.uploaded += 1
-            report.bytes_uploaded += asset.size
+            report.bytes_uploaded += needed.size
         return report
 
     @staticmethod
-    def _upload_messages(file, asset):
-        with open(file, "rb") as stream:
+    def _upload_messages(needed):
+        # Bytes changed since the listing hashed them do not match the hash: the master refuses.
+        with open(needed.file, "rb") as stream:
             chunk = stream.read(_CHUNK_BYTES)
-            yield farm_pb2.UploadAssetRequest(content_hash=asset.content_hash,
-                                              total_bytes=asset.size, chunk=chunk)
+            yield farm_pb2.UploadAssetRequest(content_hash=needed.content_hash,
+                                              total_bytes=needed.size, chunk=chunk)
             while chunk := stream.read(_CHUNK_BYTES):
                 yield farm_pb2.UploadAssetRequest(chunk=chunk)
 
-    def submit(self, scene, *, output=None, name=None, frames=None, resolution=None,
-               samples_per_pixel=None, tile_size=None, fps=None, shutter_open=None,
+    def submit(self, scene, *, output=None, name=None, frames=None, fps=None, shutter_open=None,
                shutter_close=None, priority=1, max_attempts=0, compression="zip", preview=True,
-               asset_root=None, scene_dir=None, upload_report=None):
+               asset_root=None, scene_dir=None, upload_report=None, **render_flags):
         """Submits a job; returns its id.
 
-        scene: a scene file (.txtpb or .json), or a scene_pb2.Scene whose files lie beneath
-          `scene_dir` (default: the current directory).
+        scene: a scene file (.txtpb, .json, or a bare .obj framed by a default camera), or a
+          scene_pb2.Scene whose files lie beneath `scene_dir` (default: the current directory).
         output: output pattern relative to the master's output root ("shot.####.exr"; default:
           the scene file's name with ".exr").
         frames: a frame spec ("1-10x2,20") or an iterable of frame numbers; default: the
           scene's timeline.
-        resolution: (width, height) in place of the scene camera's.
+        render_flags: the render flags of `tessera submit` as keywords, applied to the scene
+          as the command line applies them: quality, spp, integrator, max_depth, resolution
+          ((width, height)), seed, tile_size, look_from, look_at, up ((x, y, z)), fov.
         asset_root: take the scene's files from this directory on the master (relative to its
           asset root) instead of uploading them from the scene's directory.
         upload_report: an UploadReport to fill with what was uploaded.
         The other options are JobSpec's fields (farm.proto); None keeps the scene's value.
+
+        The scene is read and its files listed and hashed by the `tessera` binary
+        (tessera.scene_check) before the master is called: a scene the renderer refuses raises
+        SceneError and nothing is uploaded.
         """
+        unknown = sorted(set(render_flags) - set(RENDER_FLAG_KEYWORDS))
+        if unknown:
+            raise TypeError(f"submit: unknown keyword(s) {', '.join(unknown)}")
+        if compression not in _COMPRESSIONS:
+            raise ValueError(f"compression: expected zip, piz or none (got {compression!r})")
         if isinstance(scene, scene_pb2.Scene):
-            directory = os.fspath(scene_dir) if scene_dir is not None else os.getcwd()
+            root = os.fspath(scene_dir) if scene_dir is not None else os.getcwd()
             scene_name = name or "scene"
         else:
-            path = os.fspath(scene)
-            directory = os.path.dirname(os.path.abspath(path))
-            scene_name = os.path.basename(path)
-            scene = load_scene(path)
+            scene = os.fspath(scene)
+            root = os.fspath(scene_dir) if scene_dir is not None else None
+            scene_name = os.path.basename(scene)
+        checked = check_scene(scene, root=root, frames=frames if isinstance(frames, str) else None,
+                              files=asset_root is None, tessera_binary=self._tessera_binary,
+                              **render_flags)
         spec = farm_pb2.JobSpec(name=name or scene_name, priority=priority,
                                 max_attempts=max_attempts, write_preview=preview)
-        spec.scene.CopyFrom(scene)
+        spec.scene.CopyFrom(checked.scene)
         spec.output_pattern = output or os.path.splitext(scene_name)[0] + ".exr"
-        if resolution is not None:
-            width, height = resolution
-            if not all(isinstance(side, int) and 1 <= side <= 65536 for side in (width, height)):
-                raise ValueError(f"resolution: expected (width, height) with sides in "
-                                 f"[1, 65536] (got {resolution!r})")
-            spec.scene.camera.width, spec.scene.camera.height = width, height
         if frames is not None:
-            spec.frames.extend(parse_frame_spec(frames) if isinstance(frames, str) else frames)
-        for field, value in (("samples_per_pixel", samples_per_pixel), ("tile_size", tile_size),
-                             ("fps", fps), ("shutter_open", shutter_open),
+            spec.frames.extend(checked.frames if isinstance(frames, str) else frames)
+        for field, value in (("fps", fps), ("shutter_open", shutter_open),
                              ("shutter_close", shutter_close)):
             if value is not None:
                 setattr(spec, field, value)
-        if compression not in _COMPRESSIONS:
-            raise ValueError(f"compression: expected zip, piz or none (got {compression!r})")
         spec.compression = _COMPRESSIONS[compression]
         if asset_root is not None:
             spec.asset_root = asset_root
         else:
-            report = self.upload_assets(spec.scene, directory)
+            report = self._upload(checked.assets)
             spec.uploaded_assets.extend(report.assets)
             if upload_report is not None:
                 for field in dataclasses.fields(report):

@@ -6,6 +6,7 @@ a wrong token and bad input behave as the C++ client does."""
 
 import hashlib
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -87,13 +88,29 @@ def farm(farm_processes):
         yield client
 
 
-def test_scene_files_follow_the_obj_and_its_mtl(tmp_path, source_dir):
-    scene = tessera.load_scene(write_scene(str(tmp_path), source_dir))
-    files = tessera.scene_files(scene, str(tmp_path))
-    assert [f.path for f in files] == ["mesh/block.obj", "mesh/block.mtl", "mesh/maps/sky.hdr",
-                                       "env/sky.hdr"]
-    assert files[2].field == "objects[3] ('block').mesh 'mesh/block.obj' material 'painted'.map_kd"
-    assert files[3].field == "environment.map"
+def test_scene_files_are_the_renderers_list(tmp_path, source_dir):
+    scene_path = write_scene(str(tmp_path), source_dir)
+    checked = tessera.check_scene(scene_path)
+    assert {(f.role, f.path) for f in checked.files} == {
+        ("scene", scene_path), ("obj", "mesh/block.obj"), ("mtl", "mesh/block.mtl"),
+        ("texture", "mesh/maps/sky.hdr"), ("environment", "env/sky.hdr")}
+    assert [f.path for f in tessera.scene_files(tessera.load_scene(scene_path), tmp_path)] == [
+        "mesh/block.obj", "mesh/block.mtl", "mesh/maps/sky.hdr", "env/sky.hdr"]
+    by_path = {f.path: f for f in checked.files}
+    assert by_path["mesh/maps/sky.hdr"].field == \
+        "objects[3] ('block').mesh 'mesh/block.obj' material 'painted'.map_kd"
+    for f in checked.files:
+        assert (f.size, f.content_hash) == (os.path.getsize(f.file), sha256(f.file))
+
+
+def test_the_client_keeps_no_list_of_its_own(source_dir):
+    """The scene files, MTL parsing and scene loading are the binary's: no Python port."""
+    package = os.path.dirname(tessera.__file__)
+    sources = "".join(open(os.path.join(package, name)).read()
+                      for name in os.listdir(package) if name.endswith(".py"))
+    assert not os.path.exists(os.path.join(source_dir, "python", "tessera", "scene_files.py"))
+    for port in ("mtllib", "newmtl", "map_Kd", "text_format.Parse("):
+        assert port not in sources, port
 
 
 def write_tricky_mesh(directory):
@@ -199,6 +216,79 @@ def test_submit_renders_done_and_fetch_matches_the_cli(farm, farm_processes, tmp
     assert workers[0].threads == 1
 
 
+LAMP_OBJ = """mtllib lamp.mtl
+v -1 0 0
+v 1 0 0
+v 1 1 0
+v -1 1 0
+v -1 2 -1
+v 1 2 -1
+v 1 2 1
+v -1 2 1
+vt 0 0
+vt 1 0
+vt 1 1
+vt 0 1
+usemtl painted
+f 1/1 2/2 3/3
+f 1/1 3/3 4/4
+usemtl lamp
+f 5 6 7
+f 5 7 8
+"""
+LAMP_MTL = """newmtl painted
+Kd 0.7 0.7 0.7
+map_Kd maps/paint.hdr
+newmtl lamp
+Kd 0 0 0
+Ke 4 4 4
+"""
+# Every render flag of `tessera submit`, as Farm.submit keywords and as the command line's flags.
+LAMP_FLAGS = dict(quality="draft", spp=2, integrator="path", max_depth=3, resolution=(24, 16),
+                  seed=7, tile_size=8, look_from=(0.25, 0.5, -3.5), look_at=(0, 0.75, 0),
+                  up=(0, 1, 0.125), fov=35.5)
+LAMP_ARGS = ["--quality", "draft", "--spp", "2", "--integrator", "path", "--max-depth", "3",
+             "--res", "24x16", "--seed", "7", "--tile-size", "8", "--look-from", "0.25,0.5,-3.5",
+             "--look-at", "0,0.75,0", "--up", "0,1,0.125", "--fov", "35.5"]
+
+
+def test_a_bare_obj_with_render_flags_renders_as_tessera_submit_renders_it(
+        farm, farm_processes, tmp_path, source_dir):
+    os.makedirs(tmp_path / "lamp" / "maps")
+    (tmp_path / "lamp" / "lamp.obj").write_text(LAMP_OBJ)
+    (tmp_path / "lamp" / "lamp.mtl").write_text(LAMP_MTL)
+    shutil.copy(os.path.join(source_dir, "scenes", "env_sky.hdr"),
+                tmp_path / "lamp" / "maps" / "paint.hdr")
+    obj = str(tmp_path / "lamp" / "lamp.obj")
+    uploaded = tessera.UploadReport()
+    job = farm.submit(obj, output="objpy/lamp.####.exr", frames="0-1x1", upload_report=uploaded,
+                      **LAMP_FLAGS)
+    assert uploaded.files == 3  # the OBJ, its MTL and its texture
+    final = farm.wait(job, interval=0.2)
+    assert final.state == tessera.JobState.Value("JOB_DONE"), tessera.describe(final)
+    assert (final.frame_count, final.tiles_total) == (2, 2 * 3 * 2)  # 24x16 in 8-pixel tiles
+    farm.fetch(job, tmp_path / "python")
+
+    submitted = farm_processes.tessera("submit", obj, "-o", "objcli/lamp.####.exr", "--frames",
+                                       "0-1x1", *LAMP_ARGS, "--watch", "--fetch",
+                                       str(tmp_path / "cli"))
+    assert submitted.returncode == 0, submitted.stdout + submitted.stderr
+    assert "3 scene file(s): 0 uploaded" in submitted.stderr
+    python_frames, cli_frames = tree(tmp_path / "python"), tree(tmp_path / "cli")
+    assert sorted(python_frames) == ["objpy/lamp.0000.exr", "objpy/lamp.0000.png",
+                                     "objpy/lamp.0001.exr", "objpy/lamp.0001.png"]
+    for name, data in python_frames.items():
+        assert data == cli_frames[name.replace("objpy/", "objcli/")], name
+
+    # The flags matter: another camera position renders other bytes.
+    moved = farm.submit(obj, output="objpy/moved.exr", frames="0", preview=False,
+                        **dict(LAMP_FLAGS, look_from=(-0.5, 1.5, -3)))
+    assert farm.wait(moved, interval=0.2).state == tessera.JobState.Value("JOB_DONE")
+    farm.fetch(moved, tmp_path / "moved")
+    assert (tmp_path / "moved" / "objpy" / "moved.exr").read_bytes() != \
+        python_frames["objpy/lamp.0000.exr"]
+
+
 def test_pause_resume_and_cancel(farm, tmp_path, source_dir):
     scene = tessera.load_scene(os.path.join(source_dir, "scenes", "motion-blur.txtpb"))
     job = farm.submit(scene, name="control", output="control/blur.exr", resolution=(96, 64),
@@ -231,31 +321,120 @@ def test_a_wrong_token_is_refused_and_never_shown(farm_processes):
 
 def test_bad_input_names_the_file_or_field(farm, tmp_path, source_dir):
     missing = tmp_path / "nowhere" / "shot.txtpb"
-    with pytest.raises(tessera.SceneError, match=f"{missing}: no such scene file"):
+    with pytest.raises(tessera.SceneError, match=f"{missing}: no such file"):
         farm.submit(missing)
     broken = tmp_path / "broken.txtpb"
     broken.write_text("camera {\n  width: wide\n}\n")
-    with pytest.raises(tessera.SceneError, match=r"broken.txtpb:2:\d+"):
+    with pytest.raises(tessera.SceneError, match=r"broken.txtpb: line 2, column 10"):
         farm.submit(broken)
     # A texture the scene names but the directory lacks: named by its scene field, nothing sent.
     scene = tessera.load_scene(os.path.join(source_dir, "scenes", "motion-blur.txtpb"))
     scene.materials[0].map_kd = "maps/floor.png"
     with pytest.raises(tessera.SceneError, match=r"materials\[0\] \('floor'\)\.map_kd: "
-                                                 r"'maps/floor.png' does not exist"):
+                                                 r"'maps/floor.png' not found"):
         farm.submit(scene, scene_dir=tmp_path)
     scene = tessera.load_scene(os.path.join(source_dir, "scenes", "motion-blur.txtpb"))
     scene.environment.map = "../outside.hdr"
     (tmp_path / "outside.hdr").write_bytes(b"x")
     os.makedirs(tmp_path / "inside")
-    with pytest.raises(tessera.SceneError, match=r"environment.map: '../outside.hdr' leaves"):
+    with pytest.raises(tessera.SceneError, match=r"environment.map: '../outside.hdr' is outside the root "):
         farm.submit(scene, scene_dir=tmp_path / "inside")
     # The master's refusal keeps its message, which names the field.
     with pytest.raises(errors.InvalidArgumentError, match="spec.output_pattern"):
         farm.submit(os.path.join(source_dir, "scenes", "motion-blur.txtpb"), output="shot.png")
     with pytest.raises(errors.NotFoundError):
         farm.status("j-999999")
-    with pytest.raises(ValueError, match="frame spec part '3-1'"):
+    with pytest.raises(ValueError, match="--frames: frame spec part '3-1'"):
         farm.submit(os.path.join(source_dir, "scenes", "motion-blur.txtpb"), frames="1,3-1")
+    with pytest.raises(ValueError, match=r"--res: expected WxH with sides in \[1, 65536\]"):
+        farm.submit(os.path.join(source_dir, "scenes", "motion-blur.txtpb"), resolution=(0, 4))
+    with pytest.raises(ValueError, match="--integrator: bogus not in"):
+        farm.submit(os.path.join(source_dir, "scenes", "motion-blur.txtpb"), integrator="bogus")
+    with pytest.raises(TypeError, match="unknown keyword.*samples"):
+        farm.submit(os.path.join(source_dir, "scenes", "motion-blur.txtpb"), samples=4)
+
+
+class CountingMaster(farm_pb2_grpc.JobServiceServicer):
+    """Records every call; a scene refused locally must reach none of them."""
+
+    def __init__(self):
+        self.calls = []
+
+    def FindMissingAssets(self, request, context):
+        self.calls.append("FindMissingAssets")
+        return farm_pb2.FindMissingAssetsResponse(missing=request.content_hashes)
+
+    def UploadAsset(self, request_iterator, context):
+        self.calls.append("UploadAsset")
+        for _ in request_iterator:
+            pass
+        return farm_pb2.UploadAssetResponse()
+
+    def SubmitJob(self, request, context):
+        self.calls.append("SubmitJob")
+        return farm_pb2.SubmitJobResponse(job_id="j-1")
+
+
+@pytest.fixture
+def counting_master():
+    server = grpc.server(futures.ThreadPoolExecutor(max_workers=2))
+    master = CountingMaster()
+    farm_pb2_grpc.add_JobServiceServicer_to_server(master, server)
+    port = server.add_insecure_port("127.0.0.1:0")
+    server.start()
+    try:
+        with tessera.Farm(f"127.0.0.1:{port}", "token") as farm:
+            yield farm, master
+    finally:
+        server.stop(0)
+
+
+def test_a_bad_scene_is_refused_before_a_byte_is_uploaded(counting_master, tmp_path, source_dir):
+    farm, master = counting_master
+    scene = write_scene(str(tmp_path), source_dir)
+    # The MTL's texture missing: the renderer's message names the OBJ, the material and the file.
+    os.remove(tmp_path / "mesh" / "maps" / "sky.hdr")
+    with pytest.raises(tessera.SceneError, match=re.escape(
+            "objects[3] ('block').mesh 'mesh/block.obj' material 'painted'.map_kd: "
+            "'mesh/maps/sky.hdr' not found")):
+        farm.submit(scene)
+    # A bad OBJ line: the file and the line.
+    shutil.copy(tmp_path / "env" / "sky.hdr", tmp_path / "mesh" / "maps" / "sky.hdr")
+    with open(tmp_path / "mesh" / "block.obj", "a") as stream:
+        stream.write("f 1 2 x\n")
+    with pytest.raises(tessera.SceneError, match=r"mesh/block.obj: cannot read OBJ: .* line 13\."):
+        farm.submit(scene)
+    assert master.calls == []
+    # Whole again, it goes up: the three distinct files, then the job.
+    with open(tmp_path / "mesh" / "block.obj", "w") as stream:
+        stream.write(OBJ)
+    assert farm.submit(scene) == "j-1"
+    assert master.calls == ["FindMissingAssets"] + ["UploadAsset"] * 3 + ["SubmitJob"]
+
+
+def test_the_binary_is_found_or_named(tmp_path, monkeypatch, source_dir):
+    scene = os.path.join(source_dir, "scenes", "motion-blur.txtpb")
+    binary = os.environ["TESSERA_BINARY"]
+    assert tessera.find_tessera_binary() == binary
+    assert tessera.find_tessera_binary(binary) == binary
+    not_executable = tmp_path / "tessera"
+    not_executable.write_text("#!/bin/sh\n")
+    with pytest.raises(tessera.TesseraBinaryError, match="tessera_binary: '.*' is not an "
+                                                         "executable file"):
+        tessera.load_scene(scene, tessera_binary=not_executable)
+    monkeypatch.setenv("TESSERA_BINARY", str(not_executable))
+    with pytest.raises(tessera.TesseraBinaryError, match=r"\$TESSERA_BINARY: "):
+        tessera.load_scene(scene)
+    monkeypatch.delenv("TESSERA_BINARY")
+    monkeypatch.setenv("PATH", str(tmp_path / "empty"))
+    with pytest.raises(tessera.FarmError, match="no tessera binary: give tessera_binary="):
+        with tessera.Farm("127.0.0.1:1", "token") as farm:
+            farm.submit(scene)
+    # On PATH it is found.
+    os.makedirs(tmp_path / "bin")
+    os.symlink(binary, tmp_path / "bin" / "tessera")
+    monkeypatch.setenv("PATH", str(tmp_path / "bin"))
+    assert tessera.load_scene(scene).camera.width > 0
 
 
 def test_frame_specs_as_the_cli_reads_them():

@@ -1,0 +1,167 @@
+// `tessera scene-files SCENE`: the files a scene needs as the renderer lists them
+// (renderer/scene_files.h), with role, size and content hash, and with --json the scene as
+// `submit` would send it (the render flags applied). Clients in other languages call it instead of
+// keeping a list of their own, and it checks a scene locally before anything is uploaded.
+#include <fmt/format.h>
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <iterator>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "node/cli/commands.h"
+#include "node/cli/frame_spec.h"
+#include "node/cli/hashed_scene_files.h"
+#include "node/cli/render_options.h"
+#include "renderer/scene_error.h"
+#include "renderer/scene_loader.h"
+
+namespace tessera::node {
+namespace {
+
+struct SceneFilesArgs {
+  std::string scene;  // a file, or "-": text format on stdin
+  std::string root;
+  std::string frames;
+  RenderOverrides overrides;
+  bool json = false;
+  bool noFiles = false;
+};
+
+std::string jsonString(const std::string& text) {
+  google::protobuf::Value value;
+  value.set_string_value(text);
+  std::string json;
+  if (!google::protobuf::util::MessageToJsonString(value, &json).ok())
+    throw std::runtime_error(fmt::format("cannot print '{}' as JSON (not UTF-8?)", text));
+  return json;
+}
+
+// Only the fields set, so that a client parsing it back gets the same message, field presence
+// included.
+std::string sceneJson(const v1::Scene& scene) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  std::string json;
+  const auto status = google::protobuf::util::MessageToJsonString(scene, &json, options);
+  if (!status.ok())
+    throw std::runtime_error("cannot print the scene as JSON: " + status.ToString());
+  return json;
+}
+
+struct Listed {
+  std::string path, role, file, field;
+  HashedFile hash;
+};
+
+std::string toJson(const Listed& f) {
+  return fmt::format(
+      R"({{"path":{},"role":"{}","file":{},"field":{},"size":{},"content_hash":"{}"}})",
+      jsonString(f.path), f.role, jsonString(f.file), jsonString(f.field), f.hash.size,
+      f.hash.contentHash);
+}
+
+std::string frameList(const std::vector<int>& frames) {
+  std::string list;
+  for (int frame : frames) list += (list.empty() ? "" : ",") + std::to_string(frame);
+  return list;
+}
+
+void run(const SceneFilesArgs& args) {
+  const bool fromStdin = args.scene == "-";
+  v1::Scene scene;
+  if (fromStdin) {
+    const std::string text{std::istreambuf_iterator<char>(std::cin), {}};
+    scene = parseScene(text, "<stdin>");
+  } else {
+    scene = loadSceneFile(args.scene);
+  }
+  applyOverrides(args.overrides, scene);
+  std::vector<int> frames;
+  if (!args.frames.empty()) {
+    try {
+      frames = parseFrameSpec(args.frames);
+    } catch (const std::invalid_argument& bad) {
+      throw CLI::ValidationError("--frames", bad.what());
+    }
+  }
+  const std::filesystem::path root =
+      std::filesystem::absolute(!args.root.empty() ? std::filesystem::path(args.root)
+                                : fromStdin        ? std::filesystem::current_path()
+                                            : std::filesystem::path(args.scene).parent_path())
+          .lexically_normal();
+  std::vector<Listed> listed;
+  if (args.noFiles) {
+    std::printf("{\"root\":%s,\"files\":[],\"frames\":[%s],\"scene\":%s}\n",
+                jsonString(root.string()).c_str(), frameList(frames).c_str(),
+                sceneJson(scene).c_str());
+    return;
+  }
+  // The scene file itself travels inside the job, not as an asset; it is listed so that a client
+  // knows every file the job was made from.
+  if (!fromStdin) {
+    const std::filesystem::path file = std::filesystem::absolute(args.scene).lexically_normal();
+    listed.push_back({args.scene, "scene", file.string(), "", hashFile(file)});
+  }
+  for (HashedSceneFile& needed : hashSceneFiles(scene, root))
+    listed.push_back({needed.file.path, roleName(needed.file.role), needed.file.file.string(),
+                      needed.file.field, needed.hash});
+  if (!args.json) {
+    for (const Listed& f : listed)
+      std::printf("%-11s %10llu %s %s\n", f.role.c_str(),
+                  static_cast<unsigned long long>(f.hash.size), f.hash.contentHash.c_str(),
+                  f.path.c_str());
+    return;
+  }
+  std::string files;
+  for (const Listed& f : listed) files += (files.empty() ? "" : ",") + toJson(f);
+  std::printf("{\"root\":%s,\"files\":[%s],\"frames\":[%s],\"scene\":%s}\n",
+              jsonString(root.string()).c_str(), files.c_str(), frameList(frames).c_str(),
+              sceneJson(scene).c_str());
+}
+
+}  // namespace
+
+void registerSceneFilesCommand(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<SceneFilesArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "scene-files",
+      "List the files a scene needs (role, size, SHA-256, path), as the renderer and `submit` "
+      "list them; refuse a bad scene naming its file and line or field");
+  cmd->add_option("scene", args->scene,
+                  "Scene file (.txtpb, .json, .obj), or - for text format "
+                  "on stdin")
+      ->required();
+  cmd->add_option("--root", args->root,
+                  "Directory the scene's paths are relative to (default: the scene file's, for - "
+                  "the current directory)");
+  cmd->add_option("--frames", args->frames,
+                  "A frame spec to check and, with --json, list as `submit` reads it");
+  addRenderOverrideFlags(*cmd, args->overrides);
+  cmd->add_flag("--no-files", args->noFiles,
+                "With --json: only the scene and frames (its files are on the master, as for "
+                "`submit --asset-root`)");
+  cmd->add_flag("--json", args->json,
+                "One line of JSON: root, files [{path, role, file, field, size, content_hash}], "
+                "frames, and scene (the Scene with the flags applied, as submit sends it)");
+  cmd->callback([args, &exitCode] {
+    if (args->noFiles && !args->json) throw CLI::ValidationError("--no-files", "needs --json");
+    try {
+      run(*args);
+      exitCode = 0;
+    } catch (const SceneError&) {
+      exitCode = 2;
+      throw;
+    } catch (const std::invalid_argument&) {
+      exitCode = 2;
+      throw;
+    }
+  });
+}
+
+}  // namespace tessera::node

@@ -1,5 +1,6 @@
-"""Runs the built tessera binary for the deploy tests: its --help, a master and workers on
-loopback, and `tessera health`. Every process is bounded in time and stopped on exit."""
+"""Runs the built tessera binary for the deploy and web monitor tests: its --help, a master and
+workers on loopback, client verbs, and `tessera health`. Every process is bounded in time and
+stopped on exit."""
 
 import contextlib
 import os
@@ -86,14 +87,15 @@ class Farm(contextlib.ExitStack):
         with open(os.path.join(self.root, name + ".log")) as text:
             return text.read()
 
-    def start_master(self, name="master"):
-        """Starts a master; returns (process, "127.0.0.1:PORT") once it listens."""
+    def start_master(self, name="master", extra=()):
+        """Starts a master (with the `extra` arguments); returns (process, "127.0.0.1:PORT") once
+        it listens."""
         port_file = os.path.join(self.root, name + ".port")
         process = self._start(name, [
             "master", "--listen", "127.0.0.1:0", "--port-file", port_file,
             "--data", os.path.join(self.root, name + "-data"),
             "--output-root", os.path.join(self.root, "out"),
-            "--asset-root", self.root])
+            "--asset-root", self.root, *extra])
         deadline = time.monotonic() + 60
         while not os.path.exists(port_file):
             if process.poll() is not None or time.monotonic() > deadline:
@@ -112,3 +114,11 @@ class Farm(contextlib.ExitStack):
 
     def stop(self, process):
         self._stop(process)
+
+    def run(self, arguments, timeout=120):
+        """A client verb with the client token; its standard output, or AssertionError."""
+        result = subprocess.run([self.binary] + arguments, capture_output=True, text=True,
+                                env=environment(), timeout=timeout)
+        if result.returncode != 0:
+            raise AssertionError(f"tessera {' '.join(arguments)}: {result.stderr}")
+        return result.stdout

@@ -9,11 +9,7 @@ another origin, by GET, or without signing in."""
 import argparse
 import os
 import re
-import signal
-import socket
-import subprocess
 import sys
-import tempfile
 import time
 import urllib.error
 import urllib.parse
@@ -25,15 +21,11 @@ from selenium.webdriver.chrome.service import Service
 from selenium.common.exceptions import StaleElementReferenceException
 from selenium.webdriver.common.by import By
 
-CLIENT_TOKEN = "monitor-test-client-token"
-WORKER_TOKEN = "monitor-test-worker-token"
+# The process helpers are the deploy tests' (tests/deploy/tessera_processes.py).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "deploy"))
+from tessera_processes import CLIENT_TOKEN, WORKER_TOKEN, Farm, free_port  # noqa: E402
+
 FRAMES = 3
-
-
-def free_port():
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
 
 
 def wait_for(what, condition, seconds=120, interval=0.2):
@@ -46,42 +38,6 @@ def wait_for(what, condition, seconds=120, interval=0.2):
         if time.monotonic() > deadline:
             raise AssertionError(f"timed out waiting for {what}")
         time.sleep(interval)
-
-
-class Processes:
-    def __init__(self, binary, root):
-        self.binary, self.root, self.running = binary, root, []
-        self.env = dict(os.environ, TESSERA_CLIENT_TOKEN=CLIENT_TOKEN,
-                        TESSERA_WORKER_TOKEN=WORKER_TOKEN)
-
-    def start(self, name, arguments):
-        log = open(os.path.join(self.root, name + ".log"), "w")
-        process = subprocess.Popen([self.binary] + arguments, stdout=log,
-                                   stderr=subprocess.STDOUT, env=self.env)
-        self.running.append((process, log))
-        return process
-
-    def run(self, arguments):
-        result = subprocess.run([self.binary] + arguments, capture_output=True, text=True,
-                                env=self.env, timeout=120)
-        if result.returncode != 0:
-            raise AssertionError(f"tessera {' '.join(arguments)}: {result.stderr}")
-        return result.stdout
-
-    def log(self, name):
-        with open(os.path.join(self.root, name + ".log")) as text:
-            return text.read()
-
-    def stop_all(self):
-        for process, log in reversed(self.running):
-            if process.poll() is None:
-                process.send_signal(signal.SIGTERM)
-                try:
-                    process.wait(timeout=20)
-                except subprocess.TimeoutExpired:
-                    process.kill()
-                    process.wait()
-            log.close()
 
 
 def browser(root):
@@ -188,37 +144,26 @@ def main():
         if not os.path.exists(path):
             raise SystemExit(f"{path} is missing: run deploy/install-deps.sh (chromium, "
                              "chromium-driver)")
-    with tempfile.TemporaryDirectory(prefix="tessera-monitor-") as root:
-        processes = Processes(args.binary, root)
+    with Farm(args.binary) as farm:
         driver = None
         try:
-            driver = browser(root)
-            run(processes, driver, root, args.scene)
+            driver = browser(farm.root)
+            run(farm, driver, args.scene)
         except Exception:
             for name in ("master", "worker"):
-                if os.path.exists(os.path.join(root, name + ".log")):
-                    print(f"--- {name} log (tail) ---\n" + processes.log(name)[-4000:])
+                if os.path.exists(os.path.join(farm.root, name + ".log")):
+                    print(f"--- {name} log (tail) ---\n" + farm.log(name)[-4000:])
             raise
         finally:
             if driver:
                 driver.quit()
-            processes.stop_all()
     print("monitor_browser: all checks passed")
 
 
-def run(processes, driver, root, scene):
-    port_file = os.path.join(root, "master.port")
+def run(farm, driver, scene):
     monitor_port = free_port()
-    master = processes.start("master", [
-        "master", "--listen", "127.0.0.1:0", "--port-file", port_file,
-        "--data", os.path.join(root, "data"), "--output-root", os.path.join(root, "out"),
-        "--lease-seconds", "5", "--heartbeat-ms", "500",
-        "--monitor-listen", f"127.0.0.1:{monitor_port}"])
-    wait_for("the master's port file",
-             lambda: os.path.exists(port_file) and open(port_file).read().strip()
-             or master.poll() is not None, seconds=60)
-    assert master.poll() is None, "the master exited:\n" + processes.log("master")
-    address = "127.0.0.1:" + open(port_file).read().strip()
+    _, address = farm.start_master(extra=["--lease-seconds", "5", "--heartbeat-ms", "500",
+                                          "--monitor-listen", f"127.0.0.1:{monitor_port}"])
     base = f"http://127.0.0.1:{monitor_port}"
     page = Page(driver, base)
 
@@ -239,7 +184,7 @@ def run(processes, driver, root, scene):
     # A job submitted before any worker: its row shows it queued at 0 tiles.
     submit = ["submit", scene, "--master", address, "-o", "shot.####.exr",
               "--res", "320x240", "--tile-size", "32", "--spp", "16"]
-    job = processes.run(submit + ["--frames", f"1-{FRAMES}", "--name", "<b>shot</b>"]).split()[0]
+    job = farm.run(submit + ["--frames", f"1-{FRAMES}", "--name", "<b>shot</b>"]).split()[0]
     assert re.fullmatch(r"j-\d+", job), job
     row = page.job_row(job)
     assert row[0] == job and row[1] == "<b>shot</b>" and row[2] == "QUEUED", row
@@ -248,8 +193,7 @@ def run(processes, driver, root, scene):
     page.shot("queued")
 
     # A worker starts; the progress moves. Pause once some tiles are in.
-    processes.start("worker", ["worker", "--master", address, "--threads", "1",
-                               "--cache", os.path.join(root, "cache")])
+    farm.start_worker(address)
     first = wait_for("the first tiles", lambda: page.job_tiles(job)[0] > 0 and page.job_tiles(job))
     page.open(f"/jobs/{job}")
     page.click("Pause")
@@ -303,7 +247,7 @@ def run(processes, driver, root, scene):
     wait_for("the requeued frame", lambda: page.state(job) == "DONE", seconds=300)
 
     # A second job cancelled from its page.
-    other = processes.run(submit + ["--frames", "1", "--name", "other"]).split()[0]
+    other = farm.run(submit + ["--frames", "1", "--name", "other"]).split()[0]
     page.open(f"/jobs/{other}")
     page.click("Cancel")
     assert page.text("#state") == "CANCELLED", page.text("main")

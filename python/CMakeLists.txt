@@ -33,6 +33,15 @@ add_custom_command(OUTPUT ${_v1_init}
                    COMMAND ${CMAKE_COMMAND} -E touch ${_v1_init})
 list(APPEND _outputs ${_v1_init})
 file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tessera/*.py)
+# A module deleted from python/tessera goes from the build tree too (the glob above reconfigures
+# when the set of sources changes), so nothing imports a stale copy.
+file(GLOB _copies ${CMAKE_CURRENT_BINARY_DIR}/tessera/*.py)
+foreach(_copy ${_copies})
+  get_filename_component(_name ${_copy} NAME)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tessera/${_name})
+    file(REMOVE ${_copy})
+  endif()
+endforeach()
 foreach(_source ${_sources})
   get_filename_component(_name ${_source} NAME)
   set(_copy ${CMAKE_CURRENT_BINARY_DIR}/tessera/${_name})

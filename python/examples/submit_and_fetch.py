@@ -15,22 +15,24 @@ import tessera
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("scene", help="scene file (.txtpb or .json)")
+    parser.add_argument("scene", help="scene file (.txtpb, .json or .obj)")
     parser.add_argument("--master", default="127.0.0.1:7070", help="master HOST:PORT")
     parser.add_argument("--tls-ca", help="PEM root certificate: connect with TLS")
     parser.add_argument("--frames", help="frame spec, e.g. 1-100x5 (default: the scene's)")
     parser.add_argument("--res", help="image size WxH (default: the scene's)")
+    parser.add_argument("--spp", type=int, help="samples per pixel (default: the scene's)")
     parser.add_argument("--pattern", help="output pattern on the master (default: SCENE.exr)")
     parser.add_argument("-o", "--output", required=True, help="directory to fetch frames into")
     args = parser.parse_args()
-    resolution = tuple(int(side) for side in args.res.split("x")) if args.res else None
+    resolution = args.res  # "WxH", as --res reads it
 
     # The token comes from $TESSERA_CLIENT_TOKEN, as for the `tessera` command line.
     with tessera.Farm(args.master, tls_ca=args.tls_ca) as farm:
         uploaded = tessera.UploadReport()
         try:
+            # The render flags are those of `tessera submit`, applied by the tessera binary.
             job = farm.submit(args.scene, frames=args.frames, resolution=resolution,
-                              output=args.pattern, upload_report=uploaded)
+                              spp=args.spp, output=args.pattern, upload_report=uploaded)
         except (tessera.SceneError, tessera.FarmError, ValueError) as error:
             print(f"error: {error}", file=sys.stderr)
             return 2

@@ -452,7 +452,8 @@ def test_the_documented_example_runs(farm_processes, tmp_path, source_dir):
     scene = os.path.join(source_dir, "scenes", "motion-blur.txtpb")
     run = subprocess.run(
         [sys.executable, example, "--master", farm_processes.address, scene, "--frames", "3",
-         "--res", "32x24", "--pattern", "example/blur.####.exr", "-o", str(tmp_path)],
+         "--res", "32x24", "--spp", "2", "--pattern", "example/blur.####.exr", "-o",
+         str(tmp_path)],
         env=farm_processes.environment, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stdout + run.stderr
     assert "DONE 1/1 tiles, 1/1 frames" in run.stdout

@@ -126,14 +126,17 @@ def check_scene(scene, *, root=None, frames=None, files=True, tessera_binary=Non
     if root is not None:
         command += ["--root", os.fspath(root)]
     if frames is not None:
+        if not isinstance(frames, str):
+            raise TypeError(f"frames: expected a frame spec such as \"1-10x2\" (got {frames!r})")
         command += ["--frames", frames]
     for keyword, value in flags.items():
         if value is not None:
             command += [_RENDER_FLAGS[keyword], _flag_value(keyword, value)]
     command += ["--json"] + ([] if files else ["--no-files"])
     try:
-        run = subprocess.run(command, input=stdin, capture_output=True, text=True,
-                             timeout=_CHECK_SECONDS)
+        feed = {"input": stdin} if stdin is not None else {"stdin": subprocess.DEVNULL}
+        run = subprocess.run(command, capture_output=True, text=True, timeout=_CHECK_SECONDS,
+                             **feed)
     except (OSError, subprocess.TimeoutExpired) as error:
         raise TesseraBinaryError(f"{command[0]} scene-files: {error}") from None
     if run.returncode != 0:

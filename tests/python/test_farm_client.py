@@ -392,19 +392,26 @@ def counting_master():
 def test_a_bad_scene_is_refused_before_a_byte_is_uploaded(counting_master, tmp_path, source_dir):
     farm, master = counting_master
     scene = write_scene(str(tmp_path), source_dir)
+
+    def refused_by_both(message):
+        with pytest.raises(tessera.SceneError, match=message):
+            farm.submit(scene)
+        cli = subprocess.run([os.environ["TESSERA_BINARY"], "submit", scene, "-o", "bad.exr",
+                              "--master", farm.address], capture_output=True, text=True,
+                             env=dict(os.environ, TESSERA_CLIENT_TOKEN="token"), timeout=60)
+        assert cli.returncode != 0
+        assert re.search(message, cli.stdout + cli.stderr), cli.stdout + cli.stderr
+        assert master.calls == []
+
     # The MTL's texture missing: the renderer's message names the OBJ, the material and the file.
     os.remove(tmp_path / "mesh" / "maps" / "sky.hdr")
-    with pytest.raises(tessera.SceneError, match=re.escape(
-            "objects[3] ('block').mesh 'mesh/block.obj' material 'painted'.map_kd: "
-            "'mesh/maps/sky.hdr' not found")):
-        farm.submit(scene)
+    refused_by_both(re.escape("objects[3] ('block').mesh 'mesh/block.obj' material "
+                              "'painted'.map_kd: 'mesh/maps/sky.hdr' not found"))
     # A bad OBJ line: the file and the line.
     shutil.copy(tmp_path / "env" / "sky.hdr", tmp_path / "mesh" / "maps" / "sky.hdr")
     with open(tmp_path / "mesh" / "block.obj", "a") as stream:
         stream.write("f 1 2 x\n")
-    with pytest.raises(tessera.SceneError, match=r"mesh/block.obj: cannot read OBJ: .* line 13\."):
-        farm.submit(scene)
-    assert master.calls == []
+    refused_by_both(r"mesh/block.obj: cannot read OBJ: .* line 13\.")
     # Whole again, it goes up: the three distinct files, then the job.
     with open(tmp_path / "mesh" / "block.obj", "w") as stream:
         stream.write(OBJ)

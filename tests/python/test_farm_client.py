@@ -339,6 +339,13 @@ def test_bad_input_names_the_file_or_field(farm, tmp_path, source_dir):
     os.makedirs(tmp_path / "inside")
     with pytest.raises(tessera.SceneError, match=r"environment.map: '../outside.hdr' is outside the root "):
         farm.submit(scene, scene_dir=tmp_path / "inside")
+    # With asset_root the files are the master's: not looked for here, and the master, lacking
+    # the texture too, refuses the job naming its field.
+    scene = tessera.load_scene(os.path.join(source_dir, "scenes", "motion-blur.txtpb"))
+    scene.materials[0].map_kd = "maps/floor.png"
+    with pytest.raises(errors.InvalidArgumentError,
+                       match=r"spec.scene.materials\[0\] \('floor'\)\.map_kd: "):
+        farm.submit(scene, asset_root=".", scene_dir=tmp_path / "nowhere")
     # The master's refusal keeps its message, which names the field.
     with pytest.raises(errors.InvalidArgumentError, match="spec.output_pattern"):
         farm.submit(os.path.join(source_dir, "scenes", "motion-blur.txtpb"), output="shot.png")

@@ -14,6 +14,7 @@
 #include <optional>
 #include <sstream>
 
+#include "node/cli/adaptive_options.h"
 #include "node/cli/commands.h"
 #include "node/cli/frame_spec.h"
 #include "node/cli/hashed_scene_files.h"
@@ -29,6 +30,7 @@ struct SceneFilesArgs {
   std::string root;
   std::string frames;
   RenderOverrides overrides;
+  AdaptiveOptions adaptive;
   bool json = false;
   bool noFiles = false;
 };
@@ -44,13 +46,12 @@ std::string jsonString(const std::string& text) {
 
 // Only the fields set, so that a client parsing it back gets the same message, field presence
 // included.
-std::string sceneJson(const v1::Scene& scene) {
+std::string messageJson(const google::protobuf::Message& message) {
   google::protobuf::util::JsonPrintOptions options;
   options.preserve_proto_field_names = true;
   std::string json;
-  const auto status = google::protobuf::util::MessageToJsonString(scene, &json, options);
-  if (!status.ok())
-    throw std::runtime_error("cannot print the scene as JSON: " + status.ToString());
+  const auto status = google::protobuf::util::MessageToJsonString(message, &json, options);
+  if (!status.ok()) throw std::runtime_error("cannot print JSON: " + status.ToString());
   return json;
 }
 
@@ -82,6 +83,7 @@ void run(const SceneFilesArgs& args) {
     scene = loadSceneFile(args.scene);
   }
   applyOverrides(args.overrides, scene);
+  const std::optional<v1::AdaptiveSampling> adaptive = adaptiveSampling(args.adaptive);
   std::vector<int> frames;
   if (!args.frames.empty()) {
     try {
@@ -96,10 +98,12 @@ void run(const SceneFilesArgs& args) {
                                             : std::filesystem::path(args.scene).parent_path())
           .lexically_normal();
   std::vector<Listed> listed;
+  // Besides the files: what else `submit` makes of the flags, for a client to send as it would.
+  const std::string tail =
+      fmt::format(R"("frames":[{}],"adaptive":{},"scene":{})", frameList(frames),
+                  adaptive ? messageJson(*adaptive) : std::string("null"), messageJson(scene));
   if (args.noFiles) {
-    std::printf("{\"root\":%s,\"files\":[],\"frames\":[%s],\"scene\":%s}\n",
-                jsonString(root.string()).c_str(), frameList(frames).c_str(),
-                sceneJson(scene).c_str());
+    std::printf("{\"root\":%s,\"files\":[],%s}\n", jsonString(root.string()).c_str(), tail.c_str());
     return;
   }
   // The scene file itself travels inside the job, not as an asset; it is listed so that a client
@@ -120,9 +124,8 @@ void run(const SceneFilesArgs& args) {
   }
   std::string files;
   for (const Listed& f : listed) files += (files.empty() ? "" : ",") + toJson(f);
-  std::printf("{\"root\":%s,\"files\":[%s],\"frames\":[%s],\"scene\":%s}\n",
-              jsonString(root.string()).c_str(), files.c_str(), frameList(frames).c_str(),
-              sceneJson(scene).c_str());
+  std::printf("{\"root\":%s,\"files\":[%s],%s}\n", jsonString(root.string()).c_str(), files.c_str(),
+              tail.c_str());
 }
 
 }  // namespace
@@ -143,12 +146,14 @@ void registerSceneFilesCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--frames", args->frames,
                   "A frame spec to check and, with --json, list as `submit` reads it");
   addRenderOverrideFlags(*cmd, args->overrides);
+  addAdaptiveFlags(*cmd, args->adaptive);
   cmd->add_flag("--no-files", args->noFiles,
                 "With --json: only the scene and frames (its files are on the master, as for "
                 "`submit --asset-root`)");
   cmd->add_flag("--json", args->json,
                 "One line of JSON: root, files [{path, role, file, field, size, content_hash}], "
-                "frames, and scene (the Scene with the flags applied, as submit sends it)");
+                "frames, adaptive (JobSpec.adaptive or null), and scene (the Scene with the "
+                "flags applied, as submit sends it)");
   cmd->callback([args, &exitCode] {
     if (args->noFiles && !args->json) throw CLI::ValidationError("--no-files", "needs --json");
     try {

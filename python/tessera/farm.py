@@ -183,7 +183,8 @@ class Farm:
           scene's timeline.
         render_flags: the render flags of `tessera submit` as keywords, applied to the scene
           as the command line applies them: quality, spp, integrator, max_depth, resolution
-          ((width, height)), seed, tile_size, look_from, look_at, up ((x, y, z)), fov.
+          ((width, height)), seed, tile_size, look_from, look_at, up ((x, y, z)), fov; and
+          target_error, adaptive_max_spp (farm-level adaptive sampling, JobSpec.adaptive).
         asset_root: take the scene's files from this directory on the master (relative to its
           asset root) instead of uploading them from the scene's directory.
         upload_report: an UploadReport to fill with what was uploaded.
@@ -214,6 +215,8 @@ class Farm:
         spec.output_pattern = output or os.path.splitext(scene_name)[0] + ".exr"
         if frames is not None:
             spec.frames.extend(checked.frames if isinstance(frames, str) else frames)
+        if checked.adaptive is not None:
+            spec.adaptive.CopyFrom(checked.adaptive)
         for field, value in (("fps", fps), ("shutter_open", shutter_open),
                              ("shutter_close", shutter_close)):
             if value is not None:

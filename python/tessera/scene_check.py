@@ -16,7 +16,7 @@ import subprocess
 from google.protobuf import json_format, text_format
 
 from tessera.errors import SceneError, TesseraBinaryError
-from tessera.v1 import scene_pb2
+from tessera.v1 import farm_pb2, scene_pb2
 
 # The render flags of `tessera render` and `submit` (node/cli/render_options.cpp), by keyword.
 _RENDER_FLAGS = {
@@ -31,6 +31,9 @@ _RENDER_FLAGS = {
     "look_at": "--look-at",
     "up": "--up",
     "fov": "--fov",
+    # Farm-level adaptive sampling (JobSpec.adaptive), as `submit` takes it.
+    "target_error": "--target-error",
+    "adaptive_max_spp": "--adaptive-max-spp",
 }
 RENDER_FLAG_KEYWORDS = tuple(_RENDER_FLAGS)
 _CHECK_SECONDS = 300  # hashing a scene's files reads them all once
@@ -53,6 +56,7 @@ class CheckedScene:
     root: str  # the directory the scene's paths are relative to
     files: list  # SceneFile, the scene file first (when there is one), each file once
     frames: list  # the frame spec given, read as `--frames` reads it; [] without one
+    adaptive: object = None  # farm_pb2.AdaptiveSampling with target_error, else None
 
     @property
     def assets(self):
@@ -108,7 +112,8 @@ def check_scene(scene, *, root=None, frames=None, files=True, tessera_binary=Non
     files: False reads the scene only (its files are elsewhere, e.g. on the master).
     flags: the render flags as keywords (RENDER_FLAG_KEYWORDS): quality, spp, integrator,
       max_depth, resolution ((w, h) or "WxH"), seed, tile_size, look_from, look_at, up
-      ((x, y, z) or "X,Y,Z") and fov, applied as `tessera render`/`submit` apply them.
+      ((x, y, z) or "X,Y,Z") and fov, applied as `tessera render`/`submit` apply them; and
+      target_error and adaptive_max_spp, read as `submit` reads them into CheckedScene.adaptive.
     Raises SceneError with the renderer's message, TesseraBinaryError without a binary.
     """
     unknown = sorted(set(flags) - set(_RENDER_FLAGS))
@@ -147,9 +152,12 @@ def check_scene(scene, *, root=None, frames=None, files=True, tessera_binary=Non
         listing = json.loads(run.stdout)
         checked = scene_pb2.Scene()
         json_format.ParseDict(listing["scene"], checked)
+        adaptive = None
+        if listing["adaptive"] is not None:
+            adaptive = json_format.ParseDict(listing["adaptive"], farm_pb2.AdaptiveSampling())
         return CheckedScene(checked, listing["root"],
                             [SceneFile(**entry) for entry in listing["files"]],
-                            listing["frames"])
+                            listing["frames"], adaptive)
     except (ValueError, KeyError, TypeError, json_format.ParseError) as error:
         raise TesseraBinaryError(f"{command[0]} scene-files printed what this client cannot read "
                                  f"({error}); is it the binary this package was built with?") \

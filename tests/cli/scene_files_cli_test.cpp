@@ -87,11 +87,13 @@ TEST_F(SceneFilesCli, ATxtpbSceneListsItsObjMtlTexturesAndEnvironment) {
                                                           {"texture", "wood.png"},
                                                           {"environment", "env/sky.hdr"}}));
   EXPECT_EQ(listed.fields().at("root").string_value(), dir_.string());
+  EXPECT_TRUE(listed.fields().at("adaptive").has_null_value());
 }
 
 TEST_F(SceneFilesCli, ABareObjListsItselfItsMtlAndItsMapsAndTakesTheRenderFlags) {
-  const auto listed = listing((dir_ / "mesh" / "block.obj").string() +
-                              " --res 20x10 --look-from 1,2,3 --fov 30 --spp 3 --frames 1-5x2");
+  const auto listed =
+      listing((dir_ / "mesh" / "block.obj").string() +
+              " --res 20x10 --look-from 1,2,3 --fov 30 --spp 3 --frames 1-5x2 --target-error 0.02");
   EXPECT_EQ(rolesAndPaths(listed),
             (std::set<RoleAndPath>{{"scene", (dir_ / "mesh" / "block.obj").string()},
                                    {"obj", "block.obj"},
@@ -108,6 +110,9 @@ TEST_F(SceneFilesCli, ABareObjListsItselfItsMtlAndItsMapsAndTakesTheRenderFlags)
   const auto& frames = listed.fields().at("frames").list_value().values();
   ASSERT_EQ(frames.size(), 3);
   EXPECT_EQ(frames[2].number_value(), 5);
+  EXPECT_EQ(
+      listed.fields().at("adaptive").struct_value().fields().at("target_error").number_value(),
+      0.02);
 }
 
 TEST_F(SceneFilesCli, AMissingTextureIsRefusedNamingTheObjMaterialAndFile) {
@@ -144,6 +149,10 @@ TEST_F(SceneFilesCli, AWrongRootAndABadFlagAreRefused) {
   r = runTessera("scene-files " + scene.string() + " --look-at 1,2");
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("--look-at: expected X,Y,Z (got '1,2')"), std::string::npos) << r.output;
+  r = runTessera("scene-files " + scene.string() + " --target-error 0");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("--target-error: 0 must be a finite number > 0"), std::string::npos)
+      << r.output;
   r = runTessera("scene-files " + scene.string() + " --frames 3-1");
   EXPECT_NE(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("--frames: frame spec part '3-1'"), std::string::npos) << r.output;

@@ -252,14 +252,19 @@ LAMP_ARGS = ["--quality", "draft", "--spp", "2", "--integrator", "path", "--max-
              "--look-at", "0,0.75,0", "--up", "0,1,0.125", "--fov", "35.5"]
 
 
+def write_lamp(directory, source_dir):
+    """A bare OBJ scene: a textured quad under an emissive one; returns the OBJ's path."""
+    os.makedirs(directory / "maps")
+    (directory / "lamp.obj").write_text(LAMP_OBJ)
+    (directory / "lamp.mtl").write_text(LAMP_MTL)
+    shutil.copy(os.path.join(source_dir, "scenes", "env_sky.hdr"),
+                directory / "maps" / "paint.hdr")
+    return str(directory / "lamp.obj")
+
+
 def test_a_bare_obj_with_render_flags_renders_as_tessera_submit_renders_it(
         farm, farm_processes, tmp_path, source_dir):
-    os.makedirs(tmp_path / "lamp" / "maps")
-    (tmp_path / "lamp" / "lamp.obj").write_text(LAMP_OBJ)
-    (tmp_path / "lamp" / "lamp.mtl").write_text(LAMP_MTL)
-    shutil.copy(os.path.join(source_dir, "scenes", "env_sky.hdr"),
-                tmp_path / "lamp" / "maps" / "paint.hdr")
-    obj = str(tmp_path / "lamp" / "lamp.obj")
+    obj = write_lamp(tmp_path / "lamp", source_dir)
     uploaded = tessera.UploadReport()
     job = farm.submit(obj, output="objpy/lamp.####.exr", frames="0-1x1", upload_report=uploaded,
                       **LAMP_FLAGS)
@@ -366,6 +371,7 @@ class CountingMaster(farm_pb2_grpc.JobServiceServicer):
 
     def __init__(self):
         self.calls = []
+        self.specs = []  # of SubmitJob
 
     def FindMissingAssets(self, request, context):
         self.calls.append("FindMissingAssets")
@@ -379,6 +385,7 @@ class CountingMaster(farm_pb2_grpc.JobServiceServicer):
 
     def SubmitJob(self, request, context):
         self.calls.append("SubmitJob")
+        self.specs.append(request.spec)
         return farm_pb2.SubmitJobResponse(job_id="j-1")
 
 
@@ -424,6 +431,36 @@ def test_a_bad_scene_is_refused_before_a_byte_is_uploaded(counting_master, tmp_p
         stream.write(OBJ)
     assert farm.submit(scene) == "j-1"
     assert master.calls == ["FindMissingAssets"] + ["UploadAsset"] * 3 + ["SubmitJob"]
+
+
+def test_submit_sends_the_job_tessera_submit_sends(counting_master, tmp_path, source_dir):
+    """Every flag the two share gives the same JobSpec, compared whole as the master gets it."""
+    farm, master = counting_master
+    obj = write_lamp(tmp_path / "lamp", source_dir)
+    txtpb = write_scene(str(tmp_path / "shot"), source_dir)
+    adaptive = dict(target_error=0.05, adaptive_max_spp=16)
+    adaptive_args = ["--target-error", "0.05", "--adaptive-max-spp", "16"]
+    cases = ((obj, dict(LAMP_FLAGS, **adaptive), LAMP_ARGS + adaptive_args),
+             (txtpb, dict(resolution=(40, 20), quality="preview", fov=50.0),
+              ["--res", "40x20", "--quality", "preview", "--fov", "50"]))
+    for scene, keywords, flags in cases:
+        master.specs.clear()
+        farm.submit(scene, output="same/shot.####.exr", frames="0-4x2,7", priority=3,
+                    **keywords)
+        cli = subprocess.run([os.environ["TESSERA_BINARY"], "submit", scene, "-o",
+                              "same/shot.####.exr", "--frames", "0-4x2,7", "--priority", "3",
+                              *flags, "--master", farm.address], capture_output=True, text=True,
+                             env=dict(os.environ, TESSERA_CLIENT_TOKEN="token"), timeout=60)
+        assert cli.returncode == 0, cli.stdout + cli.stderr
+        python_spec, cli_spec = master.specs
+        assert python_spec == cli_spec, f"{python_spec}\n---\n{cli_spec}"
+        assert list(python_spec.frames) == [0, 2, 4, 7]
+        assert len(python_spec.uploaded_assets) == (3 if scene == obj else 4)
+    assert (python_spec.scene.camera.width, python_spec.scene.camera.fov_degrees) == (40, 50)
+    master.specs.clear()
+    farm.submit(obj, output="a.exr", **adaptive)
+    assert (master.specs[0].adaptive.target_error,
+            master.specs[0].adaptive.max_samples_per_pixel) == (0.05, 16)
 
 
 def test_the_binary_is_found_or_named(tmp_path, monkeypatch, source_dir):

@@ -1,7 +1,8 @@
 // `tessera scene-files SCENE`: the files a scene needs as the renderer lists them
 // (renderer/scene_files.h), with role, size and content hash, and with --json the scene as
 // `submit` would send it (the render flags applied). Clients in other languages call it instead of
-// keeping a list of their own, and it checks a scene locally before anything is uploaded.
+// keeping a list of their own, and it checks a scene locally before anything is uploaded. With
+// --frames alone (no scene) it reads only the frame spec, so clients parse specs as `submit` does.
 #include <fmt/format.h>
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
@@ -73,7 +74,23 @@ std::string frameList(const std::vector<int>& frames) {
   return list;
 }
 
+std::vector<int> readFrames(const std::string& spec) {
+  try {
+    return parseFrameSpec(spec);
+  } catch (const std::invalid_argument& bad) {
+    throw CLI::ValidationError("--frames", bad.what());
+  }
+}
+
 void run(const SceneFilesArgs& args) {
+  if (args.scene.empty()) {
+    const std::vector<int> frames = readFrames(args.frames);
+    if (args.json)
+      std::printf("{\"frames\":[%s]}\n", frameList(frames).c_str());
+    else
+      std::printf("%s\n", frameList(frames).c_str());
+    return;
+  }
   const bool fromStdin = args.scene == "-";
   v1::Scene scene;
   if (fromStdin) {
@@ -84,14 +101,8 @@ void run(const SceneFilesArgs& args) {
   }
   applyOverrides(args.overrides, scene);
   const std::optional<v1::AdaptiveSampling> adaptive = adaptiveSampling(args.adaptive);
-  std::vector<int> frames;
-  if (!args.frames.empty()) {
-    try {
-      frames = parseFrameSpec(args.frames);
-    } catch (const std::invalid_argument& bad) {
-      throw CLI::ValidationError("--frames", bad.what());
-    }
-  }
+  const std::vector<int> frames =
+      args.frames.empty() ? std::vector<int>{} : readFrames(args.frames);
   const std::filesystem::path root =
       std::filesystem::absolute(!args.root.empty() ? std::filesystem::path(args.root)
                                 : fromStdin        ? std::filesystem::current_path()
@@ -137,14 +148,14 @@ void registerSceneFilesCommand(CLI::App& app, int& exitCode) {
       "List the files a scene needs (role, size, SHA-256, path), as the renderer and `submit` "
       "list them; refuse a bad scene naming its file and line or field");
   cmd->add_option("scene", args->scene,
-                  "Scene file (.txtpb, .json, .obj), or - for text format "
-                  "on stdin")
-      ->required();
+                  "Scene file (.txtpb, .json, .obj), or - for text format on stdin; without one, "
+                  "--frames alone prints the frames of its spec");
+  CLI::Option* frames =
+      cmd->add_option("--frames", args->frames,
+                      "A frame spec to check and, with --json, list as `submit` reads it");
   cmd->add_option("--root", args->root,
                   "Directory the scene's paths are relative to (default: the scene file's, for - "
                   "the current directory)");
-  cmd->add_option("--frames", args->frames,
-                  "A frame spec to check and, with --json, list as `submit` reads it");
   addRenderOverrideFlags(*cmd, args->overrides);
   addAdaptiveFlags(*cmd, args->adaptive);
   cmd->add_flag("--no-files", args->noFiles,
@@ -154,7 +165,14 @@ void registerSceneFilesCommand(CLI::App& app, int& exitCode) {
                 "One line of JSON: root, files [{path, role, file, field, size, content_hash}], "
                 "frames, adaptive (JobSpec.adaptive or null), and scene (the Scene with the "
                 "flags applied, as submit sends it)");
-  cmd->callback([args, &exitCode] {
+  cmd->callback([cmd, frames, args, &exitCode] {
+    if (args->scene.empty()) {
+      if (frames->count() == 0)
+        throw CLI::RequiredError("scene (or --frames SPEC alone, to read a frame spec)");
+      for (const CLI::Option* option : cmd->get_options())
+        if (option != frames && option->get_name() != "--json" && option->count() > 0)
+          throw CLI::ValidationError(option->get_name(), "needs a scene");
+    }
     if (args->noFiles && !args->json) throw CLI::ValidationError("--no-files", "needs --json");
     try {
       run(*args);

@@ -102,6 +102,40 @@ def _refusal(output):
                      if line.strip() and line != "Run with --help for more information.")
 
 
+def frames_flag(frames):
+    if not isinstance(frames, str):
+        raise TypeError(f"frames: expected a frame spec such as \"1-10x2\" (got {frames!r})")
+    # One word, so that a spec starting with '-' is not taken for a flag; CLI11 would read "" in
+    # "--frames=" as a missing value and take the next argument, so "" goes as a word of its own.
+    return ["--frames=" + frames] if frames else ["--frames", ""]
+
+
+def _unreadable(error):
+    return TesseraBinaryError(f"tessera scene-files printed what this client cannot read "
+                              f"({error}); is it the binary this package was built with?")
+
+
+def run_scene_files(arguments, *, tessera_binary=None, stdin=None):
+    """The JSON that `tessera scene-files ARGUMENTS` prints (ARGUMENTS ending in --json), `stdin`
+    fed to it (else /dev/null). Raises SceneError with the binary's refusal, TesseraBinaryError
+    without a binary or for output that is not JSON."""
+    command = [find_tessera_binary(tessera_binary), "scene-files", *arguments]
+    try:
+        feed = {"input": stdin} if stdin is not None else {"stdin": subprocess.DEVNULL}
+        run = subprocess.run(command, capture_output=True, text=True, timeout=_CHECK_SECONDS,
+                             **feed)
+    except (OSError, subprocess.TimeoutExpired) as error:
+        raise TesseraBinaryError(f"{command[0]} scene-files: {error}") from None
+    if run.returncode != 0:
+        # The binary logs its refusal (spdlog) on stdout; CLI11 prints a bad flag on stderr.
+        message = _refusal(run.stderr + "\n" + run.stdout) or f"exit status {run.returncode}"
+        raise SceneError(message)
+    try:
+        return json.loads(run.stdout)
+    except ValueError as error:
+        raise _unreadable(error) from None
+
+
 def check_scene(scene, *, root=None, frames=None, files=True, tessera_binary=None, **flags):
     """Reads `scene` with the renderer's code and lists the files it needs.
 
@@ -120,7 +154,7 @@ def check_scene(scene, *, root=None, frames=None, files=True, tessera_binary=Non
     if unknown:
         raise TypeError(f"check_scene: unknown render flag(s) {', '.join(unknown)} (expected "
                         f"{', '.join(RENDER_FLAG_KEYWORDS)})")
-    command = [find_tessera_binary(tessera_binary), "scene-files"]
+    command = []
     stdin = None
     if isinstance(scene, scene_pb2.Scene):
         command.append("-")
@@ -131,25 +165,13 @@ def check_scene(scene, *, root=None, frames=None, files=True, tessera_binary=Non
     if root is not None:
         command += ["--root", os.fspath(root)]
     if frames is not None:
-        if not isinstance(frames, str):
-            raise TypeError(f"frames: expected a frame spec such as \"1-10x2\" (got {frames!r})")
-        command += ["--frames", frames]
+        command += frames_flag(frames)
     for keyword, value in flags.items():
         if value is not None:
             command += [_RENDER_FLAGS[keyword], _flag_value(keyword, value)]
     command += ["--json"] + ([] if files else ["--no-files"])
+    listing = run_scene_files(command, tessera_binary=tessera_binary, stdin=stdin)
     try:
-        feed = {"input": stdin} if stdin is not None else {"stdin": subprocess.DEVNULL}
-        run = subprocess.run(command, capture_output=True, text=True, timeout=_CHECK_SECONDS,
-                             **feed)
-    except (OSError, subprocess.TimeoutExpired) as error:
-        raise TesseraBinaryError(f"{command[0]} scene-files: {error}") from None
-    if run.returncode != 0:
-        # The binary logs its refusal (spdlog) on stdout; CLI11 prints a bad flag on stderr.
-        message = _refusal(run.stderr + "\n" + run.stdout) or f"exit status {run.returncode}"
-        raise SceneError(message)
-    try:
-        listing = json.loads(run.stdout)
         checked = scene_pb2.Scene()
         json_format.ParseDict(listing["scene"], checked)
         adaptive = None
@@ -159,9 +181,7 @@ def check_scene(scene, *, root=None, frames=None, files=True, tessera_binary=Non
                             [SceneFile(**entry) for entry in listing["files"]],
                             listing["frames"], adaptive)
     except (ValueError, KeyError, TypeError, json_format.ParseError) as error:
-        raise TesseraBinaryError(f"{command[0]} scene-files printed what this client cannot read "
-                                 f"({error}); is it the binary this package was built with?") \
-            from None
+        raise _unreadable(error) from None
 
 
 def load_scene(path, *, tessera_binary=None, **flags):

@@ -169,5 +169,28 @@ TEST_F(SceneFilesCli, ASceneOnStdinIsReadBeneathTheRootGiven) {
   EXPECT_EQ(rolesAndPaths(parsed).count({"scene", "-"}), 0u);
 }
 
+TEST_F(SceneFilesCli, FramesAloneReadTheSpecAsSubmitDoes) {
+  auto r = runTessera("scene-files --frames 1-10,20-30x2 --json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.output, "{\"frames\":[1,2,3,4,5,6,7,8,9,10,20,22,24,26,28,30]}\n");
+  r = runTessera("scene-files --frames=-3--1");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.output, "-3,-2,-1\n");
+  r = runTessera("scene-files --frames 1-x --json");
+  EXPECT_NE(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("--frames: frame spec part '1-x': expected the last frame"),
+            std::string::npos)
+      << r.output;
+  // The render flags and --root need a scene; neither a scene nor --frames is named.
+  r = runTessera("scene-files --frames 1 --spp 4 --json");
+  EXPECT_NE(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("--spp: needs a scene"), std::string::npos) << r.output;
+  r = runTessera("scene-files --json");
+  EXPECT_NE(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("scene (or --frames SPEC alone, to read a frame spec) is required"),
+            std::string::npos)
+      << r.output;
+}
+
 }  // namespace
 }  // namespace tessera

@@ -488,14 +488,84 @@ def test_the_binary_is_found_or_named(tmp_path, monkeypatch, source_dir):
     assert tessera.load_scene(scene).camera.width > 0
 
 
-def test_frame_specs_as_the_cli_reads_them():
-    assert tessera.parse_frame_spec("1-10,20-30x2") == list(range(1, 11)) + list(range(20, 31, 2))
-    assert tessera.parse_frame_spec(" 1, 5 ,9") == [1, 5, 9]
-    assert tessera.parse_frame_spec("-3--1") == [-3, -2, -1]
-    for spec, message in (("1-10x0", "step must be at least 1"), ("1,,2", "empty part"),
-                          ("1-5,3", "frame 3 is already named by '1-5'"), ("a", "'a'")):
-        with pytest.raises(ValueError, match=message):
+GOOD_SPECS = {
+    "1-100": list(range(1, 101)),
+    "1-100x5": list(range(1, 101, 5)),
+    "1,5,9": [1, 5, 9],
+    "1-10,20-30x2": list(range(1, 11)) + list(range(20, 31, 2)),
+    " 3, 1 ,9": [3, 1, 9],  # the order written is the render order
+    "-3--1": [-3, -2, -1],
+    "2147483647": [2147483647],  # an int; the master's frame-number limit refuses it (below)
+}
+BAD_SPECS = {  # the part the message names
+    "1-x": "'1-x'",
+    "5-1": "'5-1'",
+    "1,,2": "'1,,2' has an empty part at character 3",
+    "2147483648": "'2147483648'",
+    "1-10x0": "'1-10x0'",
+    "1-5,3": "frame 3 is already named by '1-5'",
+    "-x": "'-x'",
+}
+
+
+def cli_submit(farm, scene, spec):
+    return subprocess.run([os.environ["TESSERA_BINARY"], "submit", scene, "-o", "f.####.exr",
+                           "--frames", spec, "--master", farm.address], capture_output=True,
+                          text=True, env=dict(os.environ, TESSERA_CLIENT_TOKEN="token"),
+                          timeout=60)
+
+
+def test_frame_specs_are_read_by_the_binary_as_tessera_submit_reads_them(counting_master,
+                                                                          source_dir):
+    """parse_frame_spec and Farm.submit(frames=) give the frames that `tessera submit --frames`
+    sends, and refuse a bad spec with the message `tessera submit` prints, naming the part."""
+    farm, master = counting_master
+    scene = os.path.join(source_dir, "scenes", "motion-blur.txtpb")
+    for spec, frames in GOOD_SPECS.items():
+        assert tessera.parse_frame_spec(spec) == frames, spec
+        master.specs.clear()
+        assert cli_submit(farm, scene, spec).returncode == 0, spec
+        farm.submit(scene, output="f.####.exr", frames=spec)
+        assert [list(job.frames) for job in master.specs] == [frames, frames], spec
+    master.calls.clear()
+    for spec, part in BAD_SPECS.items():
+        with pytest.raises(ValueError) as refused:  # tessera.SceneError
             tessera.parse_frame_spec(spec)
+        message = str(refused.value)
+        assert message.startswith("--frames: frame spec ") and part in message, message
+        cli = cli_submit(farm, scene, spec)
+        assert cli.returncode != 0, spec
+        assert cli.stderr.splitlines()[0] == message, cli.stderr
+        with pytest.raises(tessera.SceneError) as submitted:
+            farm.submit(scene, output="f.####.exr", frames=spec)
+        assert str(submitted.value) == message
+    assert master.calls == []
+
+
+def test_parse_frame_spec_asks_the_binary(monkeypatch, tmp_path):
+    """No Python parser of its own: without the binary there is no answer."""
+    binary = os.environ["TESSERA_BINARY"]
+    monkeypatch.setenv("TESSERA_BINARY", str(tmp_path / "no-tessera"))
+    with pytest.raises(tessera.TesseraBinaryError, match="no-tessera"):
+        tessera.parse_frame_spec("1-10")
+    assert tessera.parse_frame_spec("1-3", tessera_binary=binary) == [1, 2, 3]
+    with pytest.raises(TypeError, match="frame spec"):
+        tessera.parse_frame_spec([1, 2])
+    # `submit --frames ""` renders the scene's timeline; as a spec to parse, "" is refused.
+    with pytest.raises(tessera.SceneError, match=r"^--frames: frame spec is empty \(expected e"):
+        tessera.parse_frame_spec("", tessera_binary=binary)
+
+
+def test_a_frame_past_the_masters_limit_is_refused_by_the_master(farm, farm_processes, tmp_path,
+                                                                 source_dir):
+    """2147483647 reads as a frame; the master refuses it naming the field and its bound."""
+    scene = os.path.join(source_dir, "scenes", "motion-blur.txtpb")
+    with pytest.raises(errors.InvalidArgumentError, match=r"spec\.frames\[0\]: 2147483647 is "
+                                                          r"outside \[-\d+, \d+\]"):
+        farm.submit(scene, output="limit.####.exr", frames="2147483647")
+    cli = farm_processes.tessera("submit", scene, "-o", "limit.####.exr", "--frames", "2147483647")
+    assert cli.returncode != 0
+    assert re.search(r"spec\.frames\[0\]: 2147483647 is outside", cli.stdout + cli.stderr)
 
 
 def test_the_documented_example_runs(farm_processes, tmp_path, source_dir):

@@ -62,7 +62,21 @@ SqliteJobStore::SqliteJobStore(const std::filesystem::path& path, Options option
     throw StoreError("cannot open job store " + path.string() + ": " + message);
   }
   sqlite3_busy_timeout(db_, 5000);
-  exec("PRAGMA journal_mode=WAL");
+  // Exclusive: the store takes the file's lock once and keeps it, so a transaction makes no
+  // lock calls and the WAL index lives in memory instead of a shared -shm file; per result that
+  // saves several system calls, which cost the most on a virtual machine. A second process
+  // (another master on the same data directory) cannot open the store meanwhile.
+  if (options_.exclusiveLock) exec("PRAGMA locking_mode=EXCLUSIVE");
+  try {
+    exec("PRAGMA journal_mode=WAL");
+  } catch (const StoreError& error) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    if (std::string(error.what()).find("locked") == std::string::npos) throw;
+    throw StoreError("cannot open job store " + path.string() +
+                     ": it is locked by another process (is another master using this data "
+                     "directory?)");
+  }
   // NORMAL in WAL mode survives a killed master; only an OS crash or power loss can drop the last
   // commits. A commit that inserts a job is fsynced (see apply), so no job id that a client was
   // given can be handed out again.
@@ -98,6 +112,9 @@ SqliteJobStore::SqliteJobStore(const std::filesystem::path& path, Options option
   // By id range (the primary key), not by job_id, which has no index.
   deleteTasks_ = prepare("DELETE FROM tasks WHERE id BETWEEN ? AND ? AND job_id=?");
   deleteJobLeases_ = prepare("DELETE FROM leases WHERE job_id=?");
+  // Prepared once: parsing them anew for every commit cost more than a task's update.
+  begin_ = prepare("BEGIN");
+  commit_ = prepare("COMMIT");
 }
 
 SqliteJobStore::~SqliteJobStore() {
@@ -106,8 +123,9 @@ SqliteJobStore::~SqliteJobStore() {
   } catch (const StoreError&) {
     // Nothing to do in a destructor; what was not committed is re-done after a restart.
   }
-  for (auto* statement : {insertJob_, updateJob_, updateJobPriority_, insertTask_, updateTask_,
-                          insertLease_, deleteLease_, deleteJob_, deleteTasks_, deleteJobLeases_})
+  for (auto* statement :
+       {insertJob_, updateJob_, updateJobPriority_, insertTask_, updateTask_, insertLease_,
+        deleteLease_, deleteJob_, deleteTasks_, deleteJobLeases_, begin_, commit_})
     sqlite3_finalize(statement);
   sqlite3_close(db_);
 }
@@ -231,10 +249,10 @@ void SqliteJobStore::lead(std::unique_lock<std::mutex>& lock) {
 void SqliteJobStore::apply(std::vector<Write>& writes, bool fsync) {
   if (writes.empty()) return;
   if (fsync) exec("PRAGMA synchronous=FULL");  // this commit syncs the WAL, and all before it
-  exec("BEGIN");
+  step(begin_, "begin a transaction");
   try {
     for (auto& write : writes) write();
-    exec("COMMIT");
+    step(commit_, "commit");
   } catch (const StoreError&) {
     if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     if (fsync) sqlite3_exec(db_, "PRAGMA synchronous=NORMAL", nullptr, nullptr, nullptr);

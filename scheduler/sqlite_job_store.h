@@ -28,6 +28,9 @@ class SqliteJobStore final : public JobStore {
     // spent only while the load that filled the last commit lasts or just after it stopped.
     // Zero: a sync commits what has ended when it leads (for comparison in benchmarks).
     std::chrono::microseconds gatherLimit{500};
+    // Hold the database's file lock from opening to closing (SQLite's exclusive locking mode).
+    // False: lock per transaction, so another process may read the store meanwhile.
+    bool exclusiveLock = true;
   };
   // Opens or creates the database; ":memory:" for a throwaway store. Throws StoreError.
   explicit SqliteJobStore(const std::filesystem::path& path) : SqliteJobStore(path, Options{}) {}
@@ -77,6 +80,8 @@ class SqliteJobStore final : public JobStore {
   sqlite3_stmt* deleteJob_ = nullptr;
   sqlite3_stmt* deleteTasks_ = nullptr;
   sqlite3_stmt* deleteJobLeases_ = nullptr;
+  sqlite3_stmt* begin_ = nullptr;
+  sqlite3_stmt* commit_ = nullptr;
 
   std::mutex pendingMutex_;  // guards the queue and the commit bookkeeping below
   std::vector<Write> pending_;

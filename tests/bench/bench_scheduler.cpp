@@ -82,8 +82,9 @@ BENCHMARK(BM_LeaseAndComplete)
 
 // state.range(0): threads completing concurrently, as the master's upload handlers do.
 // state.range(1): 0 = no store, 1 = SQLite (WAL, on disk) where a sync commits whatever has
-// ended when its turn comes, 2 = SQLite where the leading sync gathers the next group first
-// (the default). 1000 workers split between the threads.
+// ended when its turn comes, 2 = SQLite where the leading sync gathers the next group first,
+// locking the file per transaction, 3 = the same holding the file's lock throughout (the
+// default). 1000 workers split between the threads.
 void BM_ConcurrentCompletions(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const int storeKind = static_cast<int>(state.range(1));
@@ -96,8 +97,11 @@ void BM_ConcurrentCompletions(benchmark::State& state) {
   std::unique_ptr<SqliteJobStore> store;
   if (storeKind > 0)
     store = std::make_unique<SqliteJobStore>(
-        directory / "jobs.db", SqliteJobStore::Options{.gatherLimit = std::chrono::microseconds(
-                                                           storeKind == 2 ? 500 : 0)});
+        directory / "jobs.db",
+        SqliteJobStore::Options{
+            .gatherLimit = std::chrono::microseconds(storeKind >= 2 ? 500 : 0),
+            .exclusiveLock = storeKind == 3,
+        });
   // Destroyed before the store, which it hands its last leases to.
   auto scheduler = std::make_unique<Scheduler>(clock, store.get());
   for (int j = 0; j < 4; ++j) scheduler->submit(bigJob(8));
@@ -148,7 +152,7 @@ void BM_ConcurrentCompletions(benchmark::State& state) {
 }
 
 BENCHMARK(BM_ConcurrentCompletions)
-    ->ArgsProduct({{1, 4, 16, 64}, {0, 1, 2}})
+    ->ArgsProduct({{1, 4, 16, 64}, {0, 1, 2, 3}})
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 
+#include "crash_copy.h"
 #include "scheduler/manual_clock.h"
 #include "scheduler/scheduler.h"
 #include "scratch_store_test.h"
@@ -150,15 +151,13 @@ TEST_F(RestartTest, LeasesAreStoredByTheFlushIfStillHeldAndResultsAreCommittedAt
   auto first = scheduler.lease("w");
   auto second = scheduler.lease("w");
   {
-    SqliteJobStore reader(database());  // what a restart after a crash right now would see
-    const StoredState seen = reader.load();
+    const StoredState seen = testing::loadCrashCopy(database());
     EXPECT_TRUE(seen.leases.empty());
     ASSERT_EQ(seen.tasks.size(), 13u);
   }
   scheduler.complete(first->lease.id);
   {
-    SqliteJobStore reader(database());
-    const StoredState seen = reader.load();
+    const StoredState seen = testing::loadCrashCopy(database());
     EXPECT_TRUE(seen.leases.empty());  // a lease that ended before the flush is never written
     EXPECT_EQ(seen.tasks[first->task.id - 1].state, TaskState::Done);
     EXPECT_EQ(seen.tasks[second->task.id - 1].state, TaskState::Ready);
@@ -166,17 +165,32 @@ TEST_F(RestartTest, LeasesAreStoredByTheFlushIfStillHeldAndResultsAreCommittedAt
   auto third = scheduler.lease("w");
   scheduler.expireLeases();  // the master's periodic flush stores the leases still held
   {
-    SqliteJobStore reader(database());
-    const StoredState seen = reader.load();
+    const StoredState seen = testing::loadCrashCopy(database());
     ASSERT_EQ(seen.leases.size(), 2u);
     EXPECT_EQ(seen.tasks[second->task.id - 1].state, TaskState::Leased);
     EXPECT_EQ(seen.tasks[third->task.id - 1].state, TaskState::Leased);
   }
   scheduler.complete(second->lease.id);  // a stored lease is deleted with its completion
-  SqliteJobStore reader(database());
-  const StoredState seen = reader.load();
+  const StoredState seen = testing::loadCrashCopy(database());
   ASSERT_EQ(seen.leases.size(), 1u);
   EXPECT_EQ(seen.leases[0].id, third->lease.id);
+}
+
+// The store keeps its file locked while open, so a second master on the same data directory is
+// refused with a clear error instead of both writing the same jobs.
+TEST_F(RestartTest, ASecondStoreOnAnOpenDatabaseIsRefused) {
+  SqliteJobStore store(database());
+  store.updateJobPriority("j-1", 2);
+  store.sync();
+  try {
+    SqliteJobStore second(database());
+    FAIL() << "a second store opened a locked database";
+  } catch (const StoreError& error) {
+    EXPECT_NE(std::string(error.what()).find(database().string()), std::string::npos)
+        << error.what();
+    EXPECT_NE(std::string(error.what()).find("locked by another process"), std::string::npos)
+        << error.what();
+  }
 }
 
 }  // namespace

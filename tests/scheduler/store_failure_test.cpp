@@ -14,6 +14,7 @@
 #include <map>
 #include <set>
 
+#include "crash_copy.h"
 #include "scheduler/manual_clock.h"
 #include "scheduler/scheduler.h"
 #include "scheduler/sqlite_job_store.h"
@@ -82,9 +83,8 @@ int fillTheDiskThenFreeIt(const std::filesystem::path& database) {
   }
   acknowledged.insert(more->task.id);
 
-  SqliteJobStore reopened(database);
   std::map<TaskId, TaskState> states;
-  for (const Task& task : reopened.load().tasks) states[task.id] = task.state;
+  for (const Task& task : testing::loadCrashCopy(database).tasks) states[task.id] = task.state;
   for (TaskId task : acknowledged)
     if (states[task] != TaskState::Done) return kLostAfterRestart;
   for (TaskId task : refused)

@@ -10,7 +10,8 @@ namespace tessera::scheduler {
 // (never falls back to a weaker one).
 std::string secureRandomBytes(size_t bytes);
 
-// The same, as lower-case hex (2 * `bytes` characters).
+// Random bytes as lower-case hex (2 * `bytes` characters), for identifiers: drawn from the same
+// generator through a buffer that a forked child never inherits.
 std::string secureRandomHex(size_t bytes);
 
 }  // namespace tessera::scheduler

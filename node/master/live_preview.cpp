@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <stdexcept>
 
 #include "renderer/image_io/exr_memory.h"
 #include "renderer/image_io/png_preview.h"
 #include "renderer/image_io/quantize.h"
+#include "scheduler/frame_assembler.h"
+#include "scheduler/sample_pass_merge.h"
 
 namespace tessera::node {
 namespace {
@@ -20,6 +24,36 @@ int firstOutput(int source, double scale) {
   return static_cast<int>(std::ceil(source * scale - 0.5));
 }
 
+// The tile as the assembled frame will show it so far: its spooled passes merged by sample
+// count, as the assembler merges them. A pass not spooled (any more), damaged, or not matching
+// the tile's first usable pass is left out; nullopt when none is usable.
+std::optional<ExrImage> mergedPasses(const scheduler::TileSpool& spool, const std::string& jobId,
+                                     const std::vector<scheduler::Task>& passes) {
+  std::vector<ExrImage> decoded;
+  std::vector<uint32_t> samples;
+  for (const scheduler::Task& pass : passes) {
+    try {
+      ExrImage image = decodeExr(spool.read(jobId, pass.id));
+      if (!decoded.empty() && image.origin != decoded.front().origin) continue;
+      decoded.push_back(std::move(image));
+      samples.push_back(std::max(pass.sampleEnd - pass.sampleStart, 1u));
+    } catch (const std::exception&) {
+    }
+  }
+  if (decoded.size() <= 1)
+    return decoded.empty() ? std::nullopt : std::optional<ExrImage>(std::move(decoded.front()));
+  std::vector<scheduler::TilePass> weighted;
+  for (size_t i = 0; i < decoded.size(); ++i) weighted.push_back({&decoded[i].image, samples[i]});
+  try {
+    ExrImage result;
+    result.origin = decoded.front().origin;
+    result.image = scheduler::mergeSamplePasses(weighted);
+    return result;
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;  // passes of different sizes or channels: the assembly redoes them
+  }
+}
+
 }  // namespace
 
 std::string livePreviewPng(const scheduler::TileSpool& spool, const scheduler::JobRecord& job,
@@ -32,20 +66,16 @@ std::string livePreviewPng(const scheduler::TileSpool& spool, const scheduler::J
   out.channels = 3;
   out.pixels.assign(static_cast<size_t>(out.width) * out.height * 3, 0);
   const DisplayMapping mapping;
-  for (const scheduler::Task& tile : doneTiles) {
-    ExrImage decoded;
-    try {
-      decoded = decodeExr(spool.read(job.id, tile.id));
-    } catch (const std::exception&) {
-      continue;  // not spooled (any more) or damaged: shown black
-    }
-    const ImageBuffer& image = decoded.image;
+  for (const std::vector<scheduler::Task>& passes : scheduler::samplePassesByTile(doneTiles)) {
+    const std::optional<ExrImage> merged = mergedPasses(spool, job.id, passes);
+    if (!merged) continue;  // nothing usable spooled: shown black
+    const ImageBuffer& image = merged->image;
     int rgb[3] = {channelIndex(image.channels, "R"), channelIndex(image.channels, "G"),
                   channelIndex(image.channels, "B")};
     if (rgb[0] < 0) continue;
     for (int& c : rgb)
       if (c < 0) c = rgb[0];  // a single-channel image shows grey
-    const int x0 = decoded.origin.x, y0 = decoded.origin.y;
+    const int x0 = merged->origin.x, y0 = merged->origin.y;
     for (int oy = std::max(0, firstOutput(y0, scale));
          oy < std::min(out.height, firstOutput(y0 + image.height, scale)); ++oy) {
       const int sy = std::clamp(static_cast<int>((oy + 0.5) / scale) - y0, 0, image.height - 1);

@@ -1,7 +1,8 @@
 #pragma once
 // A PNG of a frame while it renders: the tiles accepted so far, read back from the spool and
 // placed in a frame-shaped image at most `maxSide` pixels on its longer side, the tiles still
-// to come left black. The web monitor shows it so a person sees the frame fill in.
+// to come left black; an adaptive tile's sample passes so far are merged by sample count, as in
+// the assembled frame. The web monitor shows it so a person sees the frame fill in.
 #include <string>
 #include <vector>
 

@@ -74,6 +74,20 @@ uint8_t level(float linear) {
   return static_cast<uint8_t>(std::lround(displayEncode(linear, DisplayMapping{}) * 255.0f));
 }
 
+scheduler::Task tileTask(scheduler::TaskId id, int x0, int y0, uint32_t sampleStart = 0,
+                         uint32_t sampleEnd = 16) {
+  scheduler::Task task;
+  task.id = id;
+  task.x0 = x0;
+  task.y0 = y0;
+  task.x1 = x0 + 32;
+  task.y1 = y0 + 32;
+  task.sampleStart = sampleStart;
+  task.sampleEnd = sampleEnd;
+  task.state = scheduler::TaskState::Done;
+  return task;
+}
+
 TEST(WebMonitor, ALivePreviewPlacesEachSpooledTileAndLeavesTheMissingOnesBlack) {
   const auto root = testing::scratch("preview");
   scheduler::TileSpool spool(root / "spool");
@@ -83,10 +97,8 @@ TEST(WebMonitor, ALivePreviewPlacesEachSpooledTileAndLeavesTheMissingOnesBlack) 
   job.height = 48;
   spool.write(job.id, 1, solidTile(32, 32, 0.5f, 0.5f, 0.5f, 0, 0));
   spool.write(job.id, 2, solidTile(32, 32, 1.0f, 0.0f, 0.25f, 32, 16));
-  std::vector<scheduler::Task> done(3);
-  done[0].id = 1;
-  done[1].id = 2;
-  done[2].id = 3;  // finished, but its file is gone: left black
+  std::vector<scheduler::Task> done{tileTask(1, 0, 0), tileTask(2, 32, 16),
+                                    tileTask(3, 0, 32)};  // finished, but its file is gone: black
 
   const Rgb8 full = decodePng(livePreviewPng(spool, job, done, 480));
   ASSERT_EQ(full.width, 64u);
@@ -108,6 +120,34 @@ TEST(WebMonitor, ALivePreviewPlacesEachSpooledTileAndLeavesTheMissingOnesBlack) 
   EXPECT_EQ(half.at(16, 8)[0], level(1.0f));
   EXPECT_EQ(half.at(16, 7)[0], 0);
   EXPECT_EQ(half.at(15, 16)[0], 0);
+  std::filesystem::remove_all(root);
+}
+
+// An adaptive tile's passes are merged by sample count, as in the assembled frame; showing only
+// its latest pass would show a noisier, differently weighted tile.
+TEST(WebMonitor, ALivePreviewShowsATilesSamplePassesMerged) {
+  const auto root = testing::scratch("preview-passes");
+  scheduler::TileSpool spool(root / "spool");
+  scheduler::JobRecord job;
+  job.id = "j-1";
+  job.width = 64;
+  job.height = 32;
+  spool.write(job.id, 1, solidTile(32, 32, 0.25f, 0.75f, 0.0f, 0, 0));  // samples 0-4
+  spool.write(job.id, 2, solidTile(32, 32, 0.625f, 0.5f, 1.0f, 0, 0));  // samples 4-16
+  spool.write(job.id, 3, solidTile(32, 32, 0.25f, 0.25f, 0.25f, 32, 0));
+  const std::vector<scheduler::Task> done{tileTask(1, 0, 0, 0, 4), tileTask(2, 0, 0, 4, 16),
+                                          tileTask(3, 32, 0)};
+  const Rgb8 preview = decodePng(livePreviewPng(spool, job, done, 480));
+  ASSERT_EQ(preview.width, 64u);
+  // (4 x 0.25 + 12 x 0.625) / 16, (4 x 0.75 + 12 x 0.5) / 16, 12 / 16: exact in binary.
+  EXPECT_EQ(preview.at(10, 10)[0], level(0.53125f));
+  EXPECT_EQ(preview.at(10, 10)[1], level(0.5625f));
+  EXPECT_EQ(preview.at(10, 10)[2], level(0.75f));
+  EXPECT_EQ(preview.at(40, 10)[0], level(0.25f)) << "a tile of one pass is shown as it is";
+
+  // Listed in any order, the passes merge the same way.
+  const std::vector<scheduler::Task> reversed{done[2], done[1], done[0]};
+  EXPECT_EQ(decodePng(livePreviewPng(spool, job, reversed, 480)).pixels, preview.pixels);
   std::filesystem::remove_all(root);
 }
 

@@ -297,7 +297,9 @@ std::string describeStatus(const v1::JobStatus& status) {
   if (status.sample_passes() > 0)
     line += fmt::format(", {}/{} adaptive sample passes", status.sample_passes_done(),
                         status.sample_passes());
-  if (status.eta_seconds() > 0) line += fmt::format(", ETA {:.0f} s", status.eta_seconds());
+  // The ETA is the tile rate since the first lease, so a paused job's only grows; PAUSED says it.
+  if (status.eta_seconds() > 0 && status.state() != v1::JOB_PAUSED)
+    line += fmt::format(", ETA {:.0f} s", status.eta_seconds());
   for (const auto& solve : status.radiosity()) {
     if (solve.done()) continue;
     line += fmt::format("; radiosity (frames {}-{}): round {}, unshot {:.3g}% (stops at {:.3g}%)",

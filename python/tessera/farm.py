@@ -57,12 +57,25 @@ def file_hash(path):
 
 
 def describe(status):
-    """One line for a JobStatus: "j-3 'shot' RUNNING 120/480 tiles, 2/12 frames, ETA 31 s"."""
+    """One line for a JobStatus, as `tessera status` and `watch` print it (describeStatus in
+    node/cli/farm_client.cpp): "j-3 'shot' RUNNING 120/480 tiles, 2/12 frames, ETA 31 s", with
+    the adaptive sample passes, each radiosity solve still running, and the job's error."""
     line = (f"{status.job_id} '{status.name}' {farm_pb2.JobState.Name(status.state)[4:]} "
             f"{status.tiles_done}/{status.tiles_total} tiles, "
             f"{status.frames_done}/{status.frame_count} frames")
-    if status.eta_seconds > 0:
+    if status.sample_passes > 0:
+        line += f", {status.sample_passes_done}/{status.sample_passes} adaptive sample passes"
+    # The ETA is the tile rate since the first lease, so a paused job's only grows.
+    if status.eta_seconds > 0 and status.state != farm_pb2.JOB_PAUSED:
         line += f", ETA {status.eta_seconds:.0f} s"
+    for solve in status.radiosity:
+        if solve.done:
+            continue
+        line += (f"; radiosity (frames {solve.first_frame}-{solve.last_frame}): round "
+                 f"{solve.rounds}, unshot {100.0 * solve.unshot_fraction:.3g}% (stops at "
+                 f"{100.0 * solve.threshold:.3g}%)")
+        if solve.rounds_left_estimate >= 0:
+            line += f", ~{solve.rounds_left_estimate:.0f} rounds left"
     if status.error:
         line += ": " + status.error
     return line

@@ -654,3 +654,61 @@ def test_watch_gives_up_on_a_silent_master():
             assert [e.state for e in events] == [farm_pb2.JOB_RUNNING]
     finally:
         server.stop(0)
+
+
+class StatusMaster(farm_pb2_grpc.JobServiceServicer):
+    """Answers GetJob with the status it is given."""
+
+    status = None
+
+    def GetJob(self, request, context):
+        return farm_pb2.GetJobResponse(status=self.status)
+
+
+def test_describe_prints_the_line_tessera_status_prints():
+    """Every part of the line: adaptive passes, the ETA (none while paused: it only grows then),
+    radiosity solves still running, the error."""
+    base = dict(job_id="j-7", name="shot.txtpb", tiles_total=480, tiles_done=120, frame_count=12,
+                frames_done=2, eta_seconds=31.4)
+    solving = farm_pb2.RadiositySolveStatus(first_frame=0, last_frame=11, rounds=3,
+                                            unshot_fraction=0.01234, threshold=0.001,
+                                            rounds_left_estimate=5.6)
+    statuses = {
+        "running": farm_pb2.JobStatus(state=farm_pb2.JOB_RUNNING, **base),
+        "paused": farm_pb2.JobStatus(state=farm_pb2.JOB_PAUSED, **base),
+        "adaptive": farm_pb2.JobStatus(state=farm_pb2.JOB_RUNNING, sample_passes=4,
+                                       sample_passes_done=1, **base),
+        "radiosity": farm_pb2.JobStatus(
+            state=farm_pb2.JOB_RUNNING,
+            radiosity=[solving, farm_pb2.RadiositySolveStatus(done=True, first_frame=12)],
+            **base),
+        "unknown rounds": farm_pb2.JobStatus(
+            state=farm_pb2.JOB_QUEUED, radiosity=[farm_pb2.RadiositySolveStatus(
+                rounds_left_estimate=-1, threshold=0.002)], **dict(base, eta_seconds=-1)),
+        "failed": farm_pb2.JobStatus(state=farm_pb2.JOB_FAILED, error="task 4 failed 4 times",
+                                     **base),
+    }
+    server = grpc.server(futures.ThreadPoolExecutor(max_workers=2))
+    master = StatusMaster()
+    farm_pb2_grpc.add_JobServiceServicer_to_server(master, server)
+    port = server.add_insecure_port("127.0.0.1:0")
+    server.start()
+    lines = {}
+    try:
+        for case, status in statuses.items():
+            master.status = status
+            cli = subprocess.run([os.environ["TESSERA_BINARY"], "status", "j-7", "--master",
+                                  f"127.0.0.1:{port}"], capture_output=True, text=True,
+                                 env=dict(os.environ, TESSERA_CLIENT_TOKEN="token"), timeout=60)
+            assert cli.returncode == 0, cli.stdout + cli.stderr
+            lines[case] = tessera.describe(status)
+            assert cli.stdout == lines[case] + "\n", case
+    finally:
+        server.stop(0)
+    assert lines["running"] == "j-7 'shot.txtpb' RUNNING 120/480 tiles, 2/12 frames, ETA 31 s"
+    assert lines["paused"] == "j-7 'shot.txtpb' PAUSED 120/480 tiles, 2/12 frames"
+    assert "1/4 adaptive sample passes, ETA 31 s" in lines["adaptive"]
+    assert lines["radiosity"].endswith(
+        "; radiosity (frames 0-11): round 3, unshot 1.23% (stops at 0.1%), ~6 rounds left")
+    assert lines["unknown rounds"].endswith("round 0, unshot 0% (stops at 0.2%)")
+    assert lines["failed"].endswith(": task 4 failed 4 times")

@@ -208,6 +208,9 @@ void printFetchReport(const FetchReport& report) {
   std::fflush(stdout);
 }
 
+const CLI::Validator kFetchDirectory(
+    [](const std::string& directory) { return fetchDirectoryProblem(directory); }, "DIR");
+
 void registerFetch(CLI::App& app, int& exitCode) {
   auto args = std::make_shared<ClientArgs>();
   auto jobId = std::make_shared<std::string>();
@@ -217,7 +220,8 @@ void registerFetch(CLI::App& app, int& exitCode) {
   addClientOptions(cmd, *args);
   cmd->add_option("job", *jobId, "Job id")->required();
   cmd->add_option("-o,--output", *directory, "Directory to write them into (their output paths)")
-      ->required();
+      ->required()
+      ->check(kFetchDirectory);
   cmd->callback([args, jobId, directory, &exitCode] {
     FarmClient client = makeClient(*args);
     printFetchReport(fetchJobOutputs(client, *jobId, *directory));
@@ -272,7 +276,8 @@ void registerSubmit(CLI::App& app, int& exitCode) {
   cmd->add_flag("--json", args->json, "With --watch: every event as one line of JSON (JobStatus)");
   cmd->add_flag("--no-preview", args->noPreview, "Do not write PNG previews");
   cmd->add_option("--fetch", args->fetch,
-                  "With --watch: copy the finished frames and previews into this directory");
+                  "With --watch: copy the finished frames and previews into this directory")
+      ->check(kFetchDirectory);
   cmd->add_option("--radiosity-snapshots", args->radiositySnapshots,
                   "Directory under the master's output root for the radiosity view after every "
                   "merged round (EXR and PNG)");

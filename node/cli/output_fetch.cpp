@@ -42,6 +42,20 @@ bool presentWithHash(const std::filesystem::path& file, const v1::OutputFile& ex
 
 }  // namespace
 
+std::string fetchDirectoryProblem(const std::filesystem::path& directory) {
+  std::error_code error;
+  for (std::filesystem::path p = std::filesystem::absolute(directory, error).lexically_normal();
+       !p.empty(); p = p.parent_path()) {
+    const std::filesystem::file_status status = std::filesystem::status(p, error);
+    if (std::filesystem::exists(status))
+      return std::filesystem::is_directory(status)
+                 ? ""
+                 : fmt::format("'{}' is not a directory", p.string());
+    if (p == p.parent_path()) break;
+  }
+  return "";
+}
+
 FetchReport fetchJobOutputs(FarmClient& client, const std::string& jobId,
                             const std::filesystem::path& directory,
                             const std::function<void(const std::string&)>& progress) {

@@ -19,6 +19,11 @@ struct FetchReport {
   uint64_t chunks = 0;
 };
 
+// Why frames cannot be written beneath `directory` ("'a/b' is not a directory", naming the file
+// in the way), or "" when it is a directory or can be made one. Checked before a job is watched
+// to its end, so that a typo costs no render.
+std::string fetchDirectoryProblem(const std::filesystem::path& directory);
+
 // Throws FarmCallError from the master, std::runtime_error naming the file when a download
 // does not match its hash twice or cannot be written.
 FetchReport fetchJobOutputs(FarmClient& client, const std::string& jobId,

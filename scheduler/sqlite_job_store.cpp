@@ -188,7 +188,10 @@ void SqliteJobStore::endBatchLocked() {
   if (pending_.size() == endedWrites_) return;
   endedWrites_ = pending_.size();
   ++endedBatches_;
-  if (leaderGathering_) batchEnded_.notify_one();
+  // Only the batch that completes the group wakes the gathering leader: waking it for each one
+  // cost a context switch per result.
+  if (leaderGathering_ && endedBatches_ - durableBatches_ >= lastGroupBatches_)
+    batchEnded_.notify_one();
 }
 
 void SqliteJobStore::sync() {

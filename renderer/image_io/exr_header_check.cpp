@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -115,7 +116,10 @@ int64_t valueBytes(Imf::IStream& in, const std::string& type, int size,
     in.read(reinterpret_cast<char*>(dimensions), sizeof dimensions);
     const auto width = static_cast<uint32_t>(littleEndian(dimensions));
     const auto height = static_cast<uint32_t>(littleEndian(dimensions + 4));
-    return 8 + 4 * static_cast<int64_t>(width) * height;
+    // Two 32-bit sizes can claim up to 2^66 bytes: saturate instead of overflowing.
+    const uint64_t pixels = static_cast<uint64_t>(width) * height;
+    constexpr int64_t kMost = std::numeric_limits<int64_t>::max();
+    return pixels > (kMost - 8) / 4 ? kMost : 8 + 4 * static_cast<int64_t>(pixels);
   }
   return -1;
 }

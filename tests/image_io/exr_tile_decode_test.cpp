@@ -152,6 +152,29 @@ TEST(ExrTileDecodeTest, AnAttributeWhoseSizeFieldDisagreesWithItsValueIsRefused)
       << refusal(good, expectTile(0, 0, 24, 16));
 }
 
+// Found by fuzz_exr_tile: a preview attribute's 32-bit width and height multiplied past 64 bits
+// (undefined behaviour: gcc's build refused it saying the value takes "-34359738356" bytes).
+TEST(ExrTileDecodeTest, APreviewClaimingMoreThan64BitsOfPixelsIsRefused) {
+  const std::string good = encodeExr(testing::randomImage(24, 16, kRgba), {0, 0}).bytes;
+  auto withPreview = [&good](uint32_t width, uint32_t height) {
+    std::string attribute("preview\0preview\0", 16);
+    const uint32_t fields[] = {16, width, height, 0, 0};  // size field, then the value
+    for (uint32_t field : fields)
+      for (int shift = 0; shift < 32; shift += 8) attribute += static_cast<char>(field >> shift);
+    return good.substr(0, 8) + attribute + good.substr(8);
+  };
+  EXPECT_EQ(refusal(withPreview(0xffffffff, 0xffffffff), expectTile(0, 0, 24, 16)),
+            "EXR tile: header attribute 'preview' of type preview claims 16 bytes but its value "
+            "takes at least 9223372036854775807 (damaged)");
+  EXPECT_EQ(refusal(withPreview(65536, 65536), expectTile(0, 0, 24, 16)),
+            "EXR tile: header attribute 'preview' of type preview claims 16 bytes but its value "
+            "takes at least 17179869192 (damaged)");
+  // A preview whose pixels fill its size field passes the walk (the inserted bytes then move the
+  // pixel data away from the offsets the file records).
+  EXPECT_EQ(refusal(withPreview(1, 2), expectTile(0, 0, 24, 16)).find("header attribute"),
+            std::string::npos);
+}
+
 TEST(ExrTileDecodeTest, AnEmptyExpectationIsRefused) {
   ExrTileExpectation none = expectTile(0, 0, 24, 16);
   none.channels.clear();

@@ -20,10 +20,12 @@ seconds=${FUZZ_SECONDS:-$default_seconds}
 if [ "$seconds" -le 60 ]; then per_input=120; else per_input=30; fi
 targets=${*:-"fuzz_scene_text fuzz_obj_mtl fuzz_exr_tile fuzz_farm_requests"}
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# -O1 and line tables only: sanitizer reports keep file:line stacks, and each file compiles in
+# about 11 % less CPU than at -O2 -g (the build is most of a short run's cost; docs/RELIABILITY.md).
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DTESSERA_FUZZ=ON \
-  -DCMAKE_C_FLAGS="$sanitize -fsanitize=fuzzer-no-link" \
-  -DCMAKE_CXX_FLAGS="$sanitize -fsanitize=fuzzer-no-link" >/dev/null
+  -DCMAKE_CXX_COMPILER=clang++ -DTESSERA_FUZZ=ON \
+  -DCMAKE_CXX_FLAGS="$sanitize -fsanitize=fuzzer-no-link" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" >/dev/null
 # shellcheck disable=SC2086
 cmake --build build-fuzz -j "${JOBS:-2}" --target $targets
 status=0

@@ -202,10 +202,12 @@ void SqliteJobStore::sync() {
       durableChanged_.wait(lock);
       continue;
     }
-    lead(lock);
+    lead(lock);  // commits every batch ended so far, this one included
+    return;
   }
 }
 
+// Returns with `lock` released once the commit is done; throws StoreError with it held.
 void SqliteJobStore::lead(std::unique_lock<std::mutex>& lock) {
   committing_ = true;
   // The followers the last commit answered are usually on their way back with their next
@@ -242,10 +244,13 @@ void SqliteJobStore::lead(std::unique_lock<std::mutex>& lock) {
     throw StoreError(fmt::format("{} (is the disk of {} full?); {} changes kept to retry",
                                  error.what(), path_, batches));
   }
+  writes.clear();  // the queued writes' captures are freed outside the lock
   lock.lock();
   lastGroupBatches_ = upTo - durableBatches_;
   durableBatches_ = upTo;
   committing_ = false;
+  lock.unlock();
+  // After unlocking, so that the woken followers do not at once block on the mutex still held.
   durableChanged_.notify_all();
 }
 

@@ -76,13 +76,16 @@ JobRecord manyTiles() {
   return job;
 }
 
+// Killed twice: the second master starts from the WAL the first left (the store holds its lock
+// and keeps the WAL index in memory, so each restart rebuilds it from the file) and is killed
+// while acknowledging in turn.
 TEST_F(GroupCommitTest, EveryAcknowledgedTileSurvivesASigkillOfTheMaster) {
   {
     SqliteJobStore store(database());
     Scheduler scheduler(clock, &store);
     scheduler.submit(manyTiles());
   }
-  const auto acks = killAfterAcks(400, [&](int ackFd) {
+  auto master = [&](int ackFd) {
     SqliteJobStore store(database());
     Scheduler scheduler(clock, &store);
     scheduler.restore();
@@ -98,13 +101,18 @@ TEST_F(GroupCommitTest, EveryAcknowledgedTileSurvivesASigkillOfTheMaster) {
         }
       });
     for (auto& handler : handlers) handler.join();
-  });
-  ASSERT_GE(acks.size(), 400u);
+  };
+  std::vector<uint64_t> acks = killAfterAcks(300, master);
+  ASSERT_GE(acks.size(), 300u);
+  const std::vector<uint64_t> second = killAfterAcks(300, master);
+  ASSERT_GE(second.size(), 300u);
+  acks.insert(acks.end(), second.begin(), second.end());
   SqliteJobStore reopened(database());
   std::map<TaskId, TaskState> states;
   for (const Task& task : reopened.load().tasks) states[task.id] = task.state;
   for (uint64_t id : acks) EXPECT_EQ(states.at(id), TaskState::Done) << "acked tile " << id;
-  EXPECT_EQ(std::set<uint64_t>(acks.begin(), acks.end()).size(), acks.size());
+  EXPECT_EQ(std::set<uint64_t>(acks.begin(), acks.end()).size(), acks.size())
+      << "a tile acknowledged before a kill was rendered again after it";
 }
 
 TEST_F(GroupCommitTest, EveryAcknowledgedSubmitSurvivesASigkillAndNoJobIdIsReused) {

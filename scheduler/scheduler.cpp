@@ -189,7 +189,7 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
     if (isFinal(job.record.state) || job.record.state == v1::JOB_PAUSED) continue;
     if (job.blocklist.count(workerId) && !liftBlocklistIfEveryWorkerIsOnIt(job, now)) continue;
     promoteDelayed(job, now);
-    if (job.ready.empty()) continue;
+    if (job.ready.empty() || pickReady(job, workerId) == job.ready.end()) continue;
     // Fair share: fewest running tasks per unit of priority; earlier jobs win ties.
     if (!best || static_cast<uint64_t>(job.running) * best->record.priority <
                      static_cast<uint64_t>(best->running) * job.record.priority)
@@ -212,22 +212,50 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   return LeaseGrant{lease, task};
 }
 
-// The front of the ready queue, except that a worker gets the part of a radiosity round it
-// shot in the round before when that part is ready: a part holds the same patches in every
-// round of a split, so the worker has their form-factor rows cached.
+// The front of the ready queue, except for radiosity shooter parts. A part holds the same
+// patches in every round of a split, so the worker that shot it last has their form-factor rows
+// cached: a worker gets its own part when that is ready, and a worker that already holds a lease
+// of the job (its prefetching long poll) leaves parts that another worker shot last to that
+// worker while it is alive. Without that, a prefetching worker took both parts of a round in one
+// of three rounds and computed the other part's rows again. An idle worker takes any part, so a
+// part whose worker died is still shot. end() when there is nothing this worker should take now.
 std::deque<TaskId>::iterator Scheduler::pickReady(JobEntry& job, const std::string& workerId) {
   const auto front = job.ready.begin();
   if (tasks_.at(*front).kind != TaskKind::Radiosity) return front;
-  const auto part = job.radiosityPartOf.find(workerId);
-  if (part == job.radiosityPartOf.end()) return front;
+  const auto isShooter = [&](const Task& task) {
+    return isRadiosityTask(task) && radiosityInfo(task).shooter();
+  };
   constexpr int kMaxLooks = 64;
+  const auto own = job.radiosityPartOf.find(workerId);
+  if (own != job.radiosityPartOf.end()) {
+    int looks = 0;
+    for (auto it = front; it != job.ready.end() && looks < kMaxLooks; ++it, ++looks) {
+      const Task& task = tasks_.at(*it);
+      if (isShooter(task) && static_cast<int>(task.x1) == own->second) return it;
+    }
+  }
+  // Another worker that asked for work within a lease's time, so it is likely to come for it.
+  const int64_t now = clock_.nowMs();
+  const auto shotByAnother = [&](int part) {
+    for (const auto& [worker, shot] : job.radiosityPartOf) {
+      if (shot != part || worker == workerId) continue;
+      const auto seen = lastSeen_.find(worker);
+      if (seen != lastSeen_.end() && now - seen->second <= options_.leaseDurationMs) return true;
+    }
+    return false;
+  };
+  std::optional<bool> busy;  // this worker holds a lease of the job; looked up when needed
   int looks = 0;
   for (auto it = front; it != job.ready.end() && looks < kMaxLooks; ++it, ++looks) {
     const Task& task = tasks_.at(*it);
-    if (isRadiosityTask(task) && radiosityInfo(task).shooter() && task.x1 == part->second)
-      return it;
+    if (!isShooter(task) || !shotByAnother(static_cast<int>(task.x1))) return it;
+    if (!busy)
+      busy = std::any_of(leases_.begin(), leases_.end(), [&](const auto& entry) {
+        return entry.second.workerId == workerId && entry.second.jobId == job.record.id;
+      });
+    if (!*busy) return it;
   }
-  return front;
+  return job.ready.end();
 }
 
 Lease Scheduler::grantLease(Task& task, JobEntry& job, const std::string& workerId, int64_t now) {

@@ -1,4 +1,5 @@
 // tessera: one binary, several roles (render, plan, master, worker, submit, ...).
+#include <spdlog/cfg/env.h>
 #include <spdlog/spdlog.h>
 
 #include <exception>
@@ -6,6 +7,8 @@
 #include "node/cli/commands.h"
 
 int main(int argc, char** argv) {
+  // SPDLOG_LEVEL=debug (or info, warn, ...) sets the log level, e.g. for a timeline of a farm run.
+  spdlog::cfg::load_env_levels();
   CLI::App app{"Tessera: a distributed ray tracing and radiosity render farm"};
   app.require_subcommand(1);
   int exitCode = 0;

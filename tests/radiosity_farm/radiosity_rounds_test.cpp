@@ -435,6 +435,42 @@ TEST_F(RadiosityRounds, AWorkerKeepsItsPartFromRoundToRound) {
   }
 }
 
+// A worker prefetches its next lease while it shoots. That second long poll must not take the
+// part another worker shot last (whose form-factor rows that worker holds), but an idle worker
+// takes any part, so the part of a worker that died is still shot.
+TEST_F(RadiosityRounds, APrefetchingWorkerLeavesTheOtherWorkersPartToIt) {
+  Farm farm(scratch("prefetch"));
+  farm.submit(cubeScene(), 2);
+  farm.prepare();
+  auto a = farm.lease("a");
+  auto b = farm.lease("b");
+  ASSERT_TRUE(a && b);
+  farm.deliver(*a, farm.shoot(*a));
+  farm.deliver(*b, farm.shoot(*b));
+  farm.merge();
+  a = farm.lease("a");
+  ASSERT_TRUE(a);
+  EXPECT_EQ(scheduler::radiosityInfo(a->task).part, 0);
+  EXPECT_FALSE(farm.lease("a")) << "a's prefetch took b's part";
+  b = farm.lease("b");
+  ASSERT_TRUE(b);
+  EXPECT_EQ(scheduler::radiosityInfo(b->task).part, 1);
+
+  // Next round "b" is gone: once "a" holds nothing it takes b's part as well.
+  farm.deliver(*a, farm.shoot(*a));
+  farm.deliver(*b, farm.shoot(*b));
+  farm.merge();
+  a = farm.lease("a");
+  ASSERT_TRUE(a);
+  EXPECT_EQ(scheduler::radiosityInfo(a->task).part, 0);
+  EXPECT_FALSE(farm.lease("a"));
+  farm.deliver(*a, farm.shoot(*a));
+  const auto stolen = farm.lease("a");
+  ASSERT_TRUE(stolen);
+  EXPECT_EQ(scheduler::radiosityInfo(stolen->task).part, 1);
+  EXPECT_EQ(scheduler::radiosityInfo(stolen->task).round, 2);
+}
+
 TEST_F(RadiosityRounds, RetriedJobKeepsItsGateAndCarriesOnTheSolve) {
   Farm farm(scratch("retry"));
   const std::string job = farm.submit(cubeScene(), 2);

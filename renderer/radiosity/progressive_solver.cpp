@@ -50,7 +50,8 @@ bool ProgressiveRounds::done() const {
 std::vector<int> ProgressiveRounds::nextShooters() const {
   if (done()) return {};
   const int64_t left = settings_.maxShots - progress_.shots;
-  const int count = static_cast<int>(std::min<int64_t>(settings_.shootersPerRound, left));
+  const int count =
+      static_cast<int>(std::min<int64_t>(shootersPerRound(settings_, mesh_.patches.size()), left));
   return chooseShooters(mesh_, progress_.state, count);
 }
 

@@ -1,5 +1,6 @@
 #include "renderer/radiosity/radiosity_settings.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "renderer/radiosity/radiosity_error.h"
@@ -34,12 +35,19 @@ void validate(const RadiositySettings& s) {
       std::isfinite(s.shootingThreshold) && s.shootingThreshold > 0.0 && s.shootingThreshold < 1.0,
       "shooting_threshold", "a fraction in (0, 1)", s.shootingThreshold);
   require(s.maxShots >= 1, "max_shots", ">= 1", static_cast<double>(s.maxShots));
-  require(s.shootersPerRound >= 1, "shooters_per_round", ">= 1", s.shootersPerRound);
+  require(s.shootersPerRound >= 0, "shooters_per_round", ">= 0 (0: from the patch count)",
+          s.shootersPerRound);
   require(std::isfinite(s.tolerance) && s.tolerance > 0.0, "tolerance", "a finite value > 0",
           s.tolerance);
   require(s.maxIterations >= 1, "max_iterations", ">= 1", s.maxIterations);
   require(s.maxMatrixPatches >= 1, "max_matrix_patches", ">= 1", s.maxMatrixPatches);
   require(s.maxPatches >= 1, "max_patches", ">= 1", static_cast<double>(s.maxPatches));
+}
+
+int shootersPerRound(const RadiositySettings& settings, size_t patches) {
+  if (settings.shootersPerRound > 0) return settings.shootersPerRound;
+  constexpr size_t kPatchesPerShooter = 32, kFewest = 16, kMost = 1024;
+  return static_cast<int>(std::clamp(patches / kPatchesPerShooter, kFewest, kMost));
 }
 
 std::string toString(FormFactorMethod method) {

@@ -36,8 +36,8 @@ struct RadiositySettings {
   // Progressive: cap on shots (a round of k shooters counts k).
   int64_t maxShots = 200000;
   // Progressive: shooters per round, computed independently and summed exactly (a farm splits
-  // a round into shooter tasks; 16 keeps two to a few workers busy at a small cost in shots).
-  int shootersPerRound = 16;
+  // a round into shooter tasks). 0 picks it from the patch count (shootersPerRound()).
+  int shootersPerRound = 0;
   // Gauss-Seidel: stop when the largest change of any B is below tolerance * (largest E).
   double tolerance = 1e-5;
   // Gauss-Seidel: cap on sweeps.
@@ -50,6 +50,13 @@ struct RadiositySettings {
   // Meshing refuses to produce more patches than this.
   int64_t maxPatches = int64_t{1} << 21;
 };
+
+// The shooters of each round for a mesh of `patches`: the setting, or when it is 0 about 1 in 32
+// patches, within [16, 1024]. Each round costs a pass over every patch (choosing, merging,
+// applying) and, on a farm, a round trip to the master; shooting 3% of the patches at once
+// costs about 3% more shots than one at a time (4,064 patches of the Cornell box: 11,040 shots
+// at 128 per round against 10,752 at 16) and makes rounds large enough to keep workers busy.
+int shootersPerRound(const RadiositySettings& settings, size_t patches);
 
 // Throws RadiosityError naming the first field out of range.
 void validate(const RadiositySettings& settings);

@@ -132,6 +132,35 @@ TEST(ShootingRound, SplittingRoundsGivesTheSameSolution) {
   EXPECT_NE(solutions[0].report.rounds, solutions[2].report.rounds);
 }
 
+// Unset, the round size follows the mesh: about 1 in 32 patches, within [16, 1024]; a value
+// the scene sets is kept.
+TEST(ShootingRound, RoundSizeFollowsThePatchCountUnlessSet) {
+  RadiositySettings s;
+  EXPECT_EQ(s.shootersPerRound, 0);
+  EXPECT_EQ(shootersPerRound(s, 10), 16);
+  EXPECT_EQ(shootersPerRound(s, 1016), 31);
+  EXPECT_EQ(shootersPerRound(s, 4064), 127);
+  EXPECT_EQ(shootersPerRound(s, 16256), 508);
+  EXPECT_EQ(shootersPerRound(s, 10'000'000), 1024);
+  s.shootersPerRound = 3;
+  EXPECT_EQ(shootersPerRound(s, 4064), 3);
+  s.shootersPerRound = -1;
+  EXPECT_THROW(validate(s), RadiosityError);
+
+  // A solve at the automatic size shoots rounds of that many patches and meets its threshold.
+  RadiositySettings automatic = roomSettings();
+  automatic.patchSize = 0.1;
+  automatic.shootersPerRound = 0;
+  const RadiositySolution solution = solveRadiosity(cornellLikeRoom(), automatic);
+  ASSERT_TRUE(solution.report.converged);
+  const int perRound = shootersPerRound(automatic, solution.patchCount());
+  ASSERT_GT(perRound, 16) << solution.patchCount() << " patches";
+  // No round shoots more than that, and rounds are larger than the 16 a fixed size gave.
+  EXPECT_GE(solution.report.rounds * perRound, solution.report.shots);
+  EXPECT_LT(solution.report.rounds, solution.report.shots / 16);
+  EXPECT_LE(solution.report.unshotFraction, automatic.shootingThreshold);
+}
+
 TEST(ShootingRound, SameSplitGivesTheSameBytes) {
   RadiositySettings s = roomSettings();
   s.patchSize = 0.5;

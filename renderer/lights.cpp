@@ -137,7 +137,9 @@ std::optional<LightSample> SphereLight::sample(const Vec3& p, const Vec3&, float
   Vec3 d = centre_ - p;
   float dist2 = d.length2();
   float r2 = radius_ * radius_;
-  if (dist2 <= r2) return std::nullopt;  // inside the light: its surface faces away
+  // Inside the light its surface faces away, and a point on it (a hit on an emissive sphere,
+  // whose rounded distance may fall either side of the radius) cannot see the convex surface.
+  if (dist2 <= r2 * (1 + 1e-3f)) return std::nullopt;
   float dist = std::sqrt(dist2);
   float sin2Max = r2 / dist2;
   float cosMax = std::sqrt(std::max(0.0f, 1 - sin2Max));
@@ -236,6 +238,11 @@ std::optional<PlanarShape> parallelogramOf(const PlanarShape& first, const Plana
   if (!(quad.area > 0)) return std::nullopt;
   quad.normal = first.normal;
   return quad;
+}
+
+bool emissiveStaticSphere(const SceneObject& rec, const MaterialTable& materials) {
+  return rec.kind == SceneObject::Kind::kSphere && !rec.moving && rec.radius > 0 &&
+         materials.materials[rec.material].isEmissive();
 }
 
 std::vector<MeshEmitter> meshEmitters(const SceneObject& rec, const MaterialTable& materials) {
@@ -386,6 +393,16 @@ SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTa
                                                        e.triangles * zonesPerTriangle));
       out.areaLights++;
     }
+  }
+  // An emissive static sphere among the scene's objects is a sphere light: without one, only a
+  // path tracer's BSDF rays that happen to hit it would carry its light.
+  for (int oi = 0; oi < scene.objects_size(); ++oi) {
+    auto& rec = objects[oi];
+    if (!emissiveStaticSphere(rec, materials)) continue;
+    rec.emittersSampled = true;
+    out.lights.push_back(std::make_unique<SphereLight>(rec.centre, rec.radius,
+                                                       materials.materials[rec.material].emission));
+    out.areaLights++;
   }
   float acc = 0;
   for (const auto& l : out.lights) {

@@ -91,6 +91,9 @@ struct MeshEmitter {
 };
 std::vector<MeshEmitter> meshEmitters(const SceneObject& mesh, const MaterialTable& materials);
 
+// A scene sphere that does not move and emits: the renderer samples it as a sphere light.
+bool emissiveStaticSphere(const SceneObject& object, const MaterialTable& materials);
+
 class AreaLight final : public Light {
  public:
   // `zones` is rounded to a square grid over the shape's unit square.

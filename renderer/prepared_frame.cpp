@@ -188,6 +188,9 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
     hit.ns = nsObj;
   }
   hit.frontFace = ray.direction.dot(hit.ng) < 0;
+  // A sphere light samples its outside only (SphereLight::sample gives nothing from within), so
+  // the inside of a two-sided emitting sphere is lit by the rays that hit it.
+  if (o.kind == SceneObject::Kind::kSphere && !hit.frontFace) hit.emitterSampled = false;
   return hit;
 }
 

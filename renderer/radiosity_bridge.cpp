@@ -22,32 +22,37 @@ radiosity::SolutionCache& processCache() {
   return cache;
 }
 
-// The scene's own static spheres are meshed into the solve (sphere lights, appended after the
-// scene's objects, stay traced only).
-bool sphereInSolve(const FrameBuild& build, size_t object) {
+// Static spheres and disks are meshed into the solve: the scene's spheres, and disk lights
+// (appended after the scene's objects), which the solve shoots from as it shoots from a rect
+// light's quad. Sphere lights stay traced only: meshed, they made a test room's indirect light
+// about 8% too bright (HybridBias, not yet understood), so the solve does not shoot from them.
+bool quadricInSolve(const FrameBuild& build, size_t object) {
   const SceneObject& o = build.geometry.objects[object];
-  return o.kind == SceneObject::Kind::kSphere && !o.moving &&
-         object < static_cast<size_t>(build.scene.objects_size());
+  const bool light = object >= static_cast<size_t>(build.scene.objects_size());
+  return (o.kind == SceneObject::Kind::kSphere && !o.moving && !light) ||
+         (o.kind == SceneObject::Kind::kDisk && light);
 }
 
 // Edges of 1/24 of the circumference, or the scene's patch size when smaller (the patch mesher
-// splits longer edges further), so the mesh follows the sphere closely at any patch size.
-radiosity::QuadricMesh sphereMesh(const FrameBuild& build, const SceneObject& o) {
+// splits longer edges further), so the mesh follows the curve closely at any patch size.
+radiosity::QuadricMesh quadricMesh(const FrameBuild& build, const SceneObject& o) {
   double edge = 2.0 * M_PI * o.radius / 24.0;
   const double patchSize = build.scene.render().radiosity().patch_size();
   if (patchSize > 0) edge = std::min(edge, patchSize);
+  if (o.kind == SceneObject::Kind::kDisk)
+    return radiosity::meshDisk(o.centre, o.normal, o.radius, edge);
   return radiosity::meshSphere(o.centre, o.radius, edge);
 }
 
-// Per object: the mesh of a sphere in the solve (null for other objects), as radiosityInput
-// made it, to find a hit on the exact sphere on it.
+// Per object: the mesh of a sphere or disk in the solve (null for other objects), as
+// radiosityInput made it, to find a hit on the exact surface on it.
 using QuadricMeshes = std::vector<std::shared_ptr<const radiosity::QuadricMesh>>;
 QuadricMeshes quadricMeshes(const FrameBuild& build) {
   QuadricMeshes meshes(build.geometry.objects.size());
   for (size_t oi = 0; oi < meshes.size(); ++oi)
-    if (sphereInSolve(build, oi))
+    if (quadricInSolve(build, oi))
       meshes[oi] =
-          std::make_shared<radiosity::QuadricMesh>(sphereMesh(build, build.geometry.objects[oi]));
+          std::make_shared<radiosity::QuadricMesh>(quadricMesh(build, build.geometry.objects[oi]));
   return meshes;
 }
 
@@ -145,11 +150,11 @@ RadiosityInput radiosityInput(const FrameBuild& frame) {
   in.refs.resize(objects.size());
   for (size_t oi = 0; oi < objects.size(); ++oi) {
     const auto& o = objects[oi];
-    if (sphereInSolve(frame, oi)) {
-      // One surface of the sphere's mesh, front side out; the sphere's one primitive refers to
-      // it (the view finds the triangle under a hit with locateOnQuadric).
+    if (quadricInSolve(frame, oi)) {
+      // One surface of the quadric's mesh, front side out (a disk's normal side); its one
+      // primitive refers to it (the view finds the triangle under a hit with locateOnQuadric).
       const Material& m = materials[o.material];
-      const radiosity::QuadricMesh mesh = sphereMesh(frame, o);
+      const radiosity::QuadricMesh mesh = quadricMesh(frame, o);
       radiosity::RadiositySurface s;
       s.name = fmt::format("{} / {}", o.name, m.name.empty() ? "material" : m.name);
       const Color rho = frame.radiosityReflectivity(o.material);
@@ -157,6 +162,7 @@ RadiosityInput radiosityInput(const FrameBuild& frame) {
         s.reflectivity[c] = std::clamp(rho[c], 0.0f, 0.999f);
         s.emission[c] = kPi * m.emission[c];
       }
+      s.twoSided = o.kind == SceneObject::Kind::kDisk && m.twoSided;
       s.positions = mesh.positions;
       s.triangles = mesh.triangles;
       if (m.isEmissive()) in.hasEmitters = true;

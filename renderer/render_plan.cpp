@@ -113,6 +113,11 @@ GeometrySummary summarizeGeometry(const v1::Scene& scene, const SceneGeometry& g
     } else {
       if (o.moving) s.movingObjects++;
       if (materials[o.material].hasDiffuse()) s.anyDiffuse = true;
+      // Sampled as a sphere light, and meshed into the solve, which shoots from it.
+      if (emissiveStaticSphere(o, g.materials)) {
+        s.areaLights++;
+        s.radiosityEmitters = true;
+      }
     }
   }
   for (const auto& l : scene.lights()) {
@@ -123,12 +128,12 @@ GeometrySummary summarizeGeometry(const v1::Scene& scene, const SceneGeometry& g
         s.radiosityEmitters = true;
         break;
       case v1::Light::kRect:
-        s.areaLights++;
-        s.radiosityEmitters = true;  // meshed as a static emissive quad
-        break;
       case v1::Light::kDisk:
-      case v1::Light::kSphere:
         s.areaLights++;
+        s.radiosityEmitters = true;  // meshed as a static emitter (a quad, a disk)
+        break;
+      case v1::Light::kSphere:
+        s.areaLights++;  // traced only (radiosity_bridge.cpp)
         break;
       default:
         break;
@@ -176,7 +181,7 @@ RenderPlan planFrame(const v1::Scene& scene, int frame, const GeometrySummary& g
       } else if (!g.radiosityEmitters) {
         plan.notes.push_back(
             "integrator: distributed (auto; diffuse interreflection, but no light that radiosity "
-            "can shoot from: disk and sphere lights are traced directly)");
+            "can shoot from: sphere and environment lights are traced only)");
       } else if (spp > kAutoHybridMaxSamples) {
         plan.integrator = IntegratorKind::kPath;
         plan.notes.push_back(fmt::format(

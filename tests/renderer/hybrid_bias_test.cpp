@@ -130,5 +130,43 @@ TEST(HybridBias, EmitterThatAlsoReflectsOnTheFloor) {
   expectSmallBias("emitting and reflecting floor panel", s);
 }
 
+// Disk and sphere lights are meshed into the solve as emitters, as a rect light's quad is:
+// without that, auto traced them directly and the rooms had no indirect light at all.
+TEST(HybridBias, RoomLitByACeilingDiskLight) {
+  const Room r{1.2, 1.6, 1.2};
+  v1::Scene s = roomScene(r);
+  auto* disk = s.add_lights()->mutable_disk();
+  *disk->mutable_center() = vec(0.6, r.h - 1e-3, 0.6);
+  *disk->mutable_normal() = vec(0, -1, 0);
+  disk->set_radius(0.15);
+  *disk->mutable_radiance() = rgb(20, 20, 16);
+  expectSmallBias("room lit by a ceiling disk light", s);
+}
+
+// An emissive sphere among the scene's objects is sampled as a sphere light of its radiance:
+// under Cook's integrators (and the hybrid's traced direct light) its light used to reach a
+// diffuse surface only through rare BSDF rays, so the room rendered black.
+TEST(SceneEmitters, AGlowingSphereObjectLightsTheRoomAsASphereLightDoes) {
+  const Room r{1.4, 1.2, 1.4};
+  v1::Scene light = roomScene(r);
+  auto* sphere = light.add_lights()->mutable_sphere();
+  *sphere->mutable_center() = vec(0.5, 0.8, 0.8);
+  sphere->set_radius(0.08);
+  *sphere->mutable_radiance() = rgb(30, 30, 24);
+  v1::Scene object = roomScene(r);
+  addEmitter(object, "glow", 30.0, 0.0);
+  addSphere(object, "glow", vec(0.5, 0.8, 0.8), 0.08);
+  const ImageBuffer lit =
+      render(light, v1::INTEGRATOR_DISTRIBUTED, 64, IntegratorKind::kDistributed);
+  const ImageBuffer glowing =
+      render(object, v1::INTEGRATOR_DISTRIBUTED, 64, IntegratorKind::kDistributed);
+  const ImageError e = compareImages(glowing, lit, 1.5);
+  std::printf("glowing sphere object vs sphere light: relMSE %.3g, mean %.4g vs %.4g\n", e.relMse,
+              e.meanTest, e.meanRef);
+  EXPECT_GT(e.meanRef, 0.05);
+  EXPECT_NEAR(e.meanTest, e.meanRef, 0.01 * e.meanRef);
+  EXPECT_LT(e.relMse, 1e-3);
+}
+
 }  // namespace
 }  // namespace tessera

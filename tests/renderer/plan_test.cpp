@@ -77,7 +77,7 @@ TEST(Plan, RadiosityOnlyWhereDiffuseSurfacesAndAreaEmittersMeet) {
     EXPECT_NE(f->radiosity(), nullptr);
   }
   {
-    // Only a disk light, which radiosity does not mesh: nothing for it to shoot from.
+    // Only a disk light: meshed into the solve, radiosity shoots from it.
     v1::Scene d = s;
     d.clear_lights();
     auto* disk = d.add_lights()->mutable_disk();
@@ -85,6 +85,18 @@ TEST(Plan, RadiosityOnlyWhereDiffuseSurfacesAndAreaEmittersMeet) {
     *disk->mutable_normal() = vec(0, -1, 0);
     disk->set_radius(0.5);
     *disk->mutable_radiance() = rgb(5, 5, 5);
+    auto f = prepareFrame(d, ".", 0);
+    EXPECT_EQ(f->plan().integrator, IntegratorKind::kHybrid);
+    EXPECT_NE(f->radiosity(), nullptr);
+  }
+  {
+    // Only a sphere light, which the solve does not shoot from: nothing for it to shoot from.
+    v1::Scene d = s;
+    d.clear_lights();
+    auto* sphere = d.add_lights()->mutable_sphere();
+    *sphere->mutable_center() = vec(0, 3, 0);
+    sphere->set_radius(0.5);
+    *sphere->mutable_radiance() = rgb(5, 5, 5);
     auto f = prepareFrame(d, ".", 0);
     EXPECT_EQ(f->plan().integrator, IntegratorKind::kDistributed);
     EXPECT_EQ(f->radiosity(), nullptr);

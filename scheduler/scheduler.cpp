@@ -21,6 +21,11 @@ bool isFinal(v1::JobState state) {
 // Ended-lease reasons are kept only to word refusals well; bound them.
 constexpr size_t kMaxEndedLeases = 100000;
 
+// The virtual time one lease costs a job of priority 1; a job of priority p pays this / p.
+// lcm(1..16) * 5: exact for priorities 1..16, 20, 25, 50, 100 and many more; for the others
+// rounding down shifts a share by under 1 / 36036. 2^64 / this is over 5 * 10^12 leases.
+constexpr uint64_t kFairShareStride = 3603600;
+
 }  // namespace
 
 Scheduler::Scheduler(const Clock& clock, JobStore* store, SchedulerOptions options)
@@ -183,19 +188,9 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   const int64_t now = clock_.nowMs();
   expireLocked(now);
   lastSeen_[workerId] = now;
-  JobEntry* best = nullptr;
-  for (const auto& jobId : jobOrder_) {
-    JobEntry& job = jobs_[jobId];
-    if (isFinal(job.record.state) || job.record.state == v1::JOB_PAUSED) continue;
-    if (job.blocklist.count(workerId) && !liftBlocklistIfEveryWorkerIsOnIt(job, now)) continue;
-    promoteDelayed(job, now);
-    if (job.ready.empty() || pickReady(job, workerId) == job.ready.end()) continue;
-    // Fair share: fewest running tasks per unit of priority; earlier jobs win ties.
-    if (!best || static_cast<uint64_t>(job.running) * best->record.priority <
-                     static_cast<uint64_t>(best->running) * job.record.priority)
-      best = &job;
-  }
+  JobEntry* best = pickFairShare(workerId, now);
   if (!best) return backupLease(workerId, now);
+  best->virtualTime += kFairShareStride / std::max<uint32_t>(best->record.priority, 1);
   const auto picked = pickReady(*best, workerId);
   Task& task = tasks_.at(*picked);
   best->ready.erase(picked);
@@ -210,6 +205,37 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   }
   notifyChange();
   return LeaseGrant{lease, task};
+}
+
+// Weighted fair share (see JobEntry::virtualTime): the job this worker may take a task of with
+// the smallest virtual time; earlier jobs win ties. Whether a job contends does not depend on
+// the worker (a blocklist or a radiosity part kept for another worker only skips it here), so
+// one worker's request does not reset the jobs it cannot serve. Two passes over the jobs.
+Scheduler::JobEntry* Scheduler::pickFairShare(const std::string& workerId, int64_t now) {
+  std::optional<uint64_t> least;  // over the jobs that were contending already
+  for (const auto& jobId : jobOrder_) {
+    JobEntry& job = jobs_.at(jobId);
+    const bool active = !isFinal(job.record.state) && job.record.state != v1::JOB_PAUSED;
+    if (active) promoteDelayed(job, now);
+    const bool contending = active && !job.ready.empty();
+    if (contending && job.contending)
+      least = std::min(least.value_or(job.virtualTime), job.virtualTime);
+    if (!contending) job.contending = false;
+  }
+  if (least) fairShareNow_ = std::max(fairShareNow_, *least);
+  JobEntry* best = nullptr;
+  for (const auto& jobId : jobOrder_) {
+    JobEntry& job = jobs_.at(jobId);
+    if (isFinal(job.record.state) || job.record.state == v1::JOB_PAUSED) continue;
+    if (!job.ready.empty() && !job.contending) {
+      job.virtualTime = std::max(job.virtualTime, fairShareNow_);
+      job.contending = true;
+    }
+    if (job.blocklist.count(workerId) && !liftBlocklistIfEveryWorkerIsOnIt(job, now)) continue;
+    if (job.ready.empty() || pickReady(job, workerId) == job.ready.end()) continue;
+    if (!best || job.virtualTime < best->virtualTime) best = &job;
+  }
+  return best;
 }
 
 // The front of the ready queue, except for radiosity shooter parts. A part holds the same

@@ -124,9 +124,10 @@ class Scheduler {
   // Stores the job and its task graph; assigns and returns its id.
   std::string submit(JobRecord job);
 
-  // Leases the next ready tile task for `workerId`, choosing the job with the least running
-  // tasks per unit of priority. Expired leases are reclaimed first. With nothing ready, it may
-  // grant a backup lease on a long-running task (see SchedulerOptions::backupMinAgeMs).
+  // Leases the next ready tile task for `workerId`, choosing the job by weighted fair share
+  // (the smallest virtual time, see JobEntry::virtualTime). Expired leases are reclaimed first.
+  // With nothing ready, it may grant a backup lease on a long-running task (see
+  // SchedulerOptions::backupMinAgeMs).
   std::optional<LeaseGrant> lease(const std::string& workerId);
 
   // Extends `workerId`'s valid leases; the others are listed to stop. A lease that expired while
@@ -256,6 +257,14 @@ class Scheduler {
     std::deque<TaskId> ready;                // leasable now, in graph order
     std::multimap<int64_t, TaskId> delayed;  // retries waiting for their backoff
     int running = 0;
+    // Stride scheduling: every lease the fair share grants the job adds kFairShareStride /
+    // priority, and the next lease goes to the contending job (ready work, not paused) with the
+    // smallest value, so a job of priority p gets p shares of the leases with any number of
+    // workers. A job that starts contending (submitted, resumed, given ready work again) starts
+    // no lower than fairShareNow_, so it cannot bank credit for the time it had nothing to run.
+    // In memory only: a restarted master starts every job at 0.
+    uint64_t virtualTime = 0;
+    bool contending = false;  // had ready work at the last lease()
     uint64_t tilesTotal = 0, tilesDone = 0;
     uint32_t framesDone = 0;
     int assembliesLeft = 0;
@@ -280,6 +289,7 @@ class Scheduler {
   bool liftBlocklistIfEveryWorkerIsOnIt(JobEntry& job, int64_t now);
   Lease grantLease(Task& task, JobEntry& job, const std::string& workerId, int64_t now);
   std::deque<TaskId>::iterator pickReady(JobEntry& job, const std::string& workerId);
+  JobEntry* pickFairShare(const std::string& workerId, int64_t now);
   std::optional<LeaseGrant> backupLease(const std::string& workerId, int64_t now);
   bool otherLeaseHolds(TaskId taskId) const;
   const Lease& validLease(const std::string& leaseId, int64_t now) const;
@@ -334,6 +344,9 @@ class Scheduler {
   using Expiry = std::pair<int64_t, std::string>;
   std::priority_queue<Expiry, std::vector<Expiry>, std::greater<Expiry>> expiryQueue_;
   std::deque<TaskId> assemblyReady_;
+  // The smallest virtual time among the contending jobs, never decreasing: where a job that
+  // starts contending starts.
+  uint64_t fairShareNow_ = 0;
   int64_t nextJobSeq_ = 1;
   TaskId nextTaskId_ = 1;
   SchedulerCounters counters_;

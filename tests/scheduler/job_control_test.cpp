@@ -221,7 +221,7 @@ TEST_F(JobControl, PriorityChangesTheOrderOfLeases) {
   std::string order;
   for (int i = 0; i < 8; ++i) order += scheduler.lease("w")->task.jobId == a ? 'a' : 'b';
   EXPECT_EQ(order, "abababab");
-  // ...and once b weighs 3, b gets leases until it runs three times as many tasks as a.
+  // ...and once b weighs 3, b gets three leases for each of a's.
   Scheduler fresh{clock, nullptr, controlOptions()};
   const std::string x = fresh.submit(testing::smallJob(1));
   const std::string y = fresh.submit(testing::smallJob(1));
@@ -229,11 +229,12 @@ TEST_F(JobControl, PriorityChangesTheOrderOfLeases) {
   order.clear();
   for (int i = 0; i < 8; ++i) order += fresh.lease("w")->task.jobId == x ? 'x' : 'y';
   EXPECT_EQ(order, "xyyyxyyy");
-  // Lowering it back mid-run: x catches up (ties go to the earlier job), then they alternate.
+  // Lowering it back mid-run: y's leases so far were charged at weight 3, so they are even, and
+  // alternate from here (ties go to the earlier job).
   fresh.setPriority(y, 1);
   order.clear();
   for (int i = 0; i < 8; ++i) order += fresh.lease("w")->task.jobId == x ? 'x' : 'y';
-  EXPECT_EQ(order, "xxxxxyxy");
+  EXPECT_EQ(order, "xyxyxyxy");
 }
 
 TEST_F(JobControl, TaskHistoryKeepsEveryAttemptWithItsError) {

@@ -30,28 +30,16 @@ v1::Scene hybridScene() {
   return scene;
 }
 
-struct Rendered {
-  std::string bytes;
-  v1::JobStatus status;
-};
+using Rendered = FarmRender;
 
 Rendered renderOnFarm(int workers, const std::string& name) {
-  FarmHarness farm(name);
-  farm.startMaster();
-  farm.startWorkers(workers, nullptr);
   v1::JobSpec spec;
   spec.set_name("adaptive-hybrid");
   *spec.mutable_scene() = hybridScene();
   spec.set_output_pattern("hybrid.exr");
   spec.mutable_adaptive()->set_target_error(0.05);
   spec.mutable_adaptive()->set_max_samples_per_pixel(16);
-  auto client = farm.client();
-  const std::string id = client.submit(spec);
-  Rendered rendered;
-  rendered.status = farm.waitForJob(id);
-  if (rendered.status.state() == v1::JOB_DONE)
-    rendered.bytes = fileBytes(farm.options.outputRoot / "hybrid.exr");
-  return rendered;
+  return renderJobOnFarm(workers, name, spec);
 }
 
 TEST(FarmAdaptiveRadiosity, HybridFrameGetsSamplePassesAndIsTheSameBytesWithOneOrTwoWorkers) {

@@ -25,27 +25,16 @@ v1::Scene adaptiveScene() {
   return scene;
 }
 
-struct Rendered {
-  std::string bytes;
-  v1::JobStatus status;
-};
+using Rendered = FarmRender;
 
 Rendered renderOnFarm(int workers, const std::string& name) {
-  FarmHarness farm(name);
-  farm.startMaster();
-  farm.startWorkers(workers, nullptr);
   v1::JobSpec spec;
   spec.set_name("adaptive");
   *spec.mutable_scene() = adaptiveScene();
   spec.set_output_pattern("adaptive.exr");
   spec.mutable_adaptive()->set_target_error(0.02);
   spec.mutable_adaptive()->set_max_samples_per_pixel(64);
-  auto client = farm.client();
-  const std::string id = client.submit(spec);
-  Rendered rendered;
-  rendered.status = farm.waitForJob(id);
-  rendered.bytes = fileBytes(farm.options.outputRoot / "adaptive.exr");
-  return rendered;
+  return renderJobOnFarm(workers, name, spec);
 }
 
 TEST(FarmAdaptiveSampling, FrameIsTheSameBytesWhateverTheWorkersAndEqualsAUniformRenderPerTile) {

@@ -190,4 +190,24 @@ class FarmHarness {
   std::vector<std::thread> threads;
 };
 
+// A job rendered on a fresh loopback farm of `workers` workers: the state it ended in, and the
+// bytes of its one output file when it ended DONE.
+struct FarmRender {
+  std::string bytes;
+  v1::JobStatus status;
+};
+
+inline FarmRender renderJobOnFarm(int workers, const std::string& name, const v1::JobSpec& spec) {
+  FarmHarness farm(name);
+  farm.startMaster();
+  farm.startWorkers(workers, nullptr);
+  auto client = farm.client();
+  const std::string id = client.submit(spec);
+  FarmRender rendered;
+  rendered.status = farm.waitForJob(id);
+  if (rendered.status.state() == v1::JOB_DONE)
+    rendered.bytes = fileBytes(farm.options.outputRoot / spec.output_pattern());
+  return rendered;
+}
+
 }  // namespace tessera::node::testing

@@ -188,10 +188,11 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
   const int64_t now = clock_.nowMs();
   expireLocked(now);
   lastSeen_[workerId] = now;
-  JobEntry* best = pickFairShare(workerId, now);
-  if (!best) return backupLease(workerId, now);
+  const FairPick pick = pickFairShare(workerId, now);
+  if (!pick.job) return backupLease(workerId, now);
+  JobEntry* best = pick.job;
   best->virtualTime += kFairShareStride / std::max<uint32_t>(best->record.priority, 1);
-  const auto picked = pickReady(*best, workerId);
+  const auto picked = pick.task;
   Task& task = tasks_.at(*picked);
   best->ready.erase(picked);
   if (isRadiosityTask(task) && radiosityInfo(task).shooter())
@@ -211,7 +212,7 @@ std::optional<LeaseGrant> Scheduler::lease(const std::string& workerId) {
 // the smallest virtual time; earlier jobs win ties. Whether a job contends does not depend on
 // the worker (a blocklist or a radiosity part kept for another worker only skips it here), so
 // one worker's request does not reset the jobs it cannot serve. Two passes over the jobs.
-Scheduler::JobEntry* Scheduler::pickFairShare(const std::string& workerId, int64_t now) {
+Scheduler::FairPick Scheduler::pickFairShare(const std::string& workerId, int64_t now) {
   std::optional<uint64_t> least;  // over the jobs that were contending already
   for (const auto& jobId : jobOrder_) {
     JobEntry& job = jobs_.at(jobId);
@@ -223,7 +224,7 @@ Scheduler::JobEntry* Scheduler::pickFairShare(const std::string& workerId, int64
     if (!contending) job.contending = false;
   }
   if (least) fairShareNow_ = std::max(fairShareNow_, *least);
-  JobEntry* best = nullptr;
+  FairPick best;
   for (const auto& jobId : jobOrder_) {
     JobEntry& job = jobs_.at(jobId);
     if (isFinal(job.record.state) || job.record.state == v1::JOB_PAUSED) continue;
@@ -232,8 +233,10 @@ Scheduler::JobEntry* Scheduler::pickFairShare(const std::string& workerId, int64
       job.contending = true;
     }
     if (job.blocklist.count(workerId) && !liftBlocklistIfEveryWorkerIsOnIt(job, now)) continue;
-    if (job.ready.empty() || pickReady(job, workerId) == job.ready.end()) continue;
-    if (!best || job.virtualTime < best->virtualTime) best = &job;
+    if (job.ready.empty()) continue;
+    const auto task = pickReady(job, workerId, now);
+    if (task == job.ready.end()) continue;
+    if (!best.job || job.virtualTime < best.job->virtualTime) best = {&job, task};
   }
   return best;
 }
@@ -245,7 +248,8 @@ Scheduler::JobEntry* Scheduler::pickFairShare(const std::string& workerId, int64
 // worker while it is alive. Without that, a prefetching worker took both parts of a round in one
 // of three rounds and computed the other part's rows again. An idle worker takes any part, so a
 // part whose worker died is still shot. end() when there is nothing this worker should take now.
-std::deque<TaskId>::iterator Scheduler::pickReady(JobEntry& job, const std::string& workerId) {
+std::deque<TaskId>::iterator Scheduler::pickReady(JobEntry& job, const std::string& workerId,
+                                                  int64_t now) {
   const auto front = job.ready.begin();
   if (tasks_.at(*front).kind != TaskKind::Radiosity) return front;
   const auto isShooter = [&](const Task& task) {
@@ -257,11 +261,10 @@ std::deque<TaskId>::iterator Scheduler::pickReady(JobEntry& job, const std::stri
     int looks = 0;
     for (auto it = front; it != job.ready.end() && looks < kMaxLooks; ++it, ++looks) {
       const Task& task = tasks_.at(*it);
-      if (isShooter(task) && static_cast<int>(task.x1) == own->second) return it;
+      if (isShooter(task) && task.x1 == own->second) return it;
     }
   }
   // Another worker that asked for work within a lease's time, so it is likely to come for it.
-  const int64_t now = clock_.nowMs();
   const auto shotByAnother = [&](int part) {
     for (const auto& [worker, shot] : job.radiosityPartOf) {
       if (shot != part || worker == workerId) continue;
@@ -274,7 +277,7 @@ std::deque<TaskId>::iterator Scheduler::pickReady(JobEntry& job, const std::stri
   int looks = 0;
   for (auto it = front; it != job.ready.end() && looks < kMaxLooks; ++it, ++looks) {
     const Task& task = tasks_.at(*it);
-    if (!isShooter(task) || !shotByAnother(static_cast<int>(task.x1))) return it;
+    if (!isShooter(task) || !shotByAnother(task.x1)) return it;
     if (!busy)
       busy = std::any_of(leases_.begin(), leases_.end(), [&](const auto& entry) {
         return entry.second.workerId == workerId && entry.second.jobId == job.record.id;

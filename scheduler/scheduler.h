@@ -288,8 +288,13 @@ class Scheduler {
   void forgiveStall(int64_t now);
   bool liftBlocklistIfEveryWorkerIsOnIt(JobEntry& job, int64_t now);
   Lease grantLease(Task& task, JobEntry& job, const std::string& workerId, int64_t now);
-  std::deque<TaskId>::iterator pickReady(JobEntry& job, const std::string& workerId);
-  JobEntry* pickFairShare(const std::string& workerId, int64_t now);
+  std::deque<TaskId>::iterator pickReady(JobEntry& job, const std::string& workerId, int64_t now);
+  // The job whose task this worker gets, and that task's place in its ready queue.
+  struct FairPick {
+    JobEntry* job = nullptr;
+    std::deque<TaskId>::iterator task;
+  };
+  FairPick pickFairShare(const std::string& workerId, int64_t now);
   std::optional<LeaseGrant> backupLease(const std::string& workerId, int64_t now);
   bool otherLeaseHolds(TaskId taskId) const;
   const Lease& validLease(const std::string& leaseId, int64_t now) const;

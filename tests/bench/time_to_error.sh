@@ -22,6 +22,7 @@
 # auto 1 4. Environment: TTE_PATH_SPP, TTE_AUTO_SPP, TTE_CYCLES_SPP override them for every
 # resolution (space-separated), TTE_EXTRA='--in-process' adds flags to every Tessera render,
 # TTE_THREADS (default 2), TTE_SUMMARY_ONLY=1 only summarises OUT_DIR/points.csv again.
+# Last, each renderer's throughput: samples per second between its last two ladder points.
 set -eu
 build=${1:?usage: time_to_error.sh BUILD_DIR [OUT_DIR] [RES...]}
 out=${2:-/tmp/tessera-time-to-error}
@@ -138,3 +139,34 @@ END {
   print "(~: extrapolated beyond the ladder; Cy/T: Cycles time over this renderer'"'"'s, > 1 is faster)"
 }' "$results"
 done | tee "$out/summary.txt"
+
+# Throughput: samples per second from the last two ladder points of each renderer (the slope,
+# so that start-up and other fixed costs drop out of both), and Tessera's over Cycles'.
+awk -F, 'NR > 1 {
+  key = $1 SUBSEP $2; n[key]++; s[key, n[key]] = $3; w[key, n[key]] = $4; c[key, n[key]] = $5
+  if (!(($1) in seenRes)) { seenRes[$1] = 1; resList[++nRes] = $1 }
+  if (!(($2) in seenName)) { seenName[$2] = 1; nameList[++nName] = $2 }
+}
+function rate(key, res, t,   k, dt) {
+  k = n[key]
+  if (k < 2) return 0
+  dt = t[key, k] - t[key, k - 1]
+  return dt > 0 ? (s[key, k] - s[key, k - 1]) * res * res / dt : 0
+}
+END {
+  print ""
+  print "throughput (samples/s between the last two ladder points):"
+  printf "%4s %-8s %14s %14s %12s %12s\n", "res", "renderer", "wall samp/s", "cpu samp/s", "T/Cy wall", "T/Cy cpu"
+  for (r = 1; r <= nRes; r++) {
+    res = resList[r]
+    cw = rate(res SUBSEP "cycles", res, w); cc = rate(res SUBSEP "cycles", res, c)
+    for (m = 1; m <= nName; m++) {
+      key = res SUBSEP nameList[m]
+      if (!(key in n)) continue
+      tw = rate(key, res, w); tc = rate(key, res, c)
+      printf "%4s %-8s %14.0f %14.0f %12s %12s\n", res, nameList[m], tw, tc,
+        (cw > 0 && tw > 0) ? sprintf("%.2f", tw / cw) : "-", (cc > 0 && tc > 0) ? sprintf("%.2f", tc / cc) : "-"
+    }
+  }
+  print "(auto switches integrator with the sample count, so its slope is not one integrator'"'"'s rate)"
+}' "$results" | tee -a "$out/summary.txt"

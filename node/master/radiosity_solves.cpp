@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "node/common/content_hash.h"
@@ -33,6 +34,9 @@ struct RadiositySolves::Solve {
   bool prepared = false;  // `problem` is known (from the store or a setup task)
   bool begun = false;     // and the solve started, resumed or ended from it
   radiosity::PreparedSolve problem;
+  // The rounds the preparing worker shot itself, until the solve begins from them (in memory
+  // only: a restarted master starts from round 0 again, with the same bits).
+  std::optional<radiosity::ProgressiveProgress> headStart;
   std::unique_ptr<radiosity::ProgressiveRounds> rounds;
   int64_t round = 0;
   radiosity::RoundInput input;
@@ -92,6 +96,17 @@ double roundsLeft(const std::vector<double>& history, double threshold) {
   if (!(now > 0.0 && before > now)) return -1.0;
   const double rate = std::pow(now / before, 1.0 / static_cast<double>(m));
   return std::ceil(std::log(threshold / now) / std::log(rate));
+}
+
+// How long the worker preparing a solve may shoot its first rounds itself (JobSpec).
+uint32_t headStartMs(const v1::JobSpec& spec, int activeWorkers) {
+  constexpr uint32_t kLongest = 600000;  // a bound on what a lease may hold back unreported
+  if (!spec.radiosity_snapshots().empty()) return 0;  // a snapshot after every farm round
+  if (spec.has_radiosity_head_start_ms()) return std::min(spec.radiosity_head_start_ms(), kLongest);
+  if (spec.radiosity_round_tasks() > 0) return 0;  // every round split as asked
+  // One worker gains nothing from sharing rounds out; with more, a short head start still ends
+  // a small solve on one worker, and a big one loses little.
+  return activeWorkers <= 1 ? 10000 : 300;
 }
 
 }  // namespace
@@ -210,9 +225,18 @@ void RadiositySolves::begin(Solve& s) {
   }
   const auto last = store_.lastRound(s.job.id, s.index);
   if (!last) {
-    s.rounds = std::make_unique<radiosity::ProgressiveRounds>(
-        s.problem.mesh, s.problem.settings,
-        radiosity::RadiosityState::initial(s.problem.mesh, s.problem.pointIrradiance));
+    if (s.headStart) {
+      s.round = s.headStart->rounds;
+      s.rounds = std::make_unique<radiosity::ProgressiveRounds>(s.problem.mesh, s.problem.settings,
+                                                                std::move(*s.headStart));
+      s.headStart.reset();
+      spdlog::debug("job {} radiosity solve {}: the preparing worker shot rounds 0 to {}", s.job.id,
+                    s.index, s.round - 1);
+    } else {
+      s.rounds = std::make_unique<radiosity::ProgressiveRounds>(
+          s.problem.mesh, s.problem.settings,
+          radiosity::RadiosityState::initial(s.problem.mesh, s.problem.pointIrradiance));
+    }
     startRound(s);
     return;
   }
@@ -309,12 +333,24 @@ void RadiositySolves::acceptSetup(const scheduler::Task& task, const std::string
     Solve* s = find(task.jobId, info.solve);
     std::string problem;
     radiosity::PreparedSolve prepared;
+    v1::RadiositySetupResult result;
+    std::optional<radiosity::ProgressiveProgress> headStart;
     if (!s) {
       problem = fmt::format("radiosity setup result for solve {} of job {}: no such solve",
                             info.solve, task.jobId);
+    } else if (!result.ParseFromString(bytes)) {
+      problem = fmt::format(
+          "radiosity setup result for solve {} of job {}: not a RadiositySetupResult message",
+          info.solve, task.jobId);
     } else {
       try {
-        prepared = radiosity::deserializePreparedSolve(toVector(bytes));
+        prepared = radiosity::deserializePreparedSolve(toVector(result.prepared_solve()));
+        if (!result.head_start().empty()) {
+          if (!prepared.needed)
+            throw radiosity::RadiosityError("radiosity setup result: a head start for no solve");
+          headStart = radiosity::deserializeProgress(toVector(result.head_start()), prepared.key,
+                                                     prepared.mesh.patches.size());
+        }
       } catch (const radiosity::RadiosityError& error) {
         problem = error.what();
       }
@@ -325,10 +361,11 @@ void RadiositySolves::acceptSetup(const scheduler::Task& task, const std::string
     }
     // A second result (a redone setup) has the same bytes: the first one stands.
     if (!s->prepared) {
-      store_.putPreparation(s->farmKey, writeBlob(bytes));
+      store_.putPreparation(s->farmKey, writeBlob(result.prepared_solve()));
       s->problem = std::move(prepared);
       s->prepared = true;
       s->preparedBytes = bytes.size();
+      s->headStart = std::move(headStart);
     }
   }
   scheduler_.complete(leaseId);
@@ -475,6 +512,9 @@ void RadiositySolves::fillAssignment(const scheduler::Task& task,
     const auto info = scheduler::radiosityInfo(task);
     if (info.setup()) {
       assignment.set_radiosity_setup(true);
+      if (const Solve* s = find(task.jobId, info.solve))
+        assignment.set_radiosity_head_start_ms(
+            headStartMs(s->job.spec, scheduler_.activeWorkers()));
       return;
     }
     const Solve* s = find(task.jobId, info.solve);

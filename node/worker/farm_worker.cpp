@@ -22,6 +22,7 @@
 #include "node/worker/retry_pause.h"
 #include "renderer/image_io/exr_memory.h"
 #include "renderer/image_io/exr_output_settings.h"
+#include "renderer/radiosity/prepared_solve.h"
 #include "renderer/radiosity/solution_serialization.h"
 #include "tessera/v1/farm.grpc.pb.h"
 
@@ -328,6 +329,32 @@ struct FarmWorker::Impl {
     upload(task, partial, nullptr, *stop);
   }
 
+  // A setup task: the prepared solve and, when the master allows one, a head start: the
+  // solve's first rounds shot here, so that a small solve ends without a farm round trip per
+  // round.
+  void prepareRadiosity(const v1::TaskAssignment& task, const v1::Scene& scene,
+                        const std::filesystem::path& assetRoot, const std::atomic<bool>& stop) {
+    v1::RadiositySetupResult result;
+    result.set_prepared_solve(
+        options.backend->prepareRadiosity(task.scene_hash(), scene, assetRoot, task.frame()));
+    if (task.radiosity_head_start_ms() > 0 && !stop) {
+      const std::string& prepared = result.prepared_solve();
+      if (radiosity::deserializePreparedSolve(
+              std::vector<uint8_t>(prepared.begin(), prepared.end()))
+              .needed) {
+        const auto started = Clock::now();
+        const auto until = started + std::chrono::milliseconds(task.radiosity_head_start_ms());
+        result.set_head_start(shooter->headStart(task.scene_hash(), scene, assetRoot, task.frame(),
+                                                 [&] { return !stop && Clock::now() < until; }));
+        spdlog::debug(
+            "worker {}: shot the first rounds of job {} frame {}'s radiosity solve in {} ms",
+            workerId, task.job_id(), task.frame(),
+            std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - started).count());
+      }
+    }
+    if (!stop) upload(task, result.SerializeAsString(), nullptr, stop);
+  }
+
   void giveSolution(const v1::TaskAssignment& task) {
     const auto key = std::make_pair(task.scene_hash(), task.frame());
     if (solutionsGiven.count(key)) return;
@@ -354,9 +381,7 @@ struct FarmWorker::Impl {
         return;
       }
       if (task.radiosity_setup()) {
-        const std::string prepared =
-            options.backend->prepareRadiosity(task.scene_hash(), *scene, assetRoot, task.frame());
-        if (!*stop) upload(task, prepared, nullptr, *stop);
+        prepareRadiosity(task, *scene, assetRoot, *stop);
         release(task.lease_id());
         return;
       }

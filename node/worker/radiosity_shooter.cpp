@@ -6,6 +6,9 @@
 #include "renderer/radiosity/form_factor_calculator.h"
 #include "renderer/radiosity/form_factor_rows.h"
 #include "renderer/radiosity/patch_scene.h"
+#include "renderer/radiosity/point_light_irradiance.h"
+#include "renderer/radiosity/progress_serialization.h"
+#include "renderer/radiosity/progressive_solver.h"
 #include "renderer/radiosity/round_partial.h"
 #include "renderer/radiosity/solution_key.h"
 
@@ -74,6 +77,25 @@ std::string RadiosityShooter::shoot(const std::string& sceneHash, const v1::Scen
   arena_.execute([&] {
     bytes = radiosity::serializeRoundPartial(
         radiosity::shootPartial(*c->problem.mesh, *c->rows, input, task.part(), task.parts()));
+  });
+  return std::string(bytes.begin(), bytes.end());
+}
+
+std::string RadiosityShooter::headStart(const std::string& sceneHash, const v1::Scene& scene,
+                                        const std::filesystem::path& assetRoot, int frame,
+                                        const std::function<bool()>& keepGoing) {
+  const auto c = context(sceneHash, scene, assetRoot, frame);
+  const radiosity::PatchMesh& mesh = *c->problem.mesh;
+  std::vector<uint8_t> bytes;
+  arena_.execute([&] {
+    // The initial state the master would start round 0 from (its PreparedSolve carries the same
+    // point-light irradiance, computed from the same mesh).
+    radiosity::ProgressiveRounds solve(
+        mesh, c->problem.settings,
+        radiosity::RadiosityState::initial(
+            mesh, radiosity::pointLightIrradiance(*c->scene, c->problem.input.pointLights)));
+    radiosity::shootRounds(solve, mesh, *c->rows, keepGoing);
+    bytes = radiosity::serializeProgress(c->problem.key, solve.progress());
   });
   return std::string(bytes.begin(), bytes.end());
 }

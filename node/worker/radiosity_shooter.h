@@ -2,10 +2,12 @@
 // A worker's side of farm radiosity: rebuilds the solve's patch mesh and patch scene from the
 // job's scene (once per scene and frame, with its form-factor row cache, so later rounds reuse
 // the rows it computed), checks the solution key against the master's, and shoots a slice of a
-// round's shooters into fixed-point partial sums.
+// round's shooters into fixed-point partial sums. The worker that prepares a solve may first
+// shoot its opening rounds alone (a head start), as a local solve would.
 #include <tbb/task_arena.h>
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -25,6 +27,14 @@ class RadiosityShooter {
   std::string shoot(const std::string& sceneHash, const v1::Scene& scene,
                     const std::filesystem::path& assetRoot, int frame,
                     const v1::RadiosityShooterTask& task, const std::string& inputBytes);
+
+  // Shoots the solve of `frame` from its initial state, round after round as a local solve does
+  // (the same bits), until it is done or `keepGoing()` (asked after each round) says stop, and
+  // returns the progress's bytes (radiosity/progress_serialization.h). Throws like shoot() for a
+  // frame without a progressive solve.
+  std::string headStart(const std::string& sceneHash, const v1::Scene& scene,
+                        const std::filesystem::path& assetRoot, int frame,
+                        const std::function<bool()>& keepGoing);
 
  private:
   struct Context;

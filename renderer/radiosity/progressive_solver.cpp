@@ -116,10 +116,8 @@ SolveReport ProgressiveRounds::report() const {
   return report;
 }
 
-RadiosityState solveProgressive(const PatchMesh& mesh, const FormFactorRows& rows,
-                                const RadiositySettings& settings, RadiosityState initial,
-                                SolveReport& report, const RoundObserver& observer) {
-  ProgressiveRounds solve(mesh, settings, std::move(initial));
+void shootRounds(ProgressiveRounds& solve, const PatchMesh& mesh, const FormFactorRows& rows,
+                 const std::function<bool()>& keepGoing, const RoundObserver& observer) {
   while (!solve.done()) {
     const std::vector<int> shooters = solve.nextShooters();
     // Rows dominate the cost and the next shooters are nearly always among those with the most
@@ -131,7 +129,16 @@ RadiosityState solveProgressive(const PatchMesh& mesh, const FormFactorRows& row
     solve.apply(shootRound(mesh, rows, solve.progress().state, shooters));
     const ProgressiveProgress& now = solve.progress();
     if (observer && now.unshot <= 1e6 * now.emitted) observer(now.state, now.shots);
+    if (!keepGoing()) return;
   }
+}
+
+RadiosityState solveProgressive(const PatchMesh& mesh, const FormFactorRows& rows,
+                                const RadiositySettings& settings, RadiosityState initial,
+                                SolveReport& report, const RoundObserver& observer) {
+  ProgressiveRounds solve(mesh, settings, std::move(initial));
+  shootRounds(
+      solve, mesh, rows, [] { return true; }, observer);
   const SolveReport stepped = solve.report();
   const FormFactorMethod method = report.method;
   report = stepped;

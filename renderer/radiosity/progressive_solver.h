@@ -60,6 +60,12 @@ class ProgressiveRounds {
   ProgressiveProgress progress_;
 };
 
+// Shoots rounds of `solve` until it is done or `keepGoing()`, asked after every round, says
+// stop, computing the next shooters' rows in parallel ahead of the serial shots. A farm worker
+// shoots a solve's first rounds this way before the farm takes over from the progress.
+void shootRounds(ProgressiveRounds& solve, const PatchMesh& mesh, const FormFactorRows& rows,
+                 const std::function<bool()>& keepGoing, const RoundObserver& observer = {});
+
 RadiosityState solveProgressive(const PatchMesh& mesh, const FormFactorRows& rows,
                                 const RadiositySettings& settings, RadiosityState initial,
                                 SolveReport& report, const RoundObserver& observer = {});

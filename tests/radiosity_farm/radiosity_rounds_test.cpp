@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <functional>
 #include <set>
 
 #include "node/common/radiosity_problem.h"
@@ -87,6 +88,16 @@ class Farm {
     return core_->submit(spec);
   }
 
+  // A job of `scene` whose spec `edit` changes first.
+  std::string submitSpec(const v1::Scene& scene, const std::function<void(v1::JobSpec&)>& edit) {
+    v1::JobSpec spec;
+    spec.set_name("radiosity");
+    *spec.mutable_scene() = scene;
+    spec.set_output_pattern("cube.exr");
+    edit(spec);
+    return core_->submit(spec);
+  }
+
   std::optional<scheduler::LeaseGrant> lease(const std::string& worker) {
     return core_->scheduler().lease(worker);
   }
@@ -96,7 +107,18 @@ class Farm {
     const v1::TaskAssignment a = core_->assignment(grant);
     v1::Scene scene;
     EXPECT_TRUE(scene.ParseFromString(*core_->blobs().read(a.scene_hash())));
-    if (a.radiosity_setup()) return prepareFarmSolve(scene, kScenes, a.frame());
+    if (a.radiosity_setup()) {
+      v1::RadiositySetupResult result;
+      result.set_prepared_solve(prepareFarmSolve(scene, kScenes, a.frame()));
+      // The pretend worker shoots a head start of a set number of rounds (its clock is the
+      // test's), when the master offers one and the test asks for it.
+      if (a.radiosity_head_start_ms() > 0 && headStartRounds_ > 0) {
+        int shot = 0;
+        result.set_head_start(shooter_.headStart(a.scene_hash(), scene, kScenes, a.frame(),
+                                                 [&] { return ++shot < headStartRounds_; }));
+      }
+      return result.SerializeAsString();
+    }
     EXPECT_TRUE(a.has_radiosity());
     const auto input = core_->blobs().read(a.radiosity().round_input_hash());
     EXPECT_TRUE(input.has_value());
@@ -153,8 +175,12 @@ class Farm {
   MasterCore& core() { return *core_; }
   const fs::path& root() const { return root_; }
   scheduler::ManualClock& clock() { return clock_; }
+  // Rounds the worker preparing a solve shoots itself when the master offers a head start
+  // (0: it shoots none and the farm shoots every round).
+  void setHeadStartRounds(int rounds) { headStartRounds_ = rounds; }
 
  private:
+  int headStartRounds_ = 0;
   fs::path root_;
   scheduler::ManualClock clock_;
   std::unique_ptr<MasterCore> core_;
@@ -240,6 +266,89 @@ TEST_F(RadiosityRounds, ActiveWorkerCountSplitsRoundsAndChangesNothing) {
   for (const auto& task : tasks)
     maxParts = std::max(maxParts, scheduler::radiosityInfo(task).parts);
   EXPECT_EQ(maxParts, 3);
+}
+
+TEST_F(RadiosityRounds, AHeadStartThenFarmRoundsGiveTheSameBits) {
+  for (int rounds : {1, 2}) {
+    Farm farm(scratch(fmt::format("headstart{}", rounds)));
+    farm.setHeadStartRounds(rounds);
+    farm.submit(cubeScene(), 0);  // no split asked for: the master offers a head start
+    farm.prepare();
+    // The farm carries on from the rounds the preparing worker shot.
+    ASSERT_EQ(farm.core().status("j-1").radiosity_size(), 1);
+    EXPECT_EQ(farm.core().status("j-1").radiosity(0).rounds(), rounds);
+    EXPECT_EQ(farm.solve(), reference()) << rounds << " rounds of head start";
+    int firstRound = 1 << 30;
+    for (const auto& task :
+         farm.core().scheduler().tasksOfKind("j-1", scheduler::TaskKind::Radiosity))
+      if (scheduler::radiosityInfo(task).shooter())
+        firstRound =
+            std::min<int>(firstRound, static_cast<int>(scheduler::radiosityInfo(task).round));
+    EXPECT_EQ(firstRound, rounds) << "the farm shot the head start's rounds again";
+  }
+}
+
+TEST_F(RadiosityRounds, AHeadStartThatEndsTheSolveLeavesNoRoundToTheFarm) {
+  Farm farm(scratch("headstartall"));
+  farm.setHeadStartRounds(1 << 20);
+  farm.submit(cubeScene(), 0);
+  farm.prepare();
+  EXPECT_EQ(farm.solve(), reference());
+  for (const auto& task :
+       farm.core().scheduler().tasksOfKind("j-1", scheduler::TaskKind::Radiosity))
+    EXPECT_FALSE(scheduler::radiosityInfo(task).shooter()) << task.id;
+}
+
+TEST_F(RadiosityRounds, TheMasterOffersAHeadStartByWorkersAndSpec) {
+  // The head start a setup task offers, for a job whose spec `edit` sets, with `workers` seen.
+  auto offered = [](const std::string& name, int workers,
+                    const std::function<void(v1::JobSpec&)>& edit) -> int64_t {
+    Farm farm(scratch(name));
+    for (int w = 0; w < workers; ++w) farm.lease(fmt::format("seen{}", w));
+    farm.submitSpec(cubeScene(), edit);
+    auto grant = farm.lease("w0");
+    if (!grant || !scheduler::radiosityInfo(grant->task).setup()) return -1;
+    return farm.core().assignment(*grant).radiosity_head_start_ms();
+  };
+  auto none = [](v1::JobSpec&) {};
+  EXPECT_EQ(offered("one", 0, none), 10000);  // w0 alone: sharing rounds out gains nothing
+  EXPECT_EQ(offered("three", 2, none), 300);
+  EXPECT_EQ(offered("split", 0, [](v1::JobSpec& s) { s.set_radiosity_round_tasks(2); }), 0);
+  EXPECT_EQ(offered("snaps", 0, [](v1::JobSpec& s) { s.set_radiosity_snapshots("snaps"); }), 0);
+  EXPECT_EQ(offered("set", 2, [](v1::JobSpec& s) { s.set_radiosity_head_start_ms(1234); }), 1234);
+  EXPECT_EQ(offered("off", 0, [](v1::JobSpec& s) { s.set_radiosity_head_start_ms(0); }), 0);
+  EXPECT_EQ(
+      offered("capped", 0, [](v1::JobSpec& s) { s.set_radiosity_head_start_ms(4000000000u); }),
+      600000);
+}
+
+TEST_F(RadiosityRounds, ABadSetupResultIsRefusedAndTheSetupRetried) {
+  Farm farm(scratch("badsetup"));
+  farm.submit(cubeScene(), 0);
+  v1::Scene scene;
+  {
+    auto grant = farm.lease("w0");
+    ASSERT_TRUE(grant);
+    ASSERT_TRUE(scene.ParseFromString(
+        *farm.core().blobs().read(farm.core().assignment(*grant).scene_hash())));
+    // Raw PreparedSolve bytes, as an older worker sent them, are not a RadiositySetupResult.
+    EXPECT_THROW(farm.deliver(*grant, prepareFarmSolve(scene, kScenes, 0)),
+                 RadiosityResultRejected);
+  }
+  {
+    farm.clock().advanceMs(1000);
+    auto grant = farm.lease("w0");
+    ASSERT_TRUE(grant);
+    ASSERT_TRUE(scheduler::radiosityInfo(grant->task).setup());
+    v1::RadiositySetupResult result;
+    result.set_prepared_solve(prepareFarmSolve(scene, kScenes, 0));
+    result.set_head_start("not a progress");
+    EXPECT_THROW(farm.deliver(*grant, result.SerializeAsString()), RadiosityResultRejected);
+  }
+  // The setup task is retried and an honest result then solves as before.
+  farm.clock().advanceMs(1000);
+  farm.prepare();
+  EXPECT_EQ(farm.solve(), reference());
 }
 
 TEST_F(RadiosityRounds, ExpiredLeaseIsRedoneAndItsLateResultRefused) {

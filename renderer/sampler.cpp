@@ -76,10 +76,13 @@ void PixelSampler::startSample(uint32_t index) {
   dimension_ = 1;
 }
 
+// Sobol's first dimension is reverseBits(i), so its Owen scramble,
+// owenScramble(reverseBits(i), s) = reverseBits(laineKarras(reverseBits(reverseBits(i)), s)),
+// is reverseBits(laineKarras(i, s)): two bit reversals fewer per sample, the same bits.
 Vec2 PixelSampler::point2D(uint32_t sampleIndex, uint32_t dimension) const {
   const uint32_t seed = dimensionSeed(pixelKey_, dimension);
   const uint32_t i = owenScramble(sampleIndex, seed);
-  const uint32_t x = owenScramble(reverseBits(i), seed ^ 0x68bc21ebu);
+  const uint32_t x = reverseBits(laineKarras(i, seed ^ 0x68bc21ebu));
   const uint32_t y = owenScramble(sobolSecond(i), seed ^ 0x02e5be93u);
   return Vec2(toUnit(x), toUnit(y));
 }
@@ -87,7 +90,7 @@ Vec2 PixelSampler::point2D(uint32_t sampleIndex, uint32_t dimension) const {
 float PixelSampler::point1D(uint32_t sampleIndex, uint32_t dimension) const {
   const uint32_t seed = dimensionSeed(pixelKey_, dimension);
   const uint32_t i = owenScramble(sampleIndex, seed);
-  return toUnit(owenScramble(reverseBits(i), seed ^ 0x68bc21ebu));
+  return toUnit(reverseBits(laineKarras(i, seed ^ 0x68bc21ebu)));
 }
 
 Vec2 PixelSampler::pixelPosition() const {

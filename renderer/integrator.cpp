@@ -10,55 +10,151 @@ namespace tessera {
 namespace {
 // Up to this many lights each get a shadow ray at every hit; beyond it one is chosen by power.
 constexpr size_t kAllLightsLimit = 8;
+
+// How directLight picks the lights that get a shadow ray at a point.
+enum class LightPick {
+  kEvery,       // each light gets its own ray (probability 1)
+  kByEstimate,  // the path tracer: one light, by its estimated contribution here
+  kByPower,     // more lights than kAllLightsLimit: one light, by the power CDF
+};
+
+LightPick lightPickOf(const PreparedFrame& frame) {
+  const size_t count = frame.lights().size();
+  if (count == 1 || (count <= kAllLightsLimit && frame.plan().integrator != IntegratorKind::kPath))
+    return LightPick::kEvery;
+  return count <= kAllLightsLimit ? LightPick::kByEstimate : LightPick::kByPower;
+}
+
+// The path tracer's weights of choosing each light at `p`: its estimated contribution, with a
+// floor of a tenth of the mean so that every light stays reachable (unbiased). Returns the sum.
+float estimateWeights(const PreparedFrame& frame, const Vec3& p, const Vec3& n, float* weights) {
+  const auto& lights = frame.lights();
+  float total = 0;
+  for (size_t i = 0; i < lights.size(); ++i) {
+    weights[i] = lights[i]->estimate(p, n);
+    total += weights[i];
+  }
+  const float floorW = total > 0 ? 0.1f * total / lights.size() : 1.0f;
+  total = 0;
+  for (size_t i = 0; i < lights.size(); ++i) total += (weights[i] += floorW);
+  return total;
+}
+
+// The probability that directLight at `p` (normal `n`) sends a shadow ray to light `index`.
+float lightPickProbability(const PreparedFrame& frame, const Vec3& p, const Vec3& n, size_t index) {
+  switch (lightPickOf(frame)) {
+    case LightPick::kEvery:
+      return 1.0f;
+    case LightPick::kByEstimate: {
+      float weights[kAllLightsLimit];
+      const float total = estimateWeights(frame, p, n, weights);
+      return weights[index] / total;
+    }
+    case LightPick::kByPower: {
+      const auto& cdf = frame.lightPowerCdf();
+      const float total = cdf.back();
+      if (!(total > 0)) return 0.0f;
+      return (cdf[index] - (index ? cdf[index - 1] : 0.0f)) / total;
+    }
+  }
+  return 0.0f;
+}
+
+// Whether the shadow ray from `hit` reaches the light sample's point. The ray leaves from the
+// offset origin towards the point itself, so that it meets the light's surface where the point
+// is, less the far end's offset: aimed along the direction from the unoffset hit it would meet
+// the surface earlier by the origin's offset over the cosine there, which at grazing angles
+// (a sphere light's rim) exceeds the far end's offset and hid the light from its own sample
+// while BSDF-sampled rays still found it.
+bool lightVisible(const PreparedFrame& frame, const SurfaceHit& hit, const LightSample& ls,
+                  float time) {
+  const float side = ls.wi.dot(hit.ng) >= 0 ? 1.0f : -1.0f;
+  const float originOffset = frame.offsetFor(hit.p);
+  const Vec3 d = ls.point - (hit.p + hit.ng * (side * originOffset));
+  const float length = d.length();
+  if (!(length > 0)) return true;
+  // occluded() offsets the origin again (the same way) and shortens the far end by both
+  // offsets: adding the origin's back leaves the far end's alone.
+  return !frame.occluded(hit.p, hit.ng, d / length, length + originOffset, time);
+}
+
+// The normal directLight gives the lights at a hit (for zone and light choice).
+Vec3 lightingNormal(const SurfaceHit& hit) {
+  return hit.frontFace ? hit.ns : -hit.ns;
+}
 }  // namespace
 
 Color directLight(const PreparedFrame& frame, const SurfaceHit& hit, const Bsdf& bsdf,
-                  const Vec3& wo, float time, PixelSampler& sampler, RenderStats* stats) {
+                  const Vec3& wo, float time, LobeSet lobes, EmitterStrategies strategies,
+                  PixelSampler& sampler, RenderStats* stats) {
   const auto& lights = frame.lights();
   if (lights.empty()) return Color(0, 0, 0);
+  const Vec3 n = lightingNormal(hit);
+  const bool mis = strategies == EmitterStrategies::kMultipleImportance;
   Color sum(0, 0, 0);
-  auto shade = [&](const Light& light, float scale) {
+  // `probability` that this light was picked, `scale` its reciprocal as the pick computed it.
+  auto shade = [&](const Light& light, float probability, float scale) {
     float uZone = sampler.next1D();
     Vec2 u = sampler.next2D();
-    auto ls = light.sample(hit.p, hit.frontFace ? hit.ns : -hit.ns, uZone, u);
+    auto ls = light.sample(hit.p, n, uZone, u);
     if (!ls) return;
-    Color f = bsdf.evalNee(wo, ls->wi);
+    Color f;
+    if (mis && light.foundByRays() && ls->pdf > 0) {
+      // BSDF sampling finds this light too: the power heuristic shares the lobes it samples.
+      const float w = powerHeuristic(probability * ls->pdf, bsdf.pdf(wo, ls->wi, lobes));
+      if (lobes == LobeSet::kAll) {
+        f = bsdf.evalNee(wo, ls->wi) * w;
+      } else {
+        // Nothing else finds the diffuse lobe's light when diffuse bounces are not traced.
+        NeeValue parts = bsdf.evalNeeParts(wo, ls->wi);
+        f = parts.diffuse + parts.glossy * w;
+      }
+    } else {
+      f = bsdf.evalNee(wo, ls->wi);
+    }
     if (isBlack(f)) return;
     if (stats) stats->shadowRays.fetch_add(1, std::memory_order_relaxed);
-    if (frame.occluded(hit.p, hit.ng, ls->wi, ls->distance, time)) return;
+    if (!lightVisible(frame, hit, *ls, time)) return;
     sum += f * ls->contribution * scale;
   };
-  if (lights.size() == 1 ||
-      (lights.size() <= kAllLightsLimit && frame.plan().integrator != IntegratorKind::kPath)) {
-    for (const auto& l : lights) shade(*l, 1.0f);
-  } else if (lights.size() <= kAllLightsLimit) {
-    // The path tracer sends one shadow ray per bounce, to a light chosen in proportion to its
-    // estimated contribution here, with a floor of a tenth of the mean so that every light
-    // stays reachable (unbiased). Cook's integrators above give every light its own ray.
-    float weights[kAllLightsLimit];
-    float total = 0;
-    for (size_t i = 0; i < lights.size(); ++i) {
-      weights[i] = lights[i]->estimate(hit.p, hit.frontFace ? hit.ns : -hit.ns);
-      total += weights[i];
+  switch (lightPickOf(frame)) {
+    case LightPick::kEvery:
+      for (const auto& l : lights) shade(*l, 1.0f, 1.0f);
+      break;
+    case LightPick::kByEstimate: {
+      // The path tracer sends one shadow ray per bounce; Cook's integrators give every light
+      // its own ray.
+      float weights[kAllLightsLimit];
+      const float total = estimateWeights(frame, hit.p, n, weights);
+      float u = sampler.next1D() * total;
+      size_t i = 0;
+      for (; i + 1 < lights.size() && u >= weights[i]; ++i) u -= weights[i];
+      shade(*lights[i], weights[i] / total, total / weights[i]);
+      break;
     }
-    const float floorW = total > 0 ? 0.1f * total / lights.size() : 1.0f;
-    total = 0;
-    for (size_t i = 0; i < lights.size(); ++i) total += (weights[i] += floorW);
-    float u = sampler.next1D() * total;
-    size_t i = 0;
-    for (; i + 1 < lights.size() && u >= weights[i]; ++i) u -= weights[i];
-    shade(*lights[i], total / weights[i]);
-  } else {
-    const auto& cdf = frame.lightPowerCdf();
-    float total = cdf.back();
-    if (!(total > 0)) return sum;
-    float u = sampler.next1D() * total;
-    size_t i = std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin();
-    i = std::min(i, lights.size() - 1);
-    float prob = (cdf[i] - (i ? cdf[i - 1] : 0.0f)) / total;
-    if (prob > 0) shade(*lights[i], 1.0f / prob);
+    case LightPick::kByPower: {
+      const auto& cdf = frame.lightPowerCdf();
+      float total = cdf.back();
+      if (!(total > 0)) break;
+      float u = sampler.next1D() * total;
+      size_t i = std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin();
+      i = std::min(i, lights.size() - 1);
+      float prob = (cdf[i] - (i ? cdf[i - 1] : 0.0f)) / total;
+      if (prob > 0) shade(*lights[i], prob, 1.0f / prob);
+      break;
+    }
   }
   return sum;
+}
+
+float emitterHitWeight(const PreparedFrame& frame, const SurfaceHit& from,
+                       const SurfaceHit& emitter, float bsdfPdf) {
+  const int index = frame.build().lights.lightAt(emitter.object, emitter.primitive);
+  if (index < 0) return 0.0f;
+  const Vec3 n = lightingNormal(from);
+  const float lightPdf = lightPickProbability(frame, from.p, n, index) *
+                         frame.lights()[index]->pdf(from.p, n, emitter.p);
+  return powerHeuristic(bsdfPdf, lightPdf);
 }
 
 Color environmentLight(const PreparedFrame& frame, const SurfaceHit& hit, const Bsdf& bsdf,
@@ -109,7 +205,8 @@ std::optional<textures::RayDifferential> bounceDifferential(const PreparedFrame&
 
 Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSampler& sampler,
                        RenderStats* stats, PrimaryInfo* primary,
-                       const std::optional<textures::RayDifferential>& cameraDifferential) {
+                       const std::optional<textures::RayDifferential>& cameraDifferential,
+                       EmitterStrategies strategies) {
   const IntegratorKind kind = frame.plan().integrator;
   const uint32_t maxDepth = frame.settings().maxDepth;
   const bool diffuseBounces = kind == IntegratorKind::kPath;
@@ -123,8 +220,10 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSa
   const bool envLight = frame.environmentLight() != nullptr;
   Color L(0, 0, 0);
   Color throughput(1, 1, 1);
+  const bool mis = strategies == EmitterStrategies::kMultipleImportance;
   bool countEmission = true;  // camera rays and specular bounces see emitters directly
-  float lastPdf = 0;          // density of the last non-specular BSDF sample (for env MIS)
+  float lastPdf = 0;          // density of the last non-specular BSDF sample (for MIS)
+  SurfaceHit lastHit;         // where that sample was drawn (for the lights' densities)
   std::optional<textures::RayDifferential> diff = cameraDifferential;
   Ray ray = cameraRay;
   for (uint32_t depth = 0;; ++depth) {
@@ -158,15 +257,21 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSa
       if (radiosity) L += throughput * radiosity->radiance(*hit);
       break;
     }
-    if ((countEmission || !hit->emitterSampled) && m.isEmissive() && (hit->frontFace || m.twoSided))
-      L += throughput * m.emission;
+    if (m.isEmissive() && (hit->frontFace || m.twoSided)) {
+      if (countEmission || !hit->emitterSampled)
+        L += throughput * m.emission;
+      else if (mis)
+        // A non-specular bounce found a light that the last hit also sampled.
+        L += throughput * m.emission * emitterHitWeight(frame, lastHit, *hit, lastPdf);
+    }
     if (depth >= maxDepth) break;
     Bsdf bsdf(m, textured ? shading.shadingNormal : hit->ns, hit->ng, hit->frontFace, textured);
     Vec3 wo = -ray.direction;
     const bool gathering = gatherBounces > 0;
     const LobeSet lobesHere = gathering ? LobeSet::kAll : lobes;
     if (bsdf.hasNeeLobes()) {
-      L += throughput * directLight(frame, *hit, bsdf, wo, ray.time, sampler, stats);
+      L += throughput *
+           directLight(frame, *hit, bsdf, wo, ray.time, lobesHere, strategies, sampler, stats);
       if (envLight)
         L += throughput *
              environmentLight(frame, *hit, bsdf, wo, ray.time, lobesHere, sampler, stats);
@@ -182,6 +287,7 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSa
     if (isBlack(throughput) || !isFinite(throughput)) break;
     countEmission = s->specular;
     lastPdf = s->pdf;
+    lastHit = *hit;
     if (gathering && !s->specular) --gatherBounces;
     if (s->specular && frame.reflectionMapping()) {
       // The seed's fast mode: the mirror or glass direction reads the map, nothing is traced.

@@ -11,6 +11,16 @@
 // never sample the diffuse lobe, so its env light comes from the env samples alone (weight 1);
 // delta lobes (mirror, glass) see the environment along their one direction (weight 1).
 // A constant environment colour is not sampled: BSDF rays that escape see it.
+//
+// Area and sphere lights are combined the same way: a light sample is weighted against the
+// BSDF's density of its direction, and a non-specular BSDF-sampled ray that hits a light the
+// last hit sampled adds the light's emission weighted p_bsdf^2 / (p_bsdf^2 + p_light^2), where
+// p_light is the light's density of that direction (Cook's zones: the zone's probability times
+// zones / area, in solid angle) times the probability that directLight picked that light. As
+// for the environment, the diffuse lobe of a light sample keeps weight 1 when diffuse bounces
+// are not traced; point and spot lights, and the triangles of moving meshes (sampled where they
+// are at shutter open), are found by light samples only. No sample dimension is added: the
+// BSDF-hit weight is computed, not sampled.
 #include <optional>
 
 #include "renderer/prepared_frame.h"
@@ -29,11 +39,17 @@ struct PrimaryInfo {
   Color albedo{0, 0, 0};
 };
 
+// How the light of area and sphere lights reaches non-specular lobes: both strategies weighted
+// by multiple importance sampling (what renders use), or light samples alone (as before MIS;
+// kept for tests and measurements that compare the two).
+enum class EmitterStrategies { kMultipleImportance, kLightSamplesOnly };
+
 // `cameraDifferential`, when given, is carried through mirror reflection and refraction to give
 // textured materials their filter footprints (none: point-sampled textures).
 Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSampler& sampler,
                        RenderStats* stats, PrimaryInfo* primary,
-                       const std::optional<textures::RayDifferential>& cameraDifferential = {});
+                       const std::optional<textures::RayDifferential>& cameraDifferential = {},
+                       EmitterStrategies strategies = EmitterStrategies::kMultipleImportance);
 
 // Light from the environment at a hit by one importance-sampled direction, MIS-weighted
 // against BSDF sampling of `lobes` (see above).
@@ -49,8 +65,16 @@ inline float powerHeuristic(float a, float b) {
 }
 
 // Direct light at a hit from the frame's lights (all of them when there are few, one chosen
-// by power otherwise), with shadow rays.
+// by power otherwise), with shadow rays; `lobes` are those the BSDF-sampled bounce from this
+// hit may choose (the other strategy of the MIS weights).
 Color directLight(const PreparedFrame& frame, const SurfaceHit& hit, const class Bsdf& bsdf,
-                  const Vec3& wo, float time, PixelSampler& sampler, RenderStats* stats);
+                  const Vec3& wo, float time, LobeSet lobes, EmitterStrategies strategies,
+                  PixelSampler& sampler, RenderStats* stats);
+
+// The MIS weight of the emission of `emitter`, a light found by a non-specular BSDF sample of
+// density `bsdfPdf` drawn at `from` (where directLight sampled the lights too); 0 when the
+// light is not found by rays (its light came from the light samples alone).
+float emitterHitWeight(const PreparedFrame& frame, const SurfaceHit& from,
+                       const SurfaceHit& emitter, float bsdfPdf);
 
 }  // namespace tessera

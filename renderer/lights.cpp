@@ -68,8 +68,43 @@ Vec3 PlanarShape::pointAt(Vec2 u) const {
   return a;
 }
 
-AreaLight::AreaLight(PlanarShape shape, Color radiance, bool twoSided, int zones)
-    : shape_(shape), radiance_(radiance), twoSided_(twoSided) {
+Vec2 PlanarShape::unitSquareOf(const Vec3& q) const {
+  auto unit = [](float x) { return std::clamp(x, 0.0f, 1.0f); };
+  // (s, t) with q = origin + e1 s + e2 t, by the normal equations of the two edges.
+  auto edgeCoordinates = [&](const Vec3& origin, const Vec3& e1, const Vec3& e2) {
+    Vec3 d = q - origin;
+    float a11 = e1.dot(e1), a12 = e1.dot(e2), a22 = e2.dot(e2);
+    float b1 = e1.dot(d), b2 = e2.dot(d);
+    float det = a11 * a22 - a12 * a12;
+    if (!(det > 0)) return Vec2(0, 0);
+    return Vec2((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+  };
+  switch (kind) {
+    case Kind::kRectangle: {
+      Vec2 st = edgeCoordinates(a, b, c);
+      return Vec2(unit(st.x), unit(st.y));
+    }
+    case Kind::kDisk: {
+      Vec3 d = q - a;
+      float x = d.dot(diskU), y = d.dot(diskV);
+      float phi = std::atan2(y, x);
+      if (phi < 0) phi += 2 * kPi;
+      float r2 = radius > 0 ? (x * x + y * y) / (radius * radius) : 0.0f;
+      return Vec2(unit(r2), unit(phi / (2 * kPi)));
+    }
+    case Kind::kTriangle: {
+      // Barycentrics (b1, b2) of the vertices b and c; sampleTriangleBarycentrics gives
+      // b1 = u.y sqrt(u.x), b2 = 1 - sqrt(u.x).
+      Vec2 bc = edgeCoordinates(a, b - a, c - a);
+      float su = unit(1.0f - bc.y);
+      return Vec2(su * su, su > 0 ? unit(bc.x / su) : 0.0f);
+    }
+  }
+  return Vec2(0, 0);
+}
+
+AreaLight::AreaLight(PlanarShape shape, Color radiance, bool twoSided, int zones, bool foundByRays)
+    : shape_(shape), radiance_(radiance), twoSided_(twoSided), foundByRays_(foundByRays) {
   grid_ = std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<float>(zones)))));
   zoneCentres_.reserve(grid_ * grid_);
   for (int j = 0; j < grid_; ++j)
@@ -81,22 +116,24 @@ float AreaLight::power() const {
   return luminance(radiance_) * kPi * shape_.area * (twoSided_ ? 2.0f : 1.0f);
 }
 
-std::optional<LightSample> AreaLight::sample(const Vec3& p, const Vec3& n, float uZone,
-                                             Vec2 u) const {
+float AreaLight::emittingCosine(const Vec3& wi) const {
+  float cosL = -wi.dot(shape_.normal);
+  return twoSided_ ? std::fabs(cosL) : cosL;
+}
+
+float AreaLight::zoneWeights(const Vec3& p, const Vec3& n, float* weights) const {
   const int zones = grid_ * grid_;
   // Zone weights: projected solid angle of each zone seen from p, estimated at its centre.
   // A floor of a tenth of the mean keeps every zone reachable, so the estimate stays unbiased.
   // Only the first `zones` entries are written and used (the loader caps zones at 4096;
   // clearing all 16 kB per shadow ray showed in profiles).
-  if (zones < 1 || zones > 4096) return std::nullopt;
-  float weights[4096];
+  if (zones < 1 || zones > 4096) return 0;
   float total = 0;
   for (int z = 0; z < zones; ++z) {
     Vec3 d = zoneCentres_[z] - p;
     float dist2 = std::max(d.length2(), 1e-30f);
     Vec3 w = d / std::sqrt(dist2);
-    float cosL = -w.dot(shape_.normal);
-    if (twoSided_) cosL = std::fabs(cosL);
+    float cosL = emittingCosine(w);
     float cosS = n.length2() > 0 ? std::max(0.0f, w.dot(n)) : 1.0f;
     weights[z] = std::max(0.0f, cosL) * cosS / dist2;
     total += weights[z];
@@ -107,6 +144,15 @@ std::optional<LightSample> AreaLight::sample(const Vec3& p, const Vec3& n, float
     weights[z] += floorW;
     total += weights[z];
   }
+  return total;
+}
+
+std::optional<LightSample> AreaLight::sample(const Vec3& p, const Vec3& n, float uZone,
+                                             Vec2 u) const {
+  const int zones = grid_ * grid_;
+  float weights[4096];
+  const float total = zoneWeights(p, n, weights);
+  if (!(total > 0)) return std::nullopt;
   // Invert the discrete CDF with the stratified zone sample.
   float target = uZone * total;
   int zone = 0;
@@ -124,13 +170,30 @@ std::optional<LightSample> AreaLight::sample(const Vec3& p, const Vec3& n, float
   if (!(dist2 > 0)) return std::nullopt;
   float dist = std::sqrt(dist2);
   Vec3 wi = d / dist;
-  float cosL = -wi.dot(shape_.normal);
-  if (twoSided_) cosL = std::fabs(cosL);
+  float cosL = emittingCosine(wi);
   if (cosL <= 0) return std::nullopt;
   // pdf in area = zoneProb * zones / area.
   float pdfArea = zoneProb * zones / shape_.area;
   Color c = radiance_ * (cosL / (dist2 * pdfArea));
-  return LightSample{q, wi, dist, c};
+  return LightSample{q, wi, dist, c, pdfArea * dist2 / cosL};
+}
+
+float AreaLight::pdf(const Vec3& p, const Vec3& n, const Vec3& q) const {
+  Vec3 d = q - p;
+  float dist2 = d.length2();
+  if (!(dist2 > 0)) return 0;
+  float cosL = emittingCosine(d / std::sqrt(dist2));
+  if (cosL <= 0) return 0;
+  float weights[4096];
+  const float total = zoneWeights(p, n, weights);
+  if (!(total > 0)) return 0;
+  // The zone sample() would have drawn q from: the cell of the zone grid q maps back to.
+  Vec2 uv = shape_.unitSquareOf(q);
+  int zi = std::min(grid_ - 1, static_cast<int>(uv.x * grid_));
+  int zj = std::min(grid_ - 1, static_cast<int>(uv.y * grid_));
+  float zoneProb = weights[zj * grid_ + zi] / total;
+  float pdfArea = zoneProb * (grid_ * grid_) / shape_.area;
+  return pdfArea * dist2 / cosL;
 }
 
 std::optional<LightSample> SphereLight::sample(const Vec3& p, const Vec3&, float, Vec2 u) const {
@@ -153,7 +216,19 @@ std::optional<LightSample> SphereLight::sample(const Vec3& p, const Vec3&, float
   float oneMinusCos = sin2Max / (1 + cosMax);
   if (!(oneMinusCos > 0)) return std::nullopt;
   float pdf = 1.0f / (2 * kPi * oneMinusCos);
-  return LightSample{p + wi * t, wi, t, radiance_ / pdf};
+  return LightSample{p + wi * t, wi, t, radiance_ / pdf, pdf};
+}
+
+float SphereLight::pdf(const Vec3& p, const Vec3&, const Vec3&) const {
+  // Uniform in the cone the sphere subtends: every point a ray from p reaches first is in it.
+  float dist2 = (centre_ - p).length2();
+  float r2 = radius_ * radius_;
+  if (dist2 <= r2 * (1 + 1e-3f)) return 0;
+  float sin2Max = r2 / dist2;
+  float cosMax = std::sqrt(std::max(0.0f, 1 - sin2Max));
+  float oneMinusCos = sin2Max / (1 + cosMax);
+  if (!(oneMinusCos > 0)) return 0;
+  return 1.0f / (2 * kPi * oneMinusCos);
 }
 
 namespace {
@@ -280,19 +355,28 @@ std::vector<MeshEmitter> meshEmitters(const SceneObject& rec, const MaterialTabl
     // one shadow ray and one zone grid instead of two.
     if (t + 1 < triangleMaterial.size() && triangleMaterial[t + 1] == material) {
       if (auto quad = parallelogramOf(s, triangleShape(t + 1))) {
-        out.push_back({*quad, material, 2});
+        out.push_back({*quad, material, 2, static_cast<int>(t)});
         ++t;
         continue;
       }
     }
-    out.push_back({s, material, 1});
+    out.push_back({s, material, 1, static_cast<int>(t)});
   }
   return out;
+}
+
+int SceneLights::lightAt(int object, int primitive) const {
+  if (object < 0 || static_cast<size_t>(object) >= lightOfPrimitive.size()) return -1;
+  const std::vector<int>& of = lightOfPrimitive[object];
+  if (primitive < 0 || static_cast<size_t>(primitive) >= of.size()) return -1;
+  return of[primitive];
 }
 
 SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTable& materials,
                        std::vector<SceneObject>& objects) {
   SceneLights out;
+  // Light objects are appended to `objects` below; their primitives map to their lights.
+  std::vector<std::pair<size_t, std::vector<int>>> lightObjects;
   for (int i = 0; i < scene.lights_size(); ++i) {
     const auto& l = scene.lights(i);
     int zones = l.zones() ? static_cast<int>(l.zones()) : static_cast<int>(defaultZones);
@@ -373,8 +457,13 @@ SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTa
     }
     out.areaLights++;
     rec.emittersSampled = true;
+    const int light = static_cast<int>(out.lights.size() - 1);
+    lightObjects.push_back({objects.size(), std::vector<int>(rec.mesh.indices.size() / 3, light)});
+    if (rec.kind != SceneObject::Kind::kMesh) lightObjects.back().second = {light};
     objects.push_back(std::move(rec));
   }
+  out.lightOfPrimitive.resize(objects.size());
+  for (auto& [object, lights] : lightObjects) out.lightOfPrimitive[object] = std::move(lights);
   // Emissive triangles of meshes become triangle area lights (moving ones at shutter open).
   // (Only the scene's objects: the geometry of the lights above comes after them.)
   for (int oi = 0; oi < scene.objects_size(); ++oi) {
@@ -387,11 +476,18 @@ SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTa
     rec.emittersSampled = true;
     int zonesPerTriangle =
         std::max<int>(1, static_cast<int>(defaultZones / std::max<size_t>(1, emissive)));
+    // A moving mesh's triangles are sampled where they are at shutter open, and rays find them
+    // elsewhere: their light comes from light samples alone.
+    std::vector<int>& lightOf = out.lightOfPrimitive[oi];
+    lightOf.assign(rec.mesh.indices.size() / 3, -1);
     for (const MeshEmitter& e : meshEmitters(rec, materials)) {
       const Material& m = materials.materials[e.material];
-      out.lights.push_back(std::make_unique<AreaLight>(e.shape, m.emission, m.twoSided,
-                                                       e.triangles * zonesPerTriangle));
+      out.lights.push_back(std::make_unique<AreaLight>(
+          e.shape, m.emission, m.twoSided, e.triangles * zonesPerTriangle, !rec.moving));
       out.areaLights++;
+      if (rec.moving) continue;
+      for (int k = 0; k < e.triangles; ++k)
+        lightOf[e.firstTriangle + k] = static_cast<int>(out.lights.size() - 1);
     }
   }
   // An emissive static sphere among the scene's objects is a sphere light: without one, only a
@@ -403,6 +499,7 @@ SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTa
     out.lights.push_back(std::make_unique<SphereLight>(rec.centre, rec.radius,
                                                        materials.materials[rec.material].emission));
     out.areaLights++;
+    out.lightOfPrimitive[oi] = {static_cast<int>(out.lights.size() - 1)};
   }
   float acc = 0;
   for (const auto& l : out.lights) {

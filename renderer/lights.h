@@ -4,6 +4,11 @@
 // with probability proportional to the zone's intensity times its projected solid angle seen
 // from the shading point (heavier zones get more rays, as Cook prescribes) and a jittered
 // point inside it. Sphere lights are sampled uniformly in the cone they subtend.
+//
+// Lights whose surface is also scene geometry (area and sphere lights, except the triangles of
+// moving meshes, which are sampled where they are at shutter open) give the density of the
+// direction they sampled, and `pdf` gives it again for a direction a BSDF-sampled ray found the
+// light along: the integrators weight the two strategies by multiple importance sampling.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -24,6 +29,7 @@ struct LightSample {
   Vec3 wi;             // unit, from the shading point towards the light
   float distance;      // to `point`
   Color contribution;  // Le * G / pdf: multiply by f * |cos| at the shading point
+  float pdf = 0;       // density of `wi` over solid angle at the shading point; 0 for a delta light
 };
 
 class Light {
@@ -33,6 +39,13 @@ class Light {
   // stratified samples.
   virtual std::optional<LightSample> sample(const Vec3& p, const Vec3& n, float uZone,
                                             Vec2 u) const = 0;
+  // The density over solid angle at `p` (normal `n`, as given to sample) with which sample()
+  // picks the direction towards `q`, a point on the light that a ray from `p` reaches first;
+  // zero where sample() gives nothing, and for delta lights.
+  virtual float pdf(const Vec3& /*p*/, const Vec3& /*n*/, const Vec3& /*q*/) const { return 0; }
+  // True when rays find this light's surface where sample() draws its points: BSDF sampling is
+  // then a second strategy for its light, and the two are weighted by multiple importance.
+  virtual bool foundByRays() const { return false; }
   // Total emitted power (W), for choosing among many lights.
   virtual float power() const = 0;
   // A cheap guess of the unoccluded irradiance (luminance) this light gives the point `p`
@@ -76,6 +89,8 @@ struct PlanarShape {
   Vec3 diskU{1, 0, 0}, diskV{0, 1, 0};  // disk tangent axes
   float area = 0;
   Vec3 pointAt(Vec2 u) const;
+  // The inverse of pointAt for a point on the shape, clamped to the unit square.
+  Vec2 unitSquareOf(const Vec3& q) const;
 };
 
 // The parallelogram that two triangles sharing an edge make, when they make one (same facing,
@@ -87,7 +102,8 @@ std::optional<PlanarShape> parallelogramOf(const PlanarShape& first, const Plana
 struct MeshEmitter {
   PlanarShape shape;
   int material = 0;
-  int triangles = 1;  // 1, or 2 for a parallelogram
+  int triangles = 1;      // 1, or 2 for a parallelogram
+  int firstTriangle = 0;  // the mesh's triangle (the first of the two for a parallelogram)
 };
 std::vector<MeshEmitter> meshEmitters(const SceneObject& mesh, const MaterialTable& materials);
 
@@ -96,18 +112,29 @@ bool emissiveStaticSphere(const SceneObject& object, const MaterialTable& materi
 
 class AreaLight final : public Light {
  public:
-  // `zones` is rounded to a square grid over the shape's unit square.
-  AreaLight(PlanarShape shape, Color radiance, bool twoSided, int zones);
+  // `zones` is rounded to a square grid over the shape's unit square. `foundByRays`: false when
+  // the scene's geometry of the light is elsewhere (a moving mesh's triangle at shutter open).
+  AreaLight(PlanarShape shape, Color radiance, bool twoSided, int zones, bool foundByRays = true);
   std::optional<LightSample> sample(const Vec3& p, const Vec3& n, float uZone,
                                     Vec2 u) const override;
+  float pdf(const Vec3& p, const Vec3& n, const Vec3& q) const override;
+  bool foundByRays() const override { return foundByRays_; }
   float power() const override;
   float estimate(const Vec3& p, const Vec3& n) const override;
   const PlanarShape& shape() const { return shape_; }
 
  private:
+  // Writes the zones' weights seen from `p` (floor included) and returns their sum; 0 when the
+  // zone count is out of range.
+  float zoneWeights(const Vec3& p, const Vec3& n, float* weights) const;
+  // Cosine at the light towards `p` along the unit `wi` (from p to the light), or <= 0 when
+  // the light does not emit that way.
+  float emittingCosine(const Vec3& wi) const;
+
   PlanarShape shape_;
   Color radiance_;
   bool twoSided_;
+  bool foundByRays_;
   int grid_;
   std::vector<Vec3> zoneCentres_;
 };
@@ -118,6 +145,8 @@ class SphereLight final : public Light {
       : centre_(centre), radius_(radius), radiance_(radiance) {}
   std::optional<LightSample> sample(const Vec3& p, const Vec3& n, float uZone,
                                     Vec2 u) const override;
+  float pdf(const Vec3& p, const Vec3& n, const Vec3& q) const override;
+  bool foundByRays() const override { return true; }
   float power() const override { return luminance(radiance_) * kPi * 4 * kPi * radius_ * radius_; }
   float estimate(const Vec3& p, const Vec3& n) const override;
 
@@ -135,6 +164,10 @@ struct SceneLights {
   std::vector<float> powerCdf;  // cumulative power, for choosing one light among many
   int pointLights = 0;          // point and spot
   int areaLights = 0;           // rectangles, disks, spheres and emissive triangles
+  // Per object, per primitive (triangle; the one primitive of a sphere or disk): the index in
+  // `lights` of the light that samples it, or -1 (not an emitter, or not found by rays).
+  std::vector<std::vector<int>> lightOfPrimitive;
+  int lightAt(int object, int primitive) const;
 };
 SceneLights makeLights(const v1::Scene& scene, uint32_t defaultZones, MaterialTable& materials,
                        std::vector<SceneObject>& objects);

@@ -8,46 +8,12 @@
 
 #include "renderer/prepared_frame.h"
 #include "tests/renderer/light_quadrature.h"
+#include "tests/renderer/planar_shapes.h"
 #include "tests/support/scene_builders.h"
 
 namespace tessera {
 namespace {
 using namespace tessera::testing;
-
-PlanarShape parallelogram(Vec3 corner, Vec3 e1, Vec3 e2) {
-  PlanarShape s;
-  s.kind = PlanarShape::Kind::kRectangle;
-  s.a = corner;
-  s.b = e1;
-  s.c = e2;
-  s.area = e1.cross(e2).length();
-  s.normal = e1.cross(e2).normalized();
-  return s;
-}
-
-PlanarShape disk(Vec3 centre, Vec3 normal, float radius) {
-  PlanarShape s;
-  s.kind = PlanarShape::Kind::kDisk;
-  s.a = centre;
-  s.normal = normal.normalized();
-  s.radius = radius;
-  Frame f = Frame::fromNormal(s.normal);
-  s.diskU = f.t;
-  s.diskV = f.b;
-  s.area = kPi * radius * radius;
-  return s;
-}
-
-PlanarShape triangle(Vec3 a, Vec3 b, Vec3 c) {
-  PlanarShape s;
-  s.kind = PlanarShape::Kind::kTriangle;
-  s.a = a;
-  s.b = b;
-  s.c = c;
-  s.area = 0.5f * (b - a).cross(c - a).length();
-  s.normal = (b - a).cross(c - a).normalized();
-  return s;
-}
 
 // A light seen from a shading point close to it, so that its zones' probabilities differ.
 struct Case {
@@ -62,32 +28,32 @@ std::vector<Case> planarCases() {
   const Vec3 up = Vec3(0.3f, 1, 0.2f).normalized();
   return {
       {"parallelogram",
-       parallelogram({-1, 2, 3}, {2, 0, 0.3f}, {0.2f, 0, 2}),
+       parallelogramShape({-1, 2, 3}, {2, 0, 0.3f}, {0.2f, 0, 2}),
        false,
        16,
        {0.3f, 0.5f, 2.5f},
        up},
       {"parallelogram, 1 zone",
-       parallelogram({-1, 2, 3}, {2, 0, 0.3f}, {0.2f, 0, 2}),
+       parallelogramShape({-1, 2, 3}, {2, 0, 0.3f}, {0.2f, 0, 2}),
        false,
        1,
        {0.3f, 0.5f, 2.5f},
        up},
       {"parallelogram, 64 zones",
-       parallelogram({-1, 2, 3}, {2, 0, 0.3f}, {0.2f, 0, 2}),
+       parallelogramShape({-1, 2, 3}, {2, 0, 0.3f}, {0.2f, 0, 2}),
        false,
        64,
        {-0.8f, 1.2f, 2.4f},
        up},
       {"two-sided rectangle from its back",
-       parallelogram({-1, 2, 3}, {2, 0, 0}, {0, 0, 2}),
+       parallelogramShape({-1, 2, 3}, {2, 0, 0}, {0, 0, 2}),
        true,
        16,
        {0.6f, 2.8f, 3.3f},
        Vec3(0, -1, 0.3f).normalized()},
-      {"disk", disk({0, 2, 4}, {0, -1, 0.2f}, 1), false, 16, {0.5f, 0.3f, 3.2f}, up},
+      {"disk", diskShape({0, 2, 4}, {0, -1, 0.2f}, 1), false, 16, {0.5f, 0.3f, 3.2f}, up},
       {"triangle",
-       triangle({-1, 2, 3}, {1, 2, 3.5f}, {0.2f, 2.2f, 5}),
+       triangleShape({-1, 2, 3}, {1, 2, 3.5f}, {0.2f, 2.2f, 5}),
        false,
        9,
        {0.4f, 1.1f, 3.1f},
@@ -168,7 +134,7 @@ TEST(LightPdf, AreaLightSamplesWeightedByOneOverPdfIntegrateRegionsOfTheLight) {
 }
 
 TEST(LightPdf, OneSidedAreaLightHasNoDensityBehindIt) {
-  const PlanarShape s = parallelogram({-1, 2, 3}, {2, 0, 0}, {0, 0, 2});
+  const PlanarShape s = parallelogramShape({-1, 2, 3}, {2, 0, 0}, {0, 0, 2});
   AreaLight light(s, Color(1, 1, 1), false, 16);
   const Vec3 above(0, 3, 4), n(0, -1, 0);
   EXPECT_EQ(light.pdf(above, n, s.pointAt(Vec2(0.5f, 0.5f))), 0.0f);

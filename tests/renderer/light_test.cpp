@@ -3,6 +3,7 @@
 
 #include "renderer/prepared_frame.h"
 #include "renderer/tile_renderer.h"
+#include "tests/renderer/planar_shapes.h"
 #include "tests/support/scene_builders.h"
 
 namespace tessera {
@@ -123,21 +124,10 @@ TEST(AreaLight, PenumbraIsPartialShadow) {
   EXPECT_NEAR(edge / open, 0.5, 0.05);
 }
 
-PlanarShape triangleOf(Vec3 a, Vec3 b, Vec3 c) {
-  PlanarShape s;
-  s.kind = PlanarShape::Kind::kTriangle;
-  s.a = a;
-  s.b = b;
-  s.c = c;
-  s.area = 0.5f * (b - a).cross(c - a).length();
-  s.normal = (b - a).cross(c - a).normalized();
-  return s;
-}
-
 TEST(AreaLight, TwoTrianglesOfAQuadMergeIntoOneParallelogram) {
   // tinyobjloader's fan split of the quad (0, 1, 2, 3): (0, 1, 2) and (0, 2, 3).
   const Vec3 v0(0, 2, 0), v1(1, 2, 0), v2(1.5f, 2, 1), v3(0.5f, 2, 1);
-  const auto quad = parallelogramOf(triangleOf(v0, v1, v2), triangleOf(v0, v2, v3));
+  const auto quad = parallelogramOf(triangleShape(v0, v1, v2), triangleShape(v0, v2, v3));
   ASSERT_TRUE(quad);
   EXPECT_EQ(quad->kind, PlanarShape::Kind::kRectangle);
   EXPECT_NEAR(quad->area, 1.0f, 1e-6f);
@@ -149,11 +139,12 @@ TEST(AreaLight, TwoTrianglesOfAQuadMergeIntoOneParallelogram) {
     for (const Vec3& c : corners) found |= (c - v).length() < 1e-6f;
     EXPECT_TRUE(found) << v.x << " " << v.y << " " << v.z;
   }
-  EXPECT_GT(quad->normal.dot(triangleOf(v0, v1, v2).normal), 0.999f);
+  EXPECT_GT(quad->normal.dot(triangleShape(v0, v1, v2).normal), 0.999f);
   // A kite is not a parallelogram; neither are triangles facing apart or sharing one vertex.
-  EXPECT_FALSE(parallelogramOf(triangleOf(v0, v1, v2), triangleOf(v0, v2, Vec3(0.2f, 2, 1.3f))));
-  EXPECT_FALSE(parallelogramOf(triangleOf(v0, v1, v2), triangleOf(v0, v3, v2)));
-  EXPECT_FALSE(parallelogramOf(triangleOf(v0, v1, v2), triangleOf(v0, Vec3(-1, 2, 0), v3)));
+  EXPECT_FALSE(
+      parallelogramOf(triangleShape(v0, v1, v2), triangleShape(v0, v2, Vec3(0.2f, 2, 1.3f))));
+  EXPECT_FALSE(parallelogramOf(triangleShape(v0, v1, v2), triangleShape(v0, v3, v2)));
+  EXPECT_FALSE(parallelogramOf(triangleShape(v0, v1, v2), triangleShape(v0, Vec3(-1, 2, 0), v3)));
 }
 
 }  // namespace

@@ -61,7 +61,14 @@ Color environmentLight(const PreparedFrame& frame, const SurfaceHit& hit, const 
 inline float powerHeuristic(float a, float b) {
   if (!(a > 0)) return 0.0f;
   if (std::isinf(a)) return 1.0f;
-  return (a * a) / (a * a + b * b);
+  const float a2 = a * a, b2 = b * b;
+  // A light's density grows without bound towards grazing angles: past sqrt(FLT_MAX) the
+  // squares overflow (inf / inf), and the ratio form keeps the weight finite.
+  if (std::isinf(a2) || std::isinf(b2)) {
+    const float r = b / a;
+    return 1.0f / (1.0f + r * r);
+  }
+  return a2 / (a2 + b2);
 }
 
 // Direct light at a hit from the frame's lights (all of them when there are few, one chosen

@@ -183,6 +183,16 @@ TEST(Mis, PathAndDistributedMatchQuadratureForEveryKindOfLight) {
       }
 }
 
+TEST(Mis, PowerHeuristicStaysFiniteForHugeDensities) {
+  // A light's density at a grazing angle can pass sqrt(FLT_MAX), where the squares overflow.
+  EXPECT_FLOAT_EQ(powerHeuristic(1e25f, 1.0f), 1.0f);
+  EXPECT_FLOAT_EQ(powerHeuristic(1.0f, 1e25f), 0.0f);
+  EXPECT_FLOAT_EQ(powerHeuristic(1e25f, 1e25f), 0.5f);
+  EXPECT_FLOAT_EQ(powerHeuristic(3.0f, 1.0f), 0.9f);
+  EXPECT_FLOAT_EQ(powerHeuristic(0.0f, 1.0f), 0.0f);
+  EXPECT_FLOAT_EQ(powerHeuristic(2.0f, 0.0f), 1.0f);
+}
+
 // The squared error over the probes and eight seeds at `spp` samples, relative to the squared
 // reference (probes off the highlight, whose reference is near zero, count for little).
 double relativeError(LightKind kind, const FloorMaterial& fm, uint32_t spp,

@@ -4,8 +4,6 @@
 // by estimate, ten picked by power), and the error MIS saves on a glossy floor at equal samples.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "renderer/integrator.h"
 #include "renderer/prepared_frame.h"
 #include "tests/renderer/light_quadrature.h"
@@ -164,8 +162,11 @@ Estimate probe(const PreparedFrame& frame, const Vec3& p, int index, uint32_t sp
 const std::vector<Vec3> kProbes = {{0, 0, 0}, {0.3f, 0, 0.2f}, {-0.5f, 0, -0.3f}, {0.8f, 0, 0.6f}};
 
 TEST(Mis, PathAndDistributedMatchQuadratureForEveryKindOfLight) {
-  // 4096 samples; MIS weights that did not sum to one (a density of the wrong size, a light
-  // picked with another probability than the weight says) show as a bias of several percent.
+  // 4096 samples, mean within four standard errors (as if the samples were independent) plus
+  // 0.3% for the quadrature. MIS weights that did not sum to one (a density of the wrong size,
+  // the zone grid transposed, a light picked with another probability than the weight says, the
+  // wrong lobes in the light sample's weight) each failed 6 to 25 of these probes; so did shadow
+  // rays aimed from the unoffset hit, which lost a sphere light's rim (1-4%).
   for (auto integrator : {v1::INTEGRATOR_PATH, v1::INTEGRATOR_DISTRIBUTED})
     for (LightKind kind :
          {LightKind::kRect, LightKind::kDisk, LightKind::kTriangle, LightKind::kQuad,

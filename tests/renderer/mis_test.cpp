@@ -165,8 +165,7 @@ TEST(Mis, PathAndDistributedMatchQuadratureForEveryKindOfLight) {
   // 4096 samples, mean within four standard errors (as if the samples were independent) plus
   // 0.3% for the quadrature. MIS weights that did not sum to one (a density of the wrong size,
   // the zone grid transposed, a light picked with another probability than the weight says, the
-  // wrong lobes in the light sample's weight) each failed 6 to 25 of these probes; so did shadow
-  // rays aimed from the unoffset hit, which lost a sphere light's rim (1-4%).
+  // wrong lobes in the light sample's weight) each failed 6 to 25 of these probes.
   for (auto integrator : {v1::INTEGRATOR_PATH, v1::INTEGRATOR_DISTRIBUTED})
     for (LightKind kind :
          {LightKind::kRect, LightKind::kDisk, LightKind::kTriangle, LightKind::kQuad,
@@ -182,6 +181,26 @@ TEST(Mis, PathAndDistributedMatchQuadratureForEveryKindOfLight) {
               << nameOf(kind) << ", " << fm.name << ", probe " << i;
         }
       }
+}
+
+TEST(Mis, ShadowRaysReachASphereLightsRim) {
+  // In a larger scene (a 40 x 40 floor: the ray offsets grow with the scene's radius) shadow
+  // rays aimed from the unoffset hit met the sphere's own surface early near its rim, where the
+  // origin's offset over the grazing cosine exceeds the far end's, and the diffuse floor lost
+  // 2.1-2.6% of the sphere's light. Distributed integrator on a diffuse floor: light samples
+  // alone, nothing for MIS to make up.
+  v1::Scene s = floorScene(kDiffuse, LightKind::kSphere, v1::INTEGRATOR_DISTRIBUTED);
+  auto* floor = s.mutable_objects(0)->mutable_quad();
+  *floor->mutable_corner() = vec(-20, 0, -20);
+  *floor->mutable_edge1() = vec(0, 0, 40);
+  *floor->mutable_edge2() = vec(40, 0, 0);
+  PreparedFrame frame(s, ".", 0);
+  for (size_t i = 0; i < kProbes.size(); ++i) {
+    double ref = reference(frame, kDiffuse, kProbes[i]);
+    Estimate got =
+        probe(frame, kProbes[i], static_cast<int>(i), 4096, EmitterStrategies::kMultipleImportance);
+    EXPECT_NEAR(got.mean, ref, 4 * got.standardError + 0.003 * ref) << "probe " << i;
+  }
 }
 
 TEST(Mis, PowerHeuristicStaysFiniteForHugeDensities) {

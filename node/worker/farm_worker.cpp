@@ -365,6 +365,39 @@ struct FarmWorker::Impl {
     solutionsGiven.insert(key);
   }
 
+  // The tile rendered before this one, still being encoded and sent: at most one waits, so a
+  // worker holds at most one tile in memory beside the one it renders. Rethrows Unauthenticated.
+  std::future<void> sending;
+
+  void finishSending() {
+    if (sending.valid()) sending.get();
+  }
+
+  // Encodes and uploads a rendered tile, then lets its lease go.
+  void sendTile(const v1::TaskAssignment& task, std::shared_ptr<const v1::Scene> scene,
+                const ImageBuffer& tile, const TileStatistics& measured, bool pass,
+                std::shared_ptr<std::atomic<bool>> stop) {
+    try {
+      const EncodedExr encoded =
+          encodeExr(tile, {task.x0(), task.y0()}, tileWriteOptions(task, *scene));
+      v1::TileStatistics statistics;
+      statistics.set_relative_error(measured.relativeError);
+      statistics.set_samples(measured.samples);
+      statistics.set_sample_start(task.sample_start());
+      statistics.set_sample_end(task.sample_end());
+      statistics.set_pixels_without_estimate(measured.pixelsWithoutEstimate);
+      upload(task, encoded.bytes, pass ? &statistics : nullptr, *stop);
+    } catch (const Unauthenticated&) {
+      release(task.lease_id());
+      throw;
+    } catch (const std::exception& error) {
+      spdlog::error("worker {}: sending tile of task {} of job {} failed: {}", workerId,
+                    task.task_id(), task.job_id(), error.what());
+      failTask(task, error.what());
+    }
+    release(task.lease_id());
+  }
+
   void runTask(const v1::TaskAssignment& task) {
     const auto stop = stopFlag(task.lease_id());
     if (*stop) {  // called off while it waited behind the previous task
@@ -410,15 +443,13 @@ struct FarmWorker::Impl {
       counters.tilesRendered++;
       spdlog::debug("worker {}: rendered job {} frame {} tile {},{} in {} ms", workerId,
                     task.job_id(), task.frame(), task.x0(), task.y0(), micros / 1000);
-      const EncodedExr encoded =
-          encodeExr(tile, {task.x0(), task.y0()}, tileWriteOptions(task, *scene));
-      v1::TileStatistics statistics;
-      statistics.set_relative_error(measured.relativeError);
-      statistics.set_samples(measured.samples);
-      statistics.set_sample_start(task.sample_start());
-      statistics.set_sample_end(task.sample_end());
-      statistics.set_pixels_without_estimate(measured.pixelsWithoutEstimate);
-      upload(task, encoded.bytes, pass ? &statistics : nullptr, *stop);
+      // The render threads go on with the next tile while this one is encoded and sent.
+      finishSending();
+      sending = std::async(std::launch::async,
+                           [this, task, scene, tile = std::move(tile), measured, pass, stop] {
+                             sendTile(task, scene, tile, measured, pass, stop);
+                           });
+      return;
     } catch (const Unauthenticated&) {
       release(task.lease_id());
       throw;
@@ -472,14 +503,31 @@ struct FarmWorker::Impl {
         thread.join();
       }
     } joinOnExit{done, heartbeats};
+    // The last tile is sent before the heartbeats stop (its lease is beaten until then), however
+    // the loop ends; an exception of its own is rethrown only when the loop ended normally.
+    struct SendOnExit {
+      Impl& worker;
+      ~SendOnExit() {
+        if (!worker.sending.valid()) return;
+        try {
+          worker.sending.get();
+        } catch (const std::exception&) {
+        }
+      }
+    } sendOnExit{*this};
     std::future<std::optional<v1::TaskAssignment>> next;
     while (!stop) {
       std::optional<v1::TaskAssignment> task = next.valid() ? next.get() : leaseOne();
+      // A refusal met while sending the last tile (the worker token revoked) ends the work now,
+      // not when the next tile is done.
+      if (sending.valid() && sending.wait_for(std::chrono::seconds(0)) == std::future_status::ready)
+        sending.get();
       if (!task) continue;
       // Overlap: the next lease is requested while this task renders and uploads.
       if (options.prefetch) next = std::async(std::launch::async, [this] { return leaseOne(); });
       runTask(*task);
     }
+    finishSending();
     if (next.valid()) {
       // A task leased after stop was asked is handed back with FailTask, so another worker can
       // take it at once; the master counts that as one of the task's attempts.

@@ -1,8 +1,8 @@
 #pragma once
 // A worker node: registers with the master, pulls tile tasks (the next one is leased while the
 // current one renders), keeps its leases alive, renders with its TileBackend, encodes each
-// tile as an in-memory EXR and streams it back in chunks. A lease the master calls off stops
-// its render promptly.
+// tile as an in-memory EXR and streams it back in chunks while the next tile renders (one tile
+// at most waits to be sent). A lease the master calls off stops its render promptly.
 #include <grpcpp/support/channel_arguments.h>
 
 #include <atomic>

@@ -1,11 +1,13 @@
 #pragma once
-// A stand-in master on 127.0.0.1 whose TaskService answers as a test scripts it: one task to
-// hand out, upload answers in order, heartbeats that can be made slow. It records every call, so
+// A stand-in master on 127.0.0.1 whose TaskService answers as a test scripts it: tile tasks to
+// hand out (one by default), upload answers in order, a hook that can hold an upload's answer,
+// heartbeats that can be made slow. It records every call, so
 // tests see exactly what a real FarmWorker does when the master misbehaves.
 #include <grpcpp/grpcpp.h>
 
 #include <chrono>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -19,7 +21,7 @@ namespace tessera::node::testing {
 
 class ScriptedMaster final : public v1::TaskService::Service {
  public:
-  ScriptedMaster() : sceneBytes_(smallScene(64, 32, 32).SerializeAsString()) {
+  ScriptedMaster() : sceneBytes_(smallScene(32 * kMostTasks, 32, 32).SerializeAsString()) {
     grpc::ServerBuilder builder;
     builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port_);
     builder.RegisterService(this);
@@ -29,8 +31,14 @@ class ScriptedMaster final : public v1::TaskService::Service {
 
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
 
+  static constexpr int kMostTasks = 4;
+
   // Script, set before a worker starts.
+  int tasks = 1;  // tiles "l-1", "l-2", ... from the left, 32 x 32 each, at most kMostTasks
   std::deque<grpc::StatusCode> uploadAnswers;  // then OK
+  // Called (without `mutex`) with an upload's lease id once its bytes are read, before it is
+  // answered: a test may hold the answer there.
+  std::function<void(const std::string&)> beforeUploadAnswer;
   std::chrono::milliseconds firstHeartbeatDelay{0};
   uint32_t heartbeatIntervalMs = 100;
 
@@ -40,6 +48,7 @@ class ScriptedMaster final : public v1::TaskService::Service {
   std::vector<std::string> failedLeases;
   std::vector<std::chrono::steady_clock::time_point> heartbeats;
   bool accepted = false;
+  std::vector<std::string> acceptedLeases;
 
   grpc::Status RegisterWorker(grpc::ServerContext*, const v1::RegisterWorkerRequest*,
                               v1::RegisterWorkerResponse* response) override {
@@ -53,14 +62,15 @@ class ScriptedMaster final : public v1::TaskService::Service {
                          v1::LeaseTaskResponse* response) override {
     {
       std::lock_guard lock(mutex);
-      if (!leased_) {
-        leased_ = true;
+      if (leased_ < std::min(tasks, kMostTasks)) {
+        const int number = ++leased_;
         auto* task = response->mutable_task();
-        task->set_lease_id("l-1");
+        task->set_lease_id("l-" + std::to_string(number));
         task->set_job_id("j-1");
-        task->set_task_id(1);
+        task->set_task_id(number);
         task->set_frame(1);
-        task->set_x1(32);
+        task->set_x0(32 * (number - 1));
+        task->set_x1(32 * number);
         task->set_y1(32);
         task->set_scene_hash(contentHash(sceneBytes_));
         return grpc::Status::OK;
@@ -86,8 +96,10 @@ class ScriptedMaster final : public v1::TaskService::Service {
                             grpc::ServerReader<v1::UploadResultRequest>* reader,
                             v1::UploadResultResponse* response) override {
     v1::UploadResultRequest message;
-    while (reader->Read(&message)) {
-    }
+    std::string leaseId;
+    while (reader->Read(&message))
+      if (!message.lease_id().empty()) leaseId = message.lease_id();
+    if (beforeUploadAnswer) beforeUploadAnswer(leaseId);
     std::lock_guard lock(mutex);
     ++uploads;
     if (!uploadAnswers.empty()) {
@@ -96,6 +108,7 @@ class ScriptedMaster final : public v1::TaskService::Service {
       if (code != grpc::StatusCode::OK) return {code, "scripted refusal"};
     }
     accepted = true;
+    acceptedLeases.push_back(leaseId);
     response->set_accepted(true);
     return grpc::Status::OK;
   }
@@ -120,7 +133,7 @@ class ScriptedMaster final : public v1::TaskService::Service {
  private:
   std::string sceneBytes_;
   int port_ = 0;
-  bool leased_ = false;
+  int leased_ = 0;
   std::unique_ptr<grpc::Server> server_;
 };
 

@@ -23,11 +23,22 @@ std::string randomToken() {
   return fmt::format("{:08x}{:08x}{:08x}{:08x}", random(), random(), random(), random());
 }
 
-// Removes the farm's private state (store, spool, worker caches) however the run ends.
+// Removes the farm's private state (spool, radiosity blobs, the workers' cache) however the run
+// ends. Removing a directory can wait on the disk (on ext4 mounted with `discard`, each rmdir
+// discards the directory's block synchronously, about 3 ms on the reference VM), so the farm
+// makes few of them and the top-level ones are removed side by side.
 struct ScratchDirectory {
   std::filesystem::path path;
   ~ScratchDirectory() {
     std::error_code ignored;
+    std::vector<std::thread> removals;
+    for (const auto& entry : std::filesystem::directory_iterator(path, ignored))
+      if (entry.is_directory(ignored))
+        removals.emplace_back([entry] {
+          std::error_code error;
+          std::filesystem::remove_all(entry.path(), error);
+        });
+    for (auto& removal : removals) removal.join();
     std::filesystem::remove_all(path, ignored);
   }
 };
@@ -55,9 +66,12 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
   } logLevel(options.quiet);
   ScratchDirectory scratch{std::filesystem::temp_directory_path() /
                            fmt::format("tessera-local-farm-{}-{}", getpid(), randomToken())};
+  // The master's state (spool/, radiosity/) and the workers' one shared cache (blobs/, roots/;
+  // AssetCache allows several workers in one directory) sit side by side in the scratch
+  // directory: their names do not meet, and every directory made is one more to remove.
   MasterOptions master;
   master.listenAddress = "127.0.0.1:0";
-  master.dataDirectory = scratch.path / "master";
+  master.dataDirectory = scratch.path;
   master.outputRoot = output.parent_path();
   master.assetRoot = options.scenePath.empty()
                          ? std::filesystem::current_path()
@@ -77,7 +91,7 @@ int runLocalFarm(const LocalFarmOptions& options, LocalFarmReport* report) {
     worker.masterAddress = address;
     worker.token = master.workerToken;
     worker.threads = workerThreads[i];
-    worker.cacheDirectory = scratch.path / fmt::format("worker-{}", i);
+    worker.cacheDirectory = scratch.path;
     worker.hostname = fmt::format("local-{}", i);
     worker.backend = options.backend;
     worker.leaseWaitMs = 200;

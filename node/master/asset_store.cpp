@@ -42,7 +42,10 @@ struct AssetStore::Upload::Hasher {
 AssetStore::AssetStore(std::filesystem::path directory, uint64_t maxFileBytes,
                        uint64_t maxTotalBytes)
     : directory_(std::move(directory)), maxFileBytes_(maxFileBytes), maxTotalBytes_(maxTotalBytes) {
-  std::filesystem::create_directories(directory_);
+  // The directory is made with the first upload: a master that is never sent files (a local
+  // farm) has none to remove.
+  std::error_code absent;
+  if (!std::filesystem::is_directory(directory_, absent)) return;
   for (const auto& entry : std::filesystem::directory_iterator(directory_)) {
     const std::string name = entry.path().filename().string();
     if (name.rfind("tmp-", 0) == 0) {
@@ -100,6 +103,8 @@ AssetStore::Upload::Upload(AssetStore& store, std::string contentHash, uint64_t 
   }
   temporary_ =
       store_.directory_ / ("tmp-" + hash_.substr(0, 16) + "-" + scheduler::secureRandomHex(8));
+  std::error_code error;
+  std::filesystem::create_directories(store_.directory_, error);
   fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd_ < 0) {
     std::lock_guard lock(store_.mutex_);

@@ -116,7 +116,8 @@ std::filesystem::path AssetCache::assetRoot(const v1::TaskAssignment& task) {
   if (auto it = roots_.find(task.scene_hash()); it != roots_.end()) return it->second;
   checkHash(task.scene_hash());
   const auto root = directory_ / "roots" / task.scene_hash();
-  std::filesystem::create_directories(root);
+  // A scene without files reads nothing from its root: no directory is made for it.
+  if (!task.assets().empty()) std::filesystem::create_directories(root);
   for (const auto& asset : task.assets()) {
     const auto target = confinedOutputPath(root, asset.path(), "assets.path");
     const auto source = blob(asset.content_hash());

@@ -520,8 +520,15 @@ struct FarmWorker::Impl {
       std::optional<v1::TaskAssignment> task = next.valid() ? next.get() : leaseOne();
       // A refusal met while sending the last tile (the worker token revoked) ends the work now,
       // not when the next tile is done.
-      if (sending.valid() && sending.wait_for(std::chrono::seconds(0)) == std::future_status::ready)
-        sending.get();
+      if (sending.valid() &&
+          sending.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+        try {
+          sending.get();
+        } catch (const Unauthenticated&) {
+          if (task) release(task->lease_id());
+          throw;
+        }
+      }
       if (!task) continue;
       // Overlap: the next lease is requested while this task renders and uploads.
       if (options.prefetch) next = std::async(std::launch::async, [this] { return leaseOne(); });

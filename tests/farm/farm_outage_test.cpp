@@ -31,27 +31,12 @@ class SlowBackend final : public TileBackend {
   testing::PatternBackend pattern_;
 };
 
-// Runs one worker against `master` until `done` holds (bounded), then stops it.
+// Runs one worker, one task at a time, against `master` until `done` holds (bounded), and a
+// little longer for anything more it would do; then stops it.
 void runWorker(ScriptedMaster& master, std::shared_ptr<TileBackend> backend,
                const std::function<bool()>& done) {
-  WorkerOptions options;
-  options.masterAddress = master.address();
-  options.token = "t";
-  options.threads = 1;
-  options.backend = std::move(backend);
-  options.leaseWaitMs = 100;
-  options.prefetch = false;
-  options.cacheDirectory = testing::scratch("cache");
-  FarmWorker worker(options);
-  std::atomic<bool> stop{false};
-  std::thread thread([&] { worker.run(stop); });
-  const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!done() && std::chrono::steady_clock::now() < giveUp)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // anything more it would do
-  stop = true;
-  thread.join();
-  std::filesystem::remove_all(options.cacheDirectory);
+  testing::runWorkerAgainst(master, std::move(backend), done,
+                            {.prefetch = false, .linger = std::chrono::milliseconds(300)});
 }
 
 TEST(FarmOutage, AnUploadFailingForTheMastersReasonsIsSentAgain) {

@@ -58,18 +58,24 @@ v1::Scene meshScene() {
   return scene;
 }
 
-TEST(LocalFarmScratch, NothingIsLeftWithAMeshAndWorkersSharingTheCache) {
-  const auto root = testing::scratch("run");
-  PrivateTemporaryDirectory temporary(root / "tmp");
+// Frame 0 of the mesh scene under `root`, into root/out/tri.exr.
+LocalFarmOptions meshJob(const std::filesystem::path& root) {
   LocalFarmOptions options;
   options.scenePath = writeMeshScene(root / "scene");
   options.scene = meshScene();
   options.output = (root / "out" / "tri.exr").string();
   options.frameStart = options.frameEnd = 0;
-  options.threads = 2;
-  options.workers = 2;
   options.quiet = true;
   std::filesystem::create_directories(root / "out");
+  return options;
+}
+
+TEST(LocalFarmScratch, NothingIsLeftWithAMeshAndWorkersSharingTheCache) {
+  const auto root = testing::scratch("run");
+  PrivateTemporaryDirectory temporary(root / "tmp");
+  LocalFarmOptions options = meshJob(root);
+  options.threads = 2;
+  options.workers = 2;
   LocalFarmReport report;
   ASSERT_EQ(runLocalFarm(options, &report), 0) << report.error;
   EXPECT_TRUE(std::filesystem::exists(root / "out" / "tri.exr"));
@@ -81,13 +87,8 @@ TEST(LocalFarmScratch, NothingIsLeftWithAMeshAndWorkersSharingTheCache) {
 TEST(LocalFarmScratch, NothingIsLeftWhenTheJobFails) {
   const auto root = testing::scratch("fail");
   PrivateTemporaryDirectory temporary(root / "tmp");
-  LocalFarmOptions options;
-  options.scenePath = writeMeshScene(root / "scene");
-  options.scene = meshScene();
-  options.output = (root / "out" / "tri.exr").string();
-  options.frameStart = options.frameEnd = 0;
+  LocalFarmOptions options = meshJob(root);
   options.threads = 1;
-  options.quiet = true;
   // Every tile fails: the backend throws.
   class FailingBackend final : public TileBackend {
     ImageBuffer render(const std::string&, const v1::Scene&, const std::filesystem::path&, int,
@@ -96,7 +97,6 @@ TEST(LocalFarmScratch, NothingIsLeftWhenTheJobFails) {
     }
   };
   options.backend = std::make_shared<FailingBackend>();
-  std::filesystem::create_directories(root / "out");
   LocalFarmReport report;
   EXPECT_EQ(runLocalFarm(options, &report), 1);
   EXPECT_NE(report.error.find("always fails"), std::string::npos) << report.error;

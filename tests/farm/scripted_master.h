@@ -5,8 +5,10 @@
 // tests see exactly what a real FarmWorker does when the master misbehaves.
 #include <grpcpp/grpcpp.h>
 
+#include <atomic>
 #include <chrono>
 #include <deque>
+#include <filesystem>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -136,5 +138,41 @@ class ScriptedMaster final : public v1::TaskService::Service {
   int leased_ = 0;
   std::unique_ptr<grpc::Server> server_;
 };
+
+// How runWorkerAgainst runs its worker.
+struct ScriptedRun {
+  bool prefetch = true;
+  std::chrono::milliseconds linger{0};  // kept running this long after `done` held
+};
+
+// Runs one worker against `master` until `done` holds (then `run.linger` more), the worker
+// returns, or 30 s pass; then stops it. Returns what FarmWorker::run returned.
+inline int runWorkerAgainst(ScriptedMaster& master, std::shared_ptr<TileBackend> backend,
+                            const std::function<bool()>& done, ScriptedRun run = {}) {
+  WorkerOptions options;
+  options.masterAddress = master.address();
+  options.token = "t";
+  options.threads = 1;
+  options.backend = std::move(backend);
+  options.leaseWaitMs = 100;
+  options.prefetch = run.prefetch;
+  options.cacheDirectory = scratch("cache");
+  FarmWorker worker(options);
+  std::atomic<bool> stop{false};
+  std::atomic<bool> returned{false};
+  int code = -1;
+  std::thread thread([&] {
+    code = worker.run(stop);
+    returned = true;
+  });
+  const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!returned && !done() && std::chrono::steady_clock::now() < giveUp)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (!returned) std::this_thread::sleep_for(run.linger);
+  stop = true;
+  thread.join();
+  std::filesystem::remove_all(options.cacheDirectory);
+  return code;
+}
 
 }  // namespace tessera::node::testing

@@ -11,6 +11,7 @@
 namespace tessera::node {
 namespace {
 
+using testing::runWorkerAgainst;
 using testing::ScriptedMaster;
 
 // The pattern, and a way to wait until a number of renders have begun.
@@ -44,33 +45,6 @@ class CountingBackend final : public TileBackend {
   testing::PatternBackend pattern_;
 };
 
-// One worker against `master` until `done` holds (bounded) or the worker returns; its exit code.
-int workUntil(ScriptedMaster& master, std::shared_ptr<TileBackend> backend,
-              const std::function<bool()>& done) {
-  WorkerOptions options;
-  options.masterAddress = master.address();
-  options.token = "t";
-  options.threads = 1;
-  options.backend = std::move(backend);
-  options.leaseWaitMs = 100;
-  options.cacheDirectory = testing::scratch("cache");
-  FarmWorker worker(options);
-  std::atomic<bool> stop{false};
-  std::atomic<bool> returned{false};
-  int code = -1;
-  std::thread thread([&] {
-    code = worker.run(stop);
-    returned = true;
-  });
-  const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!returned && !done() && std::chrono::steady_clock::now() < giveUp)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  stop = true;
-  thread.join();
-  std::filesystem::remove_all(options.cacheDirectory);
-  return code;
-}
-
 TEST(WorkerPipeline, TheNextTileRendersWhileTheLastIsSent) {
   ScriptedMaster master;
   master.tasks = 2;
@@ -81,7 +55,7 @@ TEST(WorkerPipeline, TheNextTileRendersWhileTheLastIsSent) {
   master.beforeUploadAnswer = [&](const std::string& leaseId) {
     if (leaseId == "l-1") overlapped = backend->waitForRenders(2, std::chrono::seconds(10));
   };
-  workUntil(master, backend, [&] {
+  runWorkerAgainst(master, backend, [&] {
     std::lock_guard lock(master.mutex);
     return master.acceptedLeases.size() == 2;
   });
@@ -104,7 +78,7 @@ TEST(WorkerPipeline, AtMostOneTileWaitsToBeSent) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     rendersWhileHeld = backend->begun();
   };
-  workUntil(master, backend, [&] {
+  runWorkerAgainst(master, backend, [&] {
     std::lock_guard lock(master.mutex);
     return master.acceptedLeases.size() == 3;
   });
@@ -117,7 +91,8 @@ TEST(WorkerPipeline, ARefusedTokenWhileSendingEndsTheWorker) {
   ScriptedMaster master;
   master.uploadAnswers = {grpc::StatusCode::UNAUTHENTICATED};
   // Nothing more to lease after the one tile: the refusal must end the worker by itself.
-  const int code = workUntil(master, std::make_shared<CountingBackend>(), [] { return false; });
+  const int code =
+      runWorkerAgainst(master, std::make_shared<CountingBackend>(), [] { return false; });
   EXPECT_EQ(code, 2);
   std::lock_guard lock(master.mutex);
   EXPECT_EQ(master.uploads, 1);

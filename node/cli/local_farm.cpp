@@ -32,12 +32,17 @@ struct ScratchDirectory {
   ~ScratchDirectory() {
     std::error_code ignored;
     std::vector<std::thread> removals;
-    for (const auto& entry : std::filesystem::directory_iterator(path, ignored))
-      if (entry.is_directory(ignored))
-        removals.emplace_back([entry] {
-          std::error_code error;
-          std::filesystem::remove_all(entry.path(), error);
-        });
+    try {
+      for (std::filesystem::directory_iterator entry(path, ignored), end; entry != end;
+           entry.increment(ignored))
+        if (entry->is_directory(ignored))
+          removals.emplace_back([directory = entry->path()] {
+            std::error_code error;
+            std::filesystem::remove_all(directory, error);
+          });
+    } catch (const std::exception&) {
+      // No thread to spare (or no memory): what is left goes one after another below.
+    }
     for (auto& removal : removals) removal.join();
     std::filesystem::remove_all(path, ignored);
   }

@@ -18,6 +18,9 @@ std::shared_ptr<const FormFactorRow> FormFactorRows::row(int shooter) const {
   }
   auto fresh = std::make_shared<FormFactorRow>();
   calculator_.computeRow(shooter, *fresh);
+  fresh->seen.clear();
+  for (size_t j = 0; j < fresh->toPatch.size(); ++j)
+    if (fresh->toPatch[j] != 0.0f) fresh->seen.push_back(static_cast<uint32_t>(j));
   computed_.fetch_add(1, std::memory_order_relaxed);
   std::lock_guard<std::mutex> lock(mutex_);
   if (cached_[shooter]) return cached_[shooter];

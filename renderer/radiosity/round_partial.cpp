@@ -1,6 +1,7 @@
 #include "renderer/radiosity/round_partial.h"
 
 #include <fmt/format.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -20,15 +21,49 @@ constexpr int kFractionBits = 64;
 // |contribution| / quantum stays below this (a receiver would have to get 2^52 times the shot).
 constexpr double kFixedLimit = 0x1p116;
 
+[[noreturn]] void outOfRange(double x, int exponent) {
+  throw RadiosityError(fmt::format(
+      "shooting round: a contribution of {} is out of the fixed-point range of the round (its "
+      "largest shot is about 2^{}); the form factors are not finite or far above 1",
+      x, exponent));
+}
+
 FixedSum toFixed(double x, int exponent) {
   const double scaled = std::nearbyint(std::ldexp(x, kFractionBits - exponent));
-  if (!(std::fabs(scaled) < kFixedLimit))
-    throw RadiosityError(fmt::format(
-        "shooting round: a contribution of {} is out of the fixed-point range of the round (its "
-        "largest shot is about 2^{}); the form factors are not finite or far above 1",
-        x, exponent));
+  if (!(std::fabs(scaled) < kFixedLimit)) outOfRange(x, exponent);
   return static_cast<FixedSum>(scaled);
 }
+
+// toFixed for the inner loop of a round, with the same bits: scaling by a power of two is
+// exact (as ldexp is) while the scale is a normal double; below 2^52 adding and subtracting
+// 1.5 * 2^52 rounds to the nearest integer, ties to even, as nearbyint does in the default
+// rounding mode; below 2^63 the integer goes through int64_t (one instruction) instead of the
+// 128-bit conversion routine. Shots cost N receivers x 6 of these (docs/PERFORMANCE.md).
+class FixedScale {
+ public:
+  explicit FixedScale(int exponent)
+      : exponent_(exponent), scale_(std::ldexp(1.0, kFractionBits - exponent)) {
+    exact_ = std::isnormal(scale_) && std::isnormal(1.0 / scale_);
+  }
+  FixedSum operator()(double x) const {
+    if (!exact_) return toFixed(x, exponent_);
+    double scaled = x * scale_;
+    const double magnitude = std::fabs(scaled);
+    if (magnitude < 0x1p52) {
+      constexpr double kRound = 0x1.8p52;
+      scaled = (scaled + kRound) - kRound;
+    } else if (!(magnitude < kFixedLimit)) {
+      outOfRange(x, exponent_);
+    }
+    if (magnitude < 0x1p62) return static_cast<int64_t>(scaled);
+    return static_cast<FixedSum>(scaled);
+  }
+
+ private:
+  int exponent_;
+  double scale_;
+  bool exact_ = false;
+};
 
 double fromFixed(FixedSum v, int exponent) {
   return std::ldexp(static_cast<double>(v), exponent - kFractionBits);
@@ -131,10 +166,10 @@ RoundPartial shootPartial(const PatchMesh& mesh, const FormFactorRows& rows,
   const std::vector<uint32_t> positions = partShooters(input, part, parts);
   const int exponent = input.exponent();
   const uint32_t count = static_cast<uint32_t>(positions.size());
-  // Rows first (computed in parallel when not cached), then two passes without a per-shot
-  // buffer: the shots' energies, each summed over the receivers in patch order, and the
-  // receivers' fixed-point sums, each over the shots in round order. Both orders are fixed, so
-  // the bits do not depend on the threads.
+  // Rows first (computed in parallel when not cached), then per shot over the patches its row
+  // sees: its energy, summed in patch order, and its fixed-point contribution to each receiver.
+  // The energy's order is fixed and integer sums do not depend on order, so the bits do not
+  // depend on the threads.
   std::vector<std::shared_ptr<const FormFactorRow>> shotRows(count);
   tbb::parallel_for(uint32_t{0}, count,
                     [&](uint32_t k) { shotRows[k] = rows.row(input.shooters[positions[k]]); });
@@ -156,29 +191,47 @@ RoundPartial shootPartial(const PatchMesh& mesh, const FormFactorRows& rows,
     const FormFactorRow& row = *shotRows[k];
     ShotEnergy& energy = partial.energy[k];
     double incidentFraction = 0.0;
-    for (size_t j = 0; j < n; ++j) {
-      const double f = row.toPatch[j];
-      if (f == 0.0) continue;
-      incidentFraction += f;
+    for (uint32_t j : row.seen) {
+      incidentFraction += row.toPatch[j];
       energy.reflected += contribution(k, j, shot) * mesh.patches[j].area;
     }
     energy.leaving = shot * shooterArea;
     energy.incident = shot * (shooterArea * incidentFraction);
     energy.escaped = shot * (shooterArea * row.escaped);
   });
+  // Each shot adds to the receivers its row sees, into one accumulator per thread (summed at
+  // the end: integer sums, exact in any order). Most shooters have no emission left: their
+  // direct contributions are zeros and are skipped.
+  const FixedScale fixed(exponent);
+  struct Sums {
+    std::vector<FixedSum> received, direct;
+  };
+  tbb::enumerable_thread_specific<Sums> perThread([n] {
+    return Sums{std::vector<FixedSum>(3 * n, 0), std::vector<FixedSum>(3 * n, 0)};
+  });
+  tbb::parallel_for(
+      tbb::blocked_range<uint32_t>(0, count, 4), [&](const tbb::blocked_range<uint32_t>& range) {
+        Sums& sums = perThread.local();
+        for (uint32_t k = range.begin(); k != range.end(); ++k) {
+          const RgbD& unshot = input.unshot[positions[k]];
+          const RgbD& emission = input.unshotEmission[positions[k]];
+          const bool shootsEmission = emission.x != 0.0 || emission.y != 0.0 || emission.z != 0.0;
+          for (uint32_t j : shotRows[k]->seen) {
+            const RgbD received = contribution(k, j, unshot);
+            for (int c = 0; c < 3; ++c) sums.received[3 * j + c] += fixed(received[c]);
+            if (!shootsEmission) continue;
+            const RgbD direct = contribution(k, j, emission);
+            for (int c = 0; c < 3; ++c) sums.direct[3 * j + c] += fixed(direct[c]);
+          }
+        }
+      });
   partial.received.assign(3 * n, 0);
   partial.direct.assign(3 * n, 0);
-  tbb::parallel_for(size_t{0}, n, [&](size_t j) {
-    for (uint32_t k = 0; k < count; ++k) {
-      if (shotRows[k]->toPatch[j] == 0.0) continue;
-      const RgbD received = contribution(k, j, input.unshot[positions[k]]);
-      const RgbD direct = contribution(k, j, input.unshotEmission[positions[k]]);
-      for (int c = 0; c < 3; ++c) {
-        partial.received[3 * j + c] += toFixed(received[c], exponent);
-        partial.direct[3 * j + c] += toFixed(direct[c], exponent);
-      }
+  for (const Sums& sums : perThread)
+    for (size_t i = 0; i < 3 * n; ++i) {
+      partial.received[i] += sums.received[i];
+      partial.direct[i] += sums.direct[i];
     }
-  });
   return partial;
 }
 

@@ -69,6 +69,28 @@ double fromFixed(FixedSum v, int exponent) {
   return std::ldexp(static_cast<double>(v), exponent - kFractionBits);
 }
 
+// fromFixed for every receiver of a round, with the same bits: an integer that fits int64_t
+// converts to the same nearest double through it, and a normal power-of-two scale is exact.
+class FixedUnscale {
+ public:
+  explicit FixedUnscale(int exponent)
+      : exponent_(exponent), scale_(std::ldexp(1.0, exponent - kFractionBits)) {
+    exact_ = std::isnormal(scale_) && std::isnormal(1.0 / scale_);
+  }
+  double operator()(FixedSum v) const {
+    constexpr FixedSum kInt64 = FixedSum{1} << 62;
+    if (!exact_ || v >= kInt64 || v <= -kInt64) return fromFixed(v, exponent_);
+    const double x = static_cast<double>(static_cast<int64_t>(v)) * scale_;
+    // A product below the normal range would round once more than ldexp does.
+    return std::isnormal(x) || x == 0.0 ? x : fromFixed(v, exponent_);
+  }
+
+ private:
+  int exponent_;
+  double scale_;
+  bool exact_ = false;
+};
+
 void putHeader(ByteWriter& w, const char (&magic)[8], uint64_t key, int64_t round) {
   for (char c : magic) w.put(c);
   w.put(kVersion);
@@ -185,23 +207,11 @@ RoundPartial shootPartial(const PatchMesh& mesh, const FormFactorRows& rows,
   partial.part = part;
   partial.parts = parts;
   partial.energy.resize(count);
-  tbb::parallel_for(uint32_t{0}, count, [&](uint32_t k) {
-    const RgbD shot = input.unshot[positions[k]];
-    const double shooterArea = mesh.patches[input.shooters[positions[k]]].area;
-    const FormFactorRow& row = *shotRows[k];
-    ShotEnergy& energy = partial.energy[k];
-    double incidentFraction = 0.0;
-    for (uint32_t j : row.seen) {
-      incidentFraction += row.toPatch[j];
-      energy.reflected += contribution(k, j, shot) * mesh.patches[j].area;
-    }
-    energy.leaving = shot * shooterArea;
-    energy.incident = shot * (shooterArea * incidentFraction);
-    energy.escaped = shot * (shooterArea * row.escaped);
-  });
   // Each shot adds to the receivers its row sees, into one accumulator per thread (summed at
-  // the end: integer sums, exact in any order). Most shooters have no emission left: their
-  // direct contributions are zeros and are skipped.
+  // the end: integer sums, exact in any order), and sums its energy over them in patch order.
+  // Most shooters have no emission left: their direct contributions are zeros and are skipped.
+  // A round's shots are a few thousand contributions each: chunks of at least kChunk keep
+  // small rounds on one thread, where a parallel loop costs more than it saves.
   const FixedScale fixed(exponent);
   struct Sums {
     std::vector<FixedSum> received, direct;
@@ -209,22 +219,37 @@ RoundPartial shootPartial(const PatchMesh& mesh, const FormFactorRows& rows,
   tbb::enumerable_thread_specific<Sums> perThread([n] {
     return Sums{std::vector<FixedSum>(3 * n, 0), std::vector<FixedSum>(3 * n, 0)};
   });
-  tbb::parallel_for(
-      tbb::blocked_range<uint32_t>(0, count, 4), [&](const tbb::blocked_range<uint32_t>& range) {
-        Sums& sums = perThread.local();
-        for (uint32_t k = range.begin(); k != range.end(); ++k) {
-          const RgbD& unshot = input.unshot[positions[k]];
-          const RgbD& emission = input.unshotEmission[positions[k]];
-          const bool shootsEmission = emission.x != 0.0 || emission.y != 0.0 || emission.z != 0.0;
-          for (uint32_t j : shotRows[k]->seen) {
-            const RgbD received = contribution(k, j, unshot);
-            for (int c = 0; c < 3; ++c) sums.received[3 * j + c] += fixed(received[c]);
-            if (!shootsEmission) continue;
-            const RgbD direct = contribution(k, j, emission);
-            for (int c = 0; c < 3; ++c) sums.direct[3 * j + c] += fixed(direct[c]);
-          }
-        }
-      });
+  size_t contributions = 0;
+  for (const auto& row : shotRows) contributions += row->seen.size();
+  constexpr size_t kChunk = 32768;
+  const size_t grain = std::max<size_t>(1, kChunk * count / std::max<size_t>(contributions, 1));
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, count, grain),
+                    [&](const tbb::blocked_range<uint32_t>& range) {
+                      Sums& sums = perThread.local();
+                      for (uint32_t k = range.begin(); k != range.end(); ++k) {
+                        const RgbD& unshot = input.unshot[positions[k]];
+                        const RgbD& emission = input.unshotEmission[positions[k]];
+                        const bool shootsEmission =
+                            emission.x != 0.0 || emission.y != 0.0 || emission.z != 0.0;
+                        const FormFactorRow& row = *shotRows[k];
+                        ShotEnergy& energy = partial.energy[k];
+                        double incidentFraction = 0.0;
+                        for (uint32_t j : row.seen) {
+                          incidentFraction += row.toPatch[j];
+                          const RgbD received = contribution(k, j, unshot);
+                          energy.reflected += received * mesh.patches[j].area;
+                          for (int c = 0; c < 3; ++c)
+                            sums.received[3 * j + c] += fixed(received[c]);
+                          if (!shootsEmission) continue;
+                          const RgbD direct = contribution(k, j, emission);
+                          for (int c = 0; c < 3; ++c) sums.direct[3 * j + c] += fixed(direct[c]);
+                        }
+                        const double shooterArea = mesh.patches[input.shooters[positions[k]]].area;
+                        energy.leaving = unshot * shooterArea;
+                        energy.incident = unshot * (shooterArea * incidentFraction);
+                        energy.escaped = unshot * (shooterArea * row.escaped);
+                      }
+                    });
   partial.received.assign(3 * n, 0);
   partial.direct.assign(3 * n, 0);
   for (const Sums& sums : perThread)
@@ -271,13 +296,13 @@ RoundDelta mergePartials(const RoundInput& input, std::vector<RoundPartial> part
   }
   if (parts == 0 && !input.shooters.empty())
     throw RadiosityError(fmt::format("merging round {}: no part", input.round));
-  const int exponent = input.exponent();
+  const FixedUnscale unscale(input.exponent());
   delta.received.resize(patchCount);
   delta.receivedDirect.resize(patchCount);
   for (size_t j = 0; j < patchCount; ++j)
     for (int c = 0; c < 3; ++c) {
-      delta.received[j][c] = fromFixed(received[3 * j + c], exponent);
-      delta.receivedDirect[j][c] = fromFixed(direct[3 * j + c], exponent);
+      delta.received[j][c] = unscale(received[3 * j + c]);
+      delta.receivedDirect[j][c] = unscale(direct[3 * j + c]);
     }
   return delta;
 }

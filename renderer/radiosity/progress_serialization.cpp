@@ -6,7 +6,7 @@ namespace tessera::radiosity {
 
 namespace {
 constexpr char kMagic[8] = {'T', 'S', 'R', 'A', 'D', 'P', 'G', 'S'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // 2: shot and landed power
 }  // namespace
 
 std::vector<uint8_t> serializeProgress(uint64_t key, const ProgressiveProgress& progress) {
@@ -18,6 +18,8 @@ std::vector<uint8_t> serializeProgress(uint64_t key, const ProgressiveProgress& 
   w.put(progress.rounds);
   w.put(progress.emitted);
   w.put(progress.unshot);
+  w.put(progress.shotPower);
+  w.put(progress.landedPower);
   w.put(static_cast<uint8_t>(progress.stopped));
   w.put(static_cast<uint64_t>(progress.state.radiosity.size()));
   w.rgbds(progress.state.radiosity);
@@ -37,8 +39,8 @@ ProgressiveProgress deserializeProgress(const std::vector<uint8_t>& bytes, uint6
   for (size_t i = 0; i < sizeof(kMagic); ++i) r.get<char>("magic");
   const uint32_t version = r.get<uint32_t>("version");
   if (version != kVersion)
-    throw RadiosityError(fmt::format("{}: version {}, this build reads version {}", what, version,
-                                     kVersion));
+    throw RadiosityError(
+        fmt::format("{}: version {}, this build reads version {}", what, version, kVersion));
   const uint64_t key = r.get<uint64_t>("key");
   if (key != expectedKey)
     throw RadiosityError(fmt::format("{}: key {:016x}, expected {:016x}", what, key, expectedKey));
@@ -47,6 +49,8 @@ ProgressiveProgress deserializeProgress(const std::vector<uint8_t>& bytes, uint6
   p.rounds = r.get<int64_t>("rounds");
   p.emitted = r.finiteDouble("emitted");
   p.unshot = r.finiteDouble("unshot");
+  p.shotPower = r.finiteDouble("shot_power");
+  p.landedPower = r.finiteDouble("landed_power");
   p.stopped = r.get<uint8_t>("stopped") != 0;
   const uint64_t n = r.count("patch_count", 4 * 24);
   if (n != patchCount)

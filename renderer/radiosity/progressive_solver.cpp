@@ -57,6 +57,10 @@ std::vector<int> ProgressiveRounds::nextShooters() const {
 
 void ProgressiveRounds::apply(const RoundDelta& delta) {
   applyRound(progress_.state, delta);
+  for (const ShotEnergy& e : delta.energy) {
+    progress_.shotPower += channelSum(e.leaving);
+    progress_.landedPower += channelSum(e.incident);
+  }
   progress_.shots += static_cast<int64_t>(delta.shooters.size());
   ++progress_.rounds;
   progress_.unshot = unshotPower(mesh_, progress_.state);
@@ -84,6 +88,8 @@ SolveReport ProgressiveRounds::report() const {
   report.maxReflectivity = maxReflectivity(mesh_);
   report.shots = progress_.shots;
   report.rounds = progress_.rounds;
+  if (progress_.shotPower > 0.0)
+    report.landedFraction = std::clamp(progress_.landedPower / progress_.shotPower, 0.0, 1.0);
   if (progress_.emitted <= 0.0) {
     report.converged = true;
     report.message = "no patch emits and no light reaches one: the radiosity is zero everywhere";

@@ -25,9 +25,11 @@ struct ProgressiveProgress {
   RadiosityState state;
   int64_t shots = 0;
   int64_t rounds = 0;
-  double emitted = 0.0;  // unshot power of the initial state
-  double unshot = 0.0;   // unshot power now
-  bool stopped = false;  // no shooter left, or the unshot power grew past recovery
+  double emitted = 0.0;      // unshot power of the initial state
+  double unshot = 0.0;       // unshot power now
+  double shotPower = 0.0;    // sum over shots of the power that left the shooter
+  double landedPower = 0.0;  // of that, what reached a patch
+  bool stopped = false;      // no shooter left, or the unshot power grew past recovery
 };
 
 class ProgressiveRounds {

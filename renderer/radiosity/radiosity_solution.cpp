@@ -44,9 +44,12 @@ RadiositySolution makeSolution(const PatchMesh& mesh, const RadiosityState& stat
   if (totalArea > 0.0) {
     const RgbD meanRho = rhoArea / totalArea;
     const RgbD meanUnshot = unshotArea / totalArea;
-    solution.ambient =
-        toC3f(RgbD(meanUnshot.x / (1.0 - meanRho.x), meanUnshot.y / (1.0 - meanRho.y),
-                   meanUnshot.z / (1.0 - meanRho.z)));
+    // The unshot power, shot, would land in the proportion the shots so far did (all of it in
+    // a closed room); each bounce keeps mean rho of what lands.
+    const double f = std::clamp(report.landedFraction, 0.0, 1.0);
+    solution.ambient = toC3f(RgbD(f * meanUnshot.x / (1.0 - f * meanRho.x),
+                                  f * meanUnshot.y / (1.0 - f * meanRho.y),
+                                  f * meanUnshot.z / (1.0 - f * meanRho.z)));
   }
   for (size_t v = 0; v < vertexB.size(); ++v) {
     const double w = vertexArea[v] > 0.0 ? 1.0 / vertexArea[v] : 0.0;

@@ -30,8 +30,9 @@ struct RadiositySolution {
   std::vector<Imath::C3f> patchEmission;
   std::vector<Imath::C3f> patchDirect;
   std::vector<Imath::C3f> patchReflectivity;
-  // Cohen et al.'s ambient term for display of an unconverged progressive solution:
-  // (sum unshot A / sum A) / (1 - area-mean rho), per channel; add rho_k * ambient to B_k.
+  // Cohen et al.'s ambient term for display of an unconverged progressive solution, with
+  // f = report.landedFraction for scenes that light escapes (Cohen's closed room: f = 1):
+  // f (sum unshot A / sum A) / (1 - f area-mean rho), per channel; add rho_k * ambient to B_k.
   Imath::C3f ambient{0.0f, 0.0f, 0.0f};
 
   std::vector<Imath::C3f> vertexRadiosity;

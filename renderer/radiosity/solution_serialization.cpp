@@ -14,7 +14,7 @@ namespace tessera::radiosity {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'S', 'R', 'A', 'D', 'S', 'O', 'L'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // 2: report.landed_fraction
 
 }  // namespace
 
@@ -34,6 +34,7 @@ std::vector<uint8_t> serializeSolution(const RadiositySolution& s) {
   w.put(r.rowsComputed);
   w.put(r.raysTraced);
   w.put(r.unshotFraction);
+  w.put(r.landedFraction);
   w.put(r.lastChange);
   w.put(r.maxReflectivity);
   w.put(static_cast<uint64_t>(r.message.size()));
@@ -92,6 +93,7 @@ RadiositySolution deserializeSolution(const std::vector<uint8_t>& bytes) {
   rep.rowsComputed = r.get<uint64_t>("report.rows_computed");
   rep.raysTraced = r.get<uint64_t>("report.rays_traced");
   rep.unshotFraction = r.get<double>("report.unshot_fraction");
+  rep.landedFraction = r.get<double>("report.landed_fraction");
   rep.lastChange = r.get<double>("report.last_change");
   rep.maxReflectivity = r.get<double>("report.max_reflectivity");
   const uint64_t messageSize = r.count("report.message", 1);

@@ -19,6 +19,10 @@ struct SolveReport {
   uint64_t raysTraced = 0;
   // Progressive: unshot power / emitted power at the end (0 for Gauss-Seidel).
   double unshotFraction = 0.0;
+  // Progressive: the fraction of the power shot so far that reached a patch (the rest escaped
+  // an open scene or met the back of a one-sided patch); 1 before the first shot. The ambient
+  // term takes the unshot power to land in the same proportion.
+  double landedFraction = 1.0;
   // Gauss-Seidel: the last sweep's largest change of B relative to the largest emission.
   double lastChange = 0.0;
   double maxReflectivity = 0.0;

@@ -7,10 +7,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 
+#include "renderer/radiosity/patch_mesh.h"
 #include "renderer/radiosity/radiosity_error.h"
 #include "renderer/radiosity/radiosity_lookup.h"
 #include "renderer/radiosity/radiosity_solve.h"
@@ -289,6 +291,48 @@ TEST(RadiosityLookup, TwoSidedSurfacesHaveTwoSides) {
   EXPECT_GT(lookupRadiosity(solution, 1, 0, 0.3f, 0.3f, false).radiosity.x, 0.05f);
   EXPECT_EQ(lookupRadiosity(solution, 1, 0, 0.3f, 0.3f, true).radiosity.x, 0.0f);
   EXPECT_EQ(lookupRadiosity(solution, 0, 0, 0.3f, 0.3f, true).patch, -1);
+}
+
+// Reflected power of a solution, sum over patches and channels of (B - E) A, with the ambient
+// term standing in for what is still unshot (as the renderer's lookups add it).
+double reflectedPowerWithAmbient(const RadiositySolution& solution, const PatchMesh& mesh) {
+  double sum = 0.0;
+  for (size_t k = 0; k < mesh.patches.size(); ++k) {
+    const Imath::C3f b = solution.patchRadiosity[k] - solution.patchEmission[k] +
+                         solution.patchReflectivity[k] * solution.ambient;
+    sum += (b.x + b.y + b.z) * mesh.patches[k].area;
+  }
+  return sum;
+}
+
+TEST(RadiosityAmbient, StandsInForTheUnshotPowerOfAnOpenRoom) {
+  // The room's open front lets part of every shot escape: the ambient term must not assume that
+  // all of the unshot power comes back (Cohen's closed room), or an early stop renders too
+  // bright. Stopped at 20% unshot, the stand-in must bring the reflected power within 3% of the
+  // converged solve's (measured 0.6% high; with f = 1, Cohen's closed-room term, 12.5% high).
+  const auto room = cornellLikeRoom();
+  RadiositySettings s = quick();
+  s.patchSize = 0.2;
+  s.shootingThreshold = 1e-4;
+  const RadiositySolution converged = solveRadiosity(room, s);
+  s.shootingThreshold = 0.2;
+  const RadiositySolution early = solveRadiosity(room, s);
+  const PatchMesh mesh = buildPatchMesh(room, s.patchSize, s.maxPatches);
+  ASSERT_EQ(mesh.patches.size(), converged.patchCount());
+  EXPECT_GT(early.report.unshotFraction, 0.1);
+  EXPECT_LT(early.report.landedFraction, 0.9);
+  EXPECT_GT(early.report.landedFraction, 0.5);
+  const double reference = reflectedPowerWithAmbient(converged, mesh);
+  const double estimate = reflectedPowerWithAmbient(early, mesh);
+  std::printf("reflected power: converged %.6g, early with ambient %.6g (landed %.3f)\n", reference,
+              estimate, early.report.landedFraction);
+  EXPECT_NEAR(estimate, reference, 0.03 * reference);
+
+  // In a closed box nearly every shot lands: the term is Cohen's.
+  auto box = closedBox(1.0f, Imath::C3f(0.5f));
+  box[1].emission = Imath::C3f(1.0f);
+  s.shootingThreshold = 0.2;
+  EXPECT_GT(solveRadiosity(box, s).report.landedFraction, 0.99);
 }
 
 TEST(RadiositySolve, SnapshotsComeAfterEveryKShots) {

@@ -135,8 +135,7 @@ radiosity::RadiositySettings radiositySettingsFor(const v1::RadiositySettings& p
     s.patchSize = surfacesDiagonal(input.surfaces) / kHybridPatchDivisor;
   if (!proto.has_hemicube_resolution()) {
     s.hemicubeResolution = kHybridHemicubeResolution;
-    if (!proto.has_hemicube_origins())
-      s.hemicubeOrigins = std::max(1, std::min(4, s.hemicubeResolution / 2));
+    if (!proto.has_hemicube_origins()) s.hemicubeOrigins = kHybridHemicubeOrigins;
   }
   if (!proto.has_shooting_threshold()) s.shootingThreshold = kHybridShootingThreshold;
   radiosity::validate(s);

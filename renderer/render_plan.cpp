@@ -20,8 +20,18 @@ namespace {
 // The patch mesh's own rule: a triangle is cut into n x n patches per side, n the power of two
 // at or above its longest edge over the patch size (1/16 of the diagonal when unset).
 // Form-factor rays per second on one core, for the plan's cost estimate (docs/PERFORMANCE.md:
-// 8-15 M/s for the hemicube on the shared 2-core machine).
+// 6-15 M/s for the hemicube on the shared 2-core machine).
 constexpr int kPlanRaysPerSecond = 10;
+// Shot contributions (one shooter to one patch its row sees) per second on one core: about
+// 100 M/s on that machine (docs/PERFORMANCE.md, "A cheap hybrid").
+constexpr int kPlanContributionsPerSecond = 100;
+
+// Progressive shots per patch to reach `threshold` unshot power: the Cornell box's 1,016
+// patches take 2.7 per patch at 1%, 1.8 at 3%, 1.0 at 10% (its walls pass light around evenly;
+// rooms that keep more of it take more).
+double shotsPerPatch(double threshold) {
+  return std::max(0.4, 0.6 * std::log(1.0 / threshold));
+}
 
 struct PatchEstimate {
   int64_t patches = 0, cheapPatches = 0;
@@ -240,9 +250,10 @@ RenderPlan planFrame(const v1::Scene& scene, int frame, const GeometrySummary& g
                     "filtered lookups",
                     g.surfaceDetailMaterials));
   if (plan.radiosity) {
-    // The form factors are the cost: about one row per patch (progressive refinement shoots
-    // every patch that receives light; rows are cached), each row a hemicube of 3 res^2 rays or
-    // raySamples rays per receiver.
+    // The form factors are most of the cost: about one row per patch (progressive refinement
+    // shoots every patch that receives light; rows are cached), each row a hemicube of 3 res^2
+    // rays or raySamples rays per receiver. Then the shots: each adds to the patches its row
+    // sees (at most one per ray of a hemicube row).
     const auto& proto = scene.render().radiosity();
     const radiosity::RadiositySettings settings = radiosity::fromProto(proto);
     const bool cheap = plan.cheapRadiosity;
@@ -251,15 +262,23 @@ RenderPlan planFrame(const v1::Scene& scene, int frame, const GeometrySummary& g
     const double threshold = cheap && !proto.has_shooting_threshold() ? kHybridShootingThreshold
                                                                       : settings.shootingThreshold;
     const double n = static_cast<double>(cheap ? g.estimatedCheapPatches : g.estimatedPatches);
-    const double rays = settings.method == radiosity::FormFactorMethod::kHemicube
-                            ? n * 3.0 * resolution * resolution
-                            : n * n * settings.raySamples;
+    const bool hemicube = settings.method == radiosity::FormFactorMethod::kHemicube;
+    const double raysPerRow =
+        hemicube ? 3.0 * resolution * resolution : n * static_cast<double>(settings.raySamples);
+    const double rays = n * raysPerRow;
+    const double contributions =
+        settings.solver == radiosity::RadiositySolver::kProgressive
+            ? shotsPerPatch(threshold) * n * std::min(hemicube ? raysPerRow : n, n)
+            : 0.0;
+    const double seconds =
+        rays / (kPlanRaysPerSecond * 1e6) + contributions / (kPlanContributionsPerSecond * 1e6);
     plan.notes.push_back(fmt::format(
         "radiosity: about {:.0f} patches (hemicube {}, stop at {:.3g}% unshot); about {:.3g} M "
-        "form-factor rays, roughly {:.2g} s on one core at {} M rays/s (estimated, not solved "
-        "for the plan: patches counted from the triangles' edges)",
-        n, resolution, 100.0 * threshold, rays * 1e-6, rays / (kPlanRaysPerSecond * 1e6),
-        kPlanRaysPerSecond));
+        "form-factor rays and {:.3g} M shot contributions, roughly {:.2g} s on one core at {} M "
+        "rays/s and {} M contributions/s (estimated, not solved for the plan: patches counted "
+        "from the triangles' edges)",
+        n, resolution, 100.0 * threshold, rays * 1e-6, contributions * 1e-6, seconds,
+        kPlanRaysPerSecond, kPlanContributionsPerSecond));
   }
   std::string channels;
   for (const auto& c : plan.channels) channels += (channels.empty() ? "" : ", ") + c;

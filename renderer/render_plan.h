@@ -20,9 +20,14 @@ struct SceneGeometry;
 inline constexpr uint32_t kAutoGatherMinSamples = 64;
 inline constexpr uint32_t kAutoHybridMaxSamples = 1024;
 // The cheap hybrid's radiosity defaults, for the fields the scene leaves unset: patches of
-// 1/kHybridPatchDivisor of the surfaces' diagonal, a coarse hemicube, an early stop.
+// 1/kHybridPatchDivisor of the surfaces' diagonal, a coarse hemicube, an early stop. One
+// hemicube of 12 pixels (432 rays a row) renders the Cornell box closer to Cycles than 4 x 4
+// hemicubes of 8 pixels each (3,072 rays): at this patch size the sub-hemicubes' coarse
+// angular sampling cost more than integrating over the shooter's area gained
+// (docs/PERFORMANCE.md, "A cheap hybrid").
 inline constexpr double kHybridPatchDivisor = 8.0;
-inline constexpr int kHybridHemicubeResolution = 32;
+inline constexpr int kHybridHemicubeResolution = 12;
+inline constexpr int kHybridHemicubeOrigins = 1;
 inline constexpr double kHybridShootingThreshold = 0.01;
 
 // The integrator kinds after the plan has resolved "auto".

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -27,6 +28,7 @@ RadiositySolution solveRadiosity(const std::vector<RadiositySurface>& surfaces,
                                  const std::vector<RadiosityPointLight>& pointLights,
                                  const RadiositySettings& settings,
                                  const SnapshotObserver& snapshots) {
+  const auto start = std::chrono::steady_clock::now();
   validate(settings);
   for (size_t k = 0; k < pointLights.size(); ++k) {
     const RadiosityPointLight& l = pointLights[k];
@@ -64,8 +66,9 @@ RadiositySolution solveRadiosity(const std::vector<RadiositySurface>& surfaces,
     state = solveProgressive(mesh, rows, settings, std::move(initial), report, observer);
   }
   report.raysTraced = scene.raysTraced();
-  spdlog::info("radiosity: {} ({} patches, {} form factors, {} rays)", report.message,
-               mesh.patches.size(), toString(settings.method), report.raysTraced);
+  spdlog::info("radiosity: {} ({} patches, {} form factors, {} rays, {:.3f} s)", report.message,
+               mesh.patches.size(), toString(settings.method), report.raysTraced,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return makeSolution(mesh, state, report, key);
 }
 

@@ -11,9 +11,12 @@
 namespace tessera::radiosity {
 
 namespace {
-// Rows computed ahead per batch: a few per core keeps every core busy without computing many
-// rows that the solve will not need.
+// Rows computed ahead per batch: at least kRowLookahead, and kRoundsAhead rounds' worth, so a
+// solve waits for its threads a few times rather than once a round (on a loaded machine a
+// round's wait for a descheduled thread cost more than its rows) without computing many rows
+// that the solve will not need.
 constexpr int kRowLookahead = 16;
+constexpr int kRoundsAhead = 8;
 
 double maxReflectivity(const PatchMesh& mesh) {
   double m = 0.0;
@@ -130,8 +133,9 @@ void shootRounds(ProgressiveRounds& solve, const PatchMesh& mesh, const FormFact
     // unshot power now: compute their rows in parallel ahead of the (serial) shots. Rows are
     // deterministic, so the solution does not depend on this.
     if (!rows.isCached(shooters.front()))
-      rows.prefetch(chooseShooters(mesh, solve.progress().state,
-                                   std::max(static_cast<int>(shooters.size()), kRowLookahead)));
+      rows.prefetch(chooseShooters(
+          mesh, solve.progress().state,
+          std::max(kRoundsAhead * static_cast<int>(shooters.size()), kRowLookahead)));
     solve.apply(shootRound(mesh, rows, solve.progress().state, shooters));
     const ProgressiveProgress& now = solve.progress();
     if (observer && now.unshot <= 1e6 * now.emitted) observer(now.state, now.shots);

@@ -192,9 +192,18 @@ RoundPartial shootPartial(const PatchMesh& mesh, const FormFactorRows& rows,
   // sees: its energy, summed in patch order, and its fixed-point contribution to each receiver.
   // The energy's order is fixed and integer sums do not depend on order, so the bits do not
   // depend on the threads.
+  // Rows of a solve on one machine are nearly always cached by then (the solver prefetches
+  // them): fetched on this thread, a round does not wait for another thread to be scheduled.
   std::vector<std::shared_ptr<const FormFactorRow>> shotRows(count);
-  tbb::parallel_for(uint32_t{0}, count,
-                    [&](uint32_t k) { shotRows[k] = rows.row(input.shooters[positions[k]]); });
+  std::vector<uint32_t> missing;
+  for (uint32_t k = 0; k < count; ++k)
+    if (!rows.isCached(input.shooters[positions[k]]))
+      missing.push_back(k);
+    else
+      shotRows[k] = rows.row(input.shooters[positions[k]]);
+  tbb::parallel_for(size_t{0}, missing.size(), [&](size_t m) {
+    shotRows[missing[m]] = rows.row(input.shooters[positions[missing[m]]]);
+  });
   const auto contribution = [&](uint32_t k, size_t j, const RgbD& unshot) {
     const Patch& receiver = mesh.patches[j];
     const double scale =

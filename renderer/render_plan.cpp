@@ -22,9 +22,9 @@ namespace {
 // Form-factor rays per second on one core, for the plan's cost estimate (docs/PERFORMANCE.md:
 // 6-15 M/s for the hemicube on the shared 2-core machine).
 constexpr int kPlanRaysPerSecond = 10;
-// Shot contributions (one shooter to one patch its row sees) per second on one core: about
-// 100 M/s on that machine (docs/PERFORMANCE.md, "A cheap hybrid").
-constexpr int kPlanContributionsPerSecond = 100;
+// Shot contributions (one shooter to one patch its row sees) per second on one core, with the
+// rounds' merging: 20-35 M/s on that machine (docs/PERFORMANCE.md, "A cheap hybrid").
+constexpr int kPlanContributionsPerSecond = 30;
 
 // Progressive shots per patch to reach `threshold` unshot power: the Cornell box's 1,016
 // patches take 2.7 per patch at 1%, 1.8 at 3%, 1.0 at 10% (its walls pass light around evenly;
@@ -253,7 +253,8 @@ RenderPlan planFrame(const v1::Scene& scene, int frame, const GeometrySummary& g
     // The form factors are most of the cost: about one row per patch (progressive refinement
     // shoots every patch that receives light; rows are cached), each row a hemicube of 3 res^2
     // rays or raySamples rays per receiver. Then the shots: each adds to the patches its row
-    // sees (at most one per ray of a hemicube row).
+    // sees, about 0.45 per ray of a coarse hemicube row (the Cornell box at hemicube 12: 527k
+    // contributions in 2,736 shots of 432-ray rows).
     const auto& proto = scene.render().radiosity();
     const radiosity::RadiositySettings settings = radiosity::fromProto(proto);
     const bool cheap = plan.cheapRadiosity;
@@ -268,7 +269,7 @@ RenderPlan planFrame(const v1::Scene& scene, int frame, const GeometrySummary& g
     const double rays = n * raysPerRow;
     const double contributions =
         settings.solver == radiosity::RadiositySolver::kProgressive
-            ? shotsPerPatch(threshold) * n * std::min(hemicube ? raysPerRow : n, n)
+            ? shotsPerPatch(threshold) * n * std::min(hemicube ? 0.45 * raysPerRow : n, n)
             : 0.0;
     const double seconds =
         rays / (kPlanRaysPerSecond * 1e6) + contributions / (kPlanContributionsPerSecond * 1e6);

@@ -194,6 +194,26 @@ TEST(ShootingRound, ThreadCountDoesNotChangeABit) {
   }
 }
 
+// Rounds of many shots over fine rows are split into chunks over the threads, each summing into
+// its own fixed-point accumulator (small rounds stay on one thread): the sums must not depend on
+// the split either.
+TEST(ShootingRound, ThreadCountDoesNotChangeABitOfALargeRound) {
+  RadiositySettings s = roomSettings();
+  s.patchSize = 0.1;
+  s.hemicubeResolution = 32;
+  s.hemicubeOrigins = 1;
+  s.shootersPerRound = 400;
+  s.shootingThreshold = 0.3;
+  const auto parallel = solveRadiosity(cornellLikeRoom(), s);
+  ASSERT_GT(parallel.patchCount(), 1000u);
+  std::vector<uint8_t> serial;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    serial = serializeSolution(solveRadiosity(cornellLikeRoom(), s));
+  }
+  EXPECT_EQ(serializeSolution(parallel), serial);
+}
+
 TEST(SolverAgreement, GaussSeidelAndProgressiveAgree) {
   for (FormFactorMethod method : {FormFactorMethod::kHemicube, FormFactorMethod::kRayCast}) {
     RadiositySettings s = roomSettings();

@@ -34,20 +34,27 @@ FixedSum toFixed(double x, int exponent) {
   return static_cast<FixedSum>(scaled);
 }
 
-// toFixed for the inner loop of a round, with the same bits: scaling by a power of two is
-// exact (as ldexp is) while the scale is a normal double; below 2^52 adding and subtracting
-// 1.5 * 2^52 rounds to the nearest integer, ties to even, as nearbyint does in the default
-// rounding mode; below 2^63 the integer goes through int64_t (one instruction) instead of the
-// 128-bit conversion routine. Shots cost N receivers x 6 of these (docs/PERFORMANCE.md).
+// The factor 2^shift, and whether multiplying by it is exact, as ldexp is: while the factor
+// and its inverse are normal doubles (and the product is, which the callers check).
+struct PowerOfTwo {
+  explicit PowerOfTwo(int shift) : factor(std::ldexp(1.0, shift)) {
+    exact = std::isnormal(factor) && std::isnormal(1.0 / factor);
+  }
+  double factor;
+  bool exact = false;
+};
+
+// toFixed for the inner loop of a round, with the same bits: scaling by an exact power of two;
+// below 2^52 adding and subtracting 1.5 * 2^52 rounds to the nearest integer, ties to even, as
+// nearbyint does in the default rounding mode; below 2^62 the integer goes through int64_t (one
+// instruction) instead of the 128-bit conversion routine. A shot costs 3 or 6 of these per
+// patch its row sees (docs/PERFORMANCE.md, "A cheap hybrid").
 class FixedScale {
  public:
-  explicit FixedScale(int exponent)
-      : exponent_(exponent), scale_(std::ldexp(1.0, kFractionBits - exponent)) {
-    exact_ = std::isnormal(scale_) && std::isnormal(1.0 / scale_);
-  }
+  explicit FixedScale(int exponent) : exponent_(exponent), scale_(kFractionBits - exponent) {}
   FixedSum operator()(double x) const {
-    if (!exact_) return toFixed(x, exponent_);
-    double scaled = x * scale_;
+    if (!scale_.exact) return toFixed(x, exponent_);
+    double scaled = x * scale_.factor;
     const double magnitude = std::fabs(scaled);
     if (magnitude < 0x1p52) {
       constexpr double kRound = 0x1.8p52;
@@ -61,8 +68,7 @@ class FixedScale {
 
  private:
   int exponent_;
-  double scale_;
-  bool exact_ = false;
+  PowerOfTwo scale_;
 };
 
 double fromFixed(FixedSum v, int exponent) {
@@ -70,25 +76,21 @@ double fromFixed(FixedSum v, int exponent) {
 }
 
 // fromFixed for every receiver of a round, with the same bits: an integer that fits int64_t
-// converts to the same nearest double through it, and a normal power-of-two scale is exact.
+// converts to the same nearest double through it, and the power of two is exact.
 class FixedUnscale {
  public:
-  explicit FixedUnscale(int exponent)
-      : exponent_(exponent), scale_(std::ldexp(1.0, exponent - kFractionBits)) {
-    exact_ = std::isnormal(scale_) && std::isnormal(1.0 / scale_);
-  }
+  explicit FixedUnscale(int exponent) : exponent_(exponent), scale_(exponent - kFractionBits) {}
   double operator()(FixedSum v) const {
     constexpr FixedSum kInt64 = FixedSum{1} << 62;
-    if (!exact_ || v >= kInt64 || v <= -kInt64) return fromFixed(v, exponent_);
-    const double x = static_cast<double>(static_cast<int64_t>(v)) * scale_;
+    if (!scale_.exact || v >= kInt64 || v <= -kInt64) return fromFixed(v, exponent_);
+    const double x = static_cast<double>(static_cast<int64_t>(v)) * scale_.factor;
     // A product below the normal range would round once more than ldexp does.
     return std::isnormal(x) || x == 0.0 ? x : fromFixed(v, exponent_);
   }
 
  private:
   int exponent_;
-  double scale_;
-  bool exact_ = false;
+  PowerOfTwo scale_;
 };
 
 void putHeader(ByteWriter& w, const char (&magic)[8], uint64_t key, int64_t round) {

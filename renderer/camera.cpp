@@ -16,6 +16,9 @@ Camera::Camera(const v1::Camera& camera, double shutterOpen, double shutterClose
       shutterOpen_(shutterOpen),
       shutterClose_(shutterClose) {
   tanHalfFov_ = static_cast<float>(std::tan(0.5 * camera.fov_degrees() * M_PI / 180.0));
+  aspect_ = static_cast<double>(width_) / height_;
+  twoOverWidth_ = 2.0 / width_;
+  twoOverHeight_ = 2.0 / height_;
   const auto& lens = camera.lens();
   if (lens.has_f_number())
     lensRadius_ = static_cast<float>(lens.focal_length() / (2.0 * lens.f_number()));
@@ -71,15 +74,20 @@ Camera::Pose Camera::poseAt(double time) const {
 
 Ray Camera::generateRay(float filmX, float filmY, Vec2 lensSample, float timeSample) const {
   Ray ray;
-  double absTime = shutterOpen_;
+  Pose movingPose;
+  const Pose* posePtr = &staticPose_;  // a moving camera's pose is computed, a static one read
   if (shutterClose_ > shutterOpen_) {
     ray.time = timeSample;
-    absTime = shutterOpen_ + timeSample * (shutterClose_ - shutterOpen_);
+    if (moves_) {
+      movingPose = poseAt(shutterOpen_ + timeSample * (shutterClose_ - shutterOpen_));
+      posePtr = &movingPose;
+    }
   }
-  Pose pose = moves_ ? poseAt(absTime) : staticPose_;
-  double aspect = static_cast<double>(width_) / height_;
-  double sx = (2.0 * filmX / width_ - 1.0) * tanHalfFov_ * aspect;
-  double sy = (1.0 - 2.0 * filmY / height_) * tanHalfFov_;
+  const Pose& pose = *posePtr;
+  // Products with per-frame reciprocals instead of divisions: in double, the difference is at
+  // most an ulp of a double, far below the float the direction is rounded to.
+  double sx = (filmX * twoOverWidth_ - 1.0) * tanHalfFov_ * aspect_;
+  double sy = (1.0 - filmY * twoOverHeight_) * tanHalfFov_;
   Imath::V3d dir = pose.forward + sx * pose.right + sy * pose.up;  // z = 1 along forward
   Imath::V3d origin = pose.position;
   if (lensRadius_ > 0) {
@@ -89,7 +97,9 @@ Ray Camera::generateRay(float filmX, float filmY, Vec2 lensSample, float timeSam
     origin = origin + pose.right * static_cast<double>(d.x) + pose.up * static_cast<double>(d.y);
     dir = focusPoint - origin;
   }
-  dir.normalize();
+  // One division instead of Imath's three: the length is at least the focus distance times
+  // the unit forward component, so its reciprocal cannot overflow.
+  dir *= 1.0 / std::sqrt(dir.length2());
   ray.origin = Vec3(static_cast<float>(origin.x), static_cast<float>(origin.y),
                     static_cast<float>(origin.z));
   ray.direction =
@@ -103,9 +113,9 @@ textures::RayDifferential Camera::rayDifferential(float filmX, float filmY,
   if (shutterClose_ > shutterOpen_)
     absTime = shutterOpen_ + timeSample * (shutterClose_ - shutterOpen_);
   Pose pose = moves_ ? poseAt(absTime) : staticPose_;
-  double aspect = static_cast<double>(width_) / height_;
-  double sx = (2.0 * filmX / width_ - 1.0) * tanHalfFov_ * aspect;
-  double sy = (1.0 - 2.0 * filmY / height_) * tanHalfFov_;
+  const double aspect = aspect_;
+  double sx = (filmX * twoOverWidth_ - 1.0) * tanHalfFov_ * aspect;
+  double sy = (1.0 - filmY * twoOverHeight_) * tanHalfFov_;
   Imath::V3d dir = pose.forward + sx * pose.right + sy * pose.up;
   // One pixel to the right moves sx by 2 tan(fov/2) aspect / width; one down lowers sy.
   Imath::V3d dDdx = pose.right * (2.0 * tanHalfFov_ * aspect / width_);

@@ -49,6 +49,9 @@ class Camera {
   float focusDistance_ = 1;
   bool moves_ = false;
   Pose staticPose_;
+  // Per-frame constants of generateRay and rayDifferential.
+  double aspect_ = 1;
+  double twoOverWidth_ = 1, twoOverHeight_ = 1;
 };
 
 }  // namespace tessera

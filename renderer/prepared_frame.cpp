@@ -80,6 +80,8 @@ std::shared_ptr<const FrameBuild> buildFrame(const v1::Scene& scene,
   b->files.insert(b->files.end(), b->geometry.files.begin(), b->geometry.files.end());
   buildSurfaceDetail(assetRoot, *b);
   b->lights = makeLights(scene, b->settings.lightZones, b->geometry.materials, b->geometry.objects);
+  for (SceneObject& o : b->geometry.objects)
+    if (o.kind == SceneObject::Kind::kMesh) o.mesh.faceNormals = orientedFaceNormals(o.mesh);
   b->embree = std::make_unique<EmbreeScene>(b->geometry.objects);
   return b;
 }
@@ -115,14 +117,19 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
   if (!eh) return std::nullopt;
   const SceneObject& o = objects()[eh->object];
   const std::vector<Material>& frameMaterials = materials();
-  SurfaceHit hit;
+  std::optional<SurfaceHit> result(std::in_place);  // built in place: no copy on return
+  SurfaceHit& hit = *result;
   hit.t = eh->t;
   hit.object = static_cast<int>(eh->object);
   hit.primitive = static_cast<int>(eh->primitive);
-  Imath::M44f toWorld, fromWorld;  // at the ray's time, for moving objects only
+  // At the ray's time, for moving objects only (a static hit builds no matrices).
+  struct Transforms {
+    Imath::M44f toWorld, fromWorld;
+  };
+  std::optional<Transforms> moving;
   if (o.moving) {
-    toWorld = objectToWorldAt(o, ray.time);
-    fromWorld = toWorld.inverse();
+    const Imath::M44f toWorld = objectToWorldAt(o, ray.time);
+    moving = Transforms{toWorld, toWorld.inverse()};
   }
   Vec3 pObj(0, 0, 0), ngObj(0, 0, 1), nsObj(0, 0, 1);
   switch (o.kind) {
@@ -134,13 +141,10 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
       hit.barycentric = Vec2(u, v);
       const Vec3 &a = mesh.positions[i0], &b = mesh.positions[i1], &c = mesh.positions[i2];
       pObj = a * w + b * u + c * v;
-      ngObj = normalizedSafe((b - a).cross(c - a));
+      ngObj = mesh.faceNormals[hit.primitive];  // already on the author's front side
       if (!mesh.normals.empty()) {
         nsObj = mesh.normals[i0] * w + mesh.normals[i1] * u + mesh.normals[i2] * v;
         nsObj = normalizedSafe(nsObj, ngObj);
-        // The author's normals define the front side.
-        Vec3 avg = mesh.normals[i0] + mesh.normals[i1] + mesh.normals[i2];
-        if (avg.dot(ngObj) < 0) ngObj = -ngObj;
         if (nsObj.dot(ngObj) < 0) nsObj = ngObj;
       } else {
         nsObj = ngObj;
@@ -154,9 +158,9 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
     }
     case SceneObject::Kind::kSphere: {
       Vec3 org = ray.origin, dir = ray.direction;
-      if (o.moving) {
-        fromWorld.multVecMatrix(ray.origin, org);
-        fromWorld.multDirMatrix(ray.direction, dir);
+      if (moving) {
+        moving->fromWorld.multVecMatrix(ray.origin, org);
+        moving->fromWorld.multDirMatrix(ray.direction, dir);
       }
       Vec3 local = org + dir * hit.t - o.centre;
       ngObj = normalizedSafe(local);
@@ -178,10 +182,10 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
   }
   hit.objectP = pObj;
   hit.emitterSampled = o.emittersSampled;
-  if (o.moving) {
-    hit.p = transformPoint(toWorld, pObj);
-    hit.ng = transformNormal(fromWorld, ngObj);
-    hit.ns = transformNormal(fromWorld, nsObj);
+  if (moving) {
+    hit.p = transformPoint(moving->toWorld, pObj);
+    hit.ng = transformNormal(moving->fromWorld, ngObj);
+    hit.ns = transformNormal(moving->fromWorld, nsObj);
   } else {
     hit.p = pObj;
     hit.ng = ngObj;
@@ -191,7 +195,7 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
   // A sphere light samples its outside only (SphereLight::sample gives nothing from within), so
   // the inside of a two-sided emitting sphere is lit by the rays that hit it.
   if (o.kind == SceneObject::Kind::kSphere && !hit.frontFace) hit.emitterSampled = false;
-  return hit;
+  return result;
 }
 
 float PreparedFrame::offsetFor(const Vec3& p) const {

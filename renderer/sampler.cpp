@@ -7,13 +7,14 @@
 namespace tessera {
 namespace {
 
+// A byte swap (one instruction) reverses the bytes; three swap steps reverse the bits in each.
 constexpr uint32_t reverseBits(uint32_t x) {
+  x = __builtin_bswap32(x);
   x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
   x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
-  x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
-  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
-  return (x >> 16) | (x << 16);
+  return ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
 }
+static_assert(reverseBits(1u) == 0x80000000u && reverseBits(0x12345678u) == 0x1e6a2c48u);
 
 // Laine and Karras' hash: a bijection in which each output bit depends only on that bit and
 // the bits below it, so that, applied to the reversed bits, it is a nested uniform (Owen)
@@ -69,6 +70,7 @@ inline uint32_t dimensionSeed(uint64_t pixelKey, uint32_t dimension) {
 PixelSampler::PixelSampler(uint64_t seed, int frame, int pixelX, int pixelY, uint32_t grid)
     : pixelKey_(hashValues(seed, static_cast<uint64_t>(static_cast<int64_t>(frame)),
                            static_cast<uint64_t>(pixelX), static_cast<uint64_t>(pixelY))),
+      pixelSeed_(dimensionSeed(pixelKey_, 0)),
       cells_(grid < 1 ? 1 : grid * grid) {}
 
 void PixelSampler::startSample(uint32_t index) {
@@ -79,12 +81,18 @@ void PixelSampler::startSample(uint32_t index) {
 // Sobol's first dimension is reverseBits(i), so its Owen scramble,
 // owenScramble(reverseBits(i), s) = reverseBits(laineKarras(reverseBits(reverseBits(i)), s)),
 // is reverseBits(laineKarras(i, s)): two bit reversals fewer per sample, the same bits.
-Vec2 PixelSampler::point2D(uint32_t sampleIndex, uint32_t dimension) const {
-  const uint32_t seed = dimensionSeed(pixelKey_, dimension);
+namespace {
+Vec2 scrambledPoint2D(uint32_t sampleIndex, uint32_t seed) {
   const uint32_t i = owenScramble(sampleIndex, seed);
   const uint32_t x = reverseBits(laineKarras(i, seed ^ 0x68bc21ebu));
   const uint32_t y = owenScramble(sobolSecond(i), seed ^ 0x02e5be93u);
   return Vec2(toUnit(x), toUnit(y));
+}
+}  // namespace
+
+Vec2 PixelSampler::point2D(uint32_t sampleIndex, uint32_t dimension) const {
+  return scrambledPoint2D(sampleIndex,
+                          dimension == 0 ? pixelSeed_ : dimensionSeed(pixelKey_, dimension));
 }
 
 float PixelSampler::point1D(uint32_t sampleIndex, uint32_t dimension) const {
@@ -94,7 +102,7 @@ float PixelSampler::point1D(uint32_t sampleIndex, uint32_t dimension) const {
 }
 
 Vec2 PixelSampler::pixelPosition() const {
-  return point2D(index_, 0);
+  return scrambledPoint2D(index_, pixelSeed_);
 }
 
 float PixelSampler::next1D() {

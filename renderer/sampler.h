@@ -34,6 +34,7 @@ class PixelSampler {
 
  private:
   uint64_t pixelKey_;
+  uint32_t pixelSeed_;  // dimension 0's seed: every sample's pixel position uses it
   uint32_t cells_;
   uint32_t index_ = 0;
   uint32_t dimension_ = 1;

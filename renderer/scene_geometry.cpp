@@ -229,6 +229,23 @@ SceneGeometry buildSceneGeometry(const v1::Scene& scene, const std::filesystem::
   return g;
 }
 
+std::vector<Vec3> orientedFaceNormals(const Mesh& mesh) {
+  std::vector<Vec3> normals(mesh.indices.size() / 3);
+  for (size_t t = 0; t < normals.size(); ++t) {
+    const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1],
+                   i2 = mesh.indices[3 * t + 2];
+    const Vec3 &a = mesh.positions[i0], &b = mesh.positions[i1], &c = mesh.positions[i2];
+    Vec3 ng = normalizedSafe((b - a).cross(c - a));
+    if (!mesh.normals.empty()) {
+      // The author's normals define the front side.
+      Vec3 avg = mesh.normals[i0] + mesh.normals[i1] + mesh.normals[i2];
+      if (avg.dot(ng) < 0) ng = -ng;
+    }
+    normals[t] = ng;
+  }
+  return normals;
+}
+
 Imath::M44f objectToWorldAt(const SceneObject& o, float time) {
   if (o.steps.size() < 2) return o.steps[0];
   // The same linear blend of neighbouring steps that Embree applies to the instance.

@@ -34,7 +34,14 @@ struct Mesh {
   std::vector<Vec2> uvs;      // empty or one per position
   std::vector<uint32_t> indices;
   std::vector<int> triangleMaterial;
+  // Per triangle, its unit geometric normal on the side of its vertex normals (the author's
+  // front), filled by buildFrame (orientedFaceNormals) so that a hit only reads it.
+  std::vector<Vec3> faceNormals;
 };
+
+// Each triangle's unit geometric normal (b - a) x (c - a), turned to the side its vertex
+// normals point to on average when the mesh has them.
+std::vector<Vec3> orientedFaceNormals(const Mesh& mesh);
 
 struct SceneObject {
   enum class Kind { kMesh, kSphere, kDisk } kind = Kind::kMesh;

@@ -72,6 +72,9 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
   r.minDepth = std::numeric_limits<float>::max();
   uint32_t index = range ? range->begin : 0;
   uint32_t target = range ? range->end : baseSamples;
+  // Counted here and added to `stats` once per pixel: an atomic add per sample costs more than
+  // the rest of the bookkeeping.
+  uint64_t traced = 0, nonFinite = 0;
   while (index < target) {
     sampler.startSample(index);
     Vec2 pos = sampler.pixelPosition();
@@ -85,13 +88,10 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
           camera.rayDifferential(x + pos.x, y + pos.y, timeSample).scaled(footprintScale);
     Color L = estimateRadiance(frame, ray, sampler, stats, &primary, differential);
     ++index;
-    if (stats) {
-      stats->cameraRays.fetch_add(1, std::memory_order_relaxed);
-      stats->samples.fetch_add(1, std::memory_order_relaxed);
-    }
+    ++traced;
     if (!isFinite(L)) {
       // Counted, reported and dropped: a NaN never reaches the image.
-      if (stats) stats->nonFiniteSamples.fetch_add(1, std::memory_order_relaxed);
+      ++nonFinite;
     } else {
       for (int c = 0; c < 3; ++c) {
         r.sum[c] += L[c];
@@ -118,6 +118,11 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
       double relErr = std::sqrt(var / n) / std::max(mean, 1e-3);
       if (relErr > s.adaptiveThreshold) target = std::min(maxSamples, target + setSize);
     }
+  }
+  if (stats) {
+    stats->cameraRays.fetch_add(traced, std::memory_order_relaxed);
+    stats->samples.fetch_add(traced, std::memory_order_relaxed);
+    stats->nonFiniteSamples.fetch_add(nonFinite, std::memory_order_relaxed);
   }
   return r;
 }

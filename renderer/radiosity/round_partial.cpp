@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "renderer/radiosity/byte_stream.h"
+#include "renderer/radiosity/fixed_point.h"
 #include "renderer/radiosity/radiosity_error.h"
 
 namespace tessera::radiosity {
@@ -17,82 +18,6 @@ namespace {
 constexpr char kInputMagic[8] = {'T', 'S', 'R', 'A', 'D', 'R', 'I', 'N'};
 constexpr char kPartialMagic[8] = {'T', 'S', 'R', 'A', 'D', 'P', 'R', 'T'};
 constexpr uint32_t kVersion = 2;
-constexpr int kFractionBits = 64;
-// |contribution| / quantum stays below this (a receiver would have to get 2^52 times the shot).
-constexpr double kFixedLimit = 0x1p116;
-
-[[noreturn]] void outOfRange(double x, int exponent) {
-  throw RadiosityError(fmt::format(
-      "shooting round: a contribution of {} is out of the fixed-point range of the round (its "
-      "largest shot is about 2^{}); the form factors are not finite or far above 1",
-      x, exponent));
-}
-
-FixedSum toFixed(double x, int exponent) {
-  const double scaled = std::nearbyint(std::ldexp(x, kFractionBits - exponent));
-  if (!(std::fabs(scaled) < kFixedLimit)) outOfRange(x, exponent);
-  return static_cast<FixedSum>(scaled);
-}
-
-// The factor 2^shift, and whether multiplying by it is exact, as ldexp is: while the factor
-// and its inverse are normal doubles (and the product is, which the callers check).
-struct PowerOfTwo {
-  explicit PowerOfTwo(int shift) : factor(std::ldexp(1.0, shift)) {
-    exact = std::isnormal(factor) && std::isnormal(1.0 / factor);
-  }
-  double factor;
-  bool exact = false;
-};
-
-// toFixed for the inner loop of a round, with the same bits: scaling by an exact power of two;
-// below 2^52 adding and subtracting 1.5 * 2^52 rounds to the nearest integer, ties to even, as
-// nearbyint does in the default rounding mode; below 2^62 the integer goes through int64_t (one
-// instruction) instead of the 128-bit conversion routine. A shot costs 3 or 6 of these per
-// patch its row sees (docs/PERFORMANCE.md, "A cheap hybrid").
-class FixedScale {
- public:
-  explicit FixedScale(int exponent) : exponent_(exponent), scale_(kFractionBits - exponent) {}
-  FixedSum operator()(double x) const {
-    if (!scale_.exact) return toFixed(x, exponent_);
-    double scaled = x * scale_.factor;
-    const double magnitude = std::fabs(scaled);
-    if (magnitude < 0x1p52) {
-      constexpr double kRound = 0x1.8p52;
-      scaled = (scaled + kRound) - kRound;
-    } else if (!(magnitude < kFixedLimit)) {
-      outOfRange(x, exponent_);
-    }
-    if (magnitude < 0x1p62) return static_cast<int64_t>(scaled);
-    return static_cast<FixedSum>(scaled);
-  }
-
- private:
-  int exponent_;
-  PowerOfTwo scale_;
-};
-
-double fromFixed(FixedSum v, int exponent) {
-  return std::ldexp(static_cast<double>(v), exponent - kFractionBits);
-}
-
-// fromFixed for every receiver of a round, with the same bits: an integer that fits int64_t
-// converts to the same nearest double through it, and the power of two is exact.
-class FixedUnscale {
- public:
-  explicit FixedUnscale(int exponent) : exponent_(exponent), scale_(exponent - kFractionBits) {}
-  double operator()(FixedSum v) const {
-    constexpr FixedSum kInt64 = FixedSum{1} << 62;
-    if (!scale_.exact || v >= kInt64 || v <= -kInt64) return fromFixed(v, exponent_);
-    const double x = static_cast<double>(static_cast<int64_t>(v)) * scale_.factor;
-    // A product below the normal range would round once more than ldexp does.
-    return std::isnormal(x) || x == 0.0 ? x : fromFixed(v, exponent_);
-  }
-
- private:
-  int exponent_;
-  PowerOfTwo scale_;
-};
-
 void putHeader(ByteWriter& w, const char (&magic)[8], uint64_t key, int64_t round) {
   for (char c : magic) w.put(c);
   w.put(kVersion);

@@ -10,13 +10,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "renderer/radiosity/fixed_point.h"
 #include "renderer/radiosity/form_factor_rows.h"
 #include "renderer/radiosity/radiosity_state.h"
 #include "renderer/radiosity/shooting_round.h"
 
 namespace tessera::radiosity {
-
-__extension__ typedef __int128 FixedSum;
 
 struct RoundInput {
   uint64_t key = 0;   // solutionKey() of the solve

@@ -38,9 +38,12 @@ ProgressiveProgress deserializeProgress(const std::vector<uint8_t>& bytes, uint6
     throw RadiosityError(fmt::format("{}: offset 0 does not start with 'TSRADPGS'", what));
   for (size_t i = 0; i < sizeof(kMagic); ++i) r.get<char>("magic");
   const uint32_t version = r.get<uint32_t>("version");
-  if (version != kVersion)
+  // Version 1 (a master's progress saved before an upgrade) has no shot and landed power: it
+  // resumes with none, which the ambient term reads as all of the unshot power landing, as
+  // version 1 builds did.
+  if (version != kVersion && version != 1)
     throw RadiosityError(
-        fmt::format("{}: version {}, this build reads version {}", what, version, kVersion));
+        fmt::format("{}: version {}, this build reads versions 1 and {}", what, version, kVersion));
   const uint64_t key = r.get<uint64_t>("key");
   if (key != expectedKey)
     throw RadiosityError(fmt::format("{}: key {:016x}, expected {:016x}", what, key, expectedKey));
@@ -49,8 +52,10 @@ ProgressiveProgress deserializeProgress(const std::vector<uint8_t>& bytes, uint6
   p.rounds = r.get<int64_t>("rounds");
   p.emitted = r.finiteDouble("emitted");
   p.unshot = r.finiteDouble("unshot");
-  p.shotPower = r.finiteDouble("shot_power");
-  p.landedPower = r.finiteDouble("landed_power");
+  if (version >= 2) {
+    p.shotPower = r.finiteDouble("shot_power");
+    p.landedPower = r.finiteDouble("landed_power");
+  }
   p.stopped = r.get<uint8_t>("stopped") != 0;
   const uint64_t n = r.count("patch_count", 4 * 24);
   if (n != patchCount)

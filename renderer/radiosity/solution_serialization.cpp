@@ -93,7 +93,11 @@ RadiositySolution deserializeSolution(const std::vector<uint8_t>& bytes) {
   rep.rowsComputed = r.get<uint64_t>("report.rows_computed");
   rep.raysTraced = r.get<uint64_t>("report.rays_traced");
   rep.unshotFraction = r.get<double>("report.unshot_fraction");
-  rep.landedFraction = r.get<double>("report.landed_fraction");
+  rep.landedFraction = r.finiteDouble("report.landed_fraction");
+  if (rep.landedFraction < 0.0 || rep.landedFraction > 1.0)
+    throw RadiosityError(
+        fmt::format("radiosity solution bytes: report.landed_fraction {} is outside [0, 1]",
+                    rep.landedFraction));
   rep.lastChange = r.get<double>("report.last_change");
   rep.maxReflectivity = r.get<double>("report.max_reflectivity");
   const uint64_t messageSize = r.count("report.message", 1);

@@ -164,6 +164,39 @@ TEST(RoundPartial, InputAndProgressSurviveTheirBytes) {
   EXPECT_THROW(deserializeProgress(bytes, 9, b.mesh.patches.size() + 1), RadiosityError);
 }
 
+// A master's progress saved by a build before the shot and landed power (version 1: the same
+// layout without those two doubles) still resumes, with none of either; version 3 does not.
+TEST(RoundPartial, ProgressOfVersionOneResumesWithoutLandedPower) {
+  Box b;
+  ProgressiveProgress progress;
+  progress.state = RadiosityState::initial(b.mesh);
+  progress.shots = 8;
+  progress.rounds = 1;
+  progress.emitted = 12.5;
+  progress.unshot = 3.25;
+  progress.shotPower = 7.0;
+  progress.landedPower = 5.0;
+  const std::vector<uint8_t> v2 = serializeProgress(9, progress);
+  // magic (8), version (4), key and four counts or powers (5 x 8), then the two new doubles.
+  constexpr size_t kVersionAt = 8, kNewAt = 8 + 4 + 5 * 8;
+  std::vector<uint8_t> v1;
+  for (size_t i = 0; i < v2.size(); ++i)
+    if (i < kNewAt || i >= kNewAt + 16) v1.push_back(v2[i]);
+  const uint32_t one = 1, three = 3;
+  std::memcpy(v1.data() + kVersionAt, &one, sizeof one);
+  const ProgressiveProgress back = deserializeProgress(v1, 9, b.mesh.patches.size());
+  EXPECT_EQ(back.shots, 8);
+  EXPECT_EQ(back.rounds, 1);
+  EXPECT_EQ(back.emitted, 12.5);
+  EXPECT_EQ(back.unshot, 3.25);
+  EXPECT_EQ(back.shotPower, 0.0);
+  EXPECT_EQ(back.landedPower, 0.0);
+  EXPECT_EQ(back.state.unshot, progress.state.unshot);
+  std::vector<uint8_t> v3 = v2;
+  std::memcpy(v3.data() + kVersionAt, &three, sizeof three);
+  EXPECT_THROW(deserializeProgress(v3, 9, b.mesh.patches.size()), RadiosityError);
+}
+
 // What a worker prepares for the master travels whole: every patch, vertex and layout entry
 // comes back with the same bits, and damaged bytes are refused with the field named.
 TEST(RoundPartial, APreparedSolveSurvivesItsBytesAndDamageIsRefused) {

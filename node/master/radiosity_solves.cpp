@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -16,6 +17,7 @@
 #include "renderer/radiosity/progress_serialization.h"
 #include "renderer/radiosity/progressive_solver.h"
 #include "renderer/radiosity/radiosity_error.h"
+#include "renderer/radiosity/radiosity_state.h"
 #include "renderer/radiosity/round_partial.h"
 #include "renderer/radiosity/solution_key.h"
 #include "renderer/radiosity/solution_serialization.h"
@@ -107,6 +109,26 @@ uint32_t headStartMs(const v1::JobSpec& spec, int activeWorkers) {
   // One worker gains nothing from sharing rounds out; with more, a short head start still ends
   // a small solve on one worker, and a big one loses little.
   return activeWorkers <= 1 ? 10000 : 300;
+}
+
+// A head start must be progress of this solve from its initial state: counts in range (round
+// numbers below 0 name a solve's gate and setup tasks) and the emitted and unshot power that
+// its own state gives. Throws RadiosityError.
+void checkHeadStart(const radiosity::ProgressiveProgress& p,
+                    const radiosity::PreparedSolve& prepared) {
+  if (p.rounds < 0 || p.rounds > p.shots || p.shots > prepared.settings.maxShots ||
+      p.rounds >= std::numeric_limits<int>::max())
+    throw radiosity::RadiosityError(fmt::format(
+        "radiosity setup result: a head start of {} rounds and {} shots (at most {} shots)",
+        p.rounds, p.shots, prepared.settings.maxShots));
+  const double emitted = radiosity::unshotPower(
+      prepared.mesh, radiosity::RadiosityState::initial(prepared.mesh, prepared.pointIrradiance));
+  const double unshot = radiosity::unshotPower(prepared.mesh, p.state);
+  if (p.emitted != emitted || p.unshot != unshot)
+    throw radiosity::RadiosityError(fmt::format(
+        "radiosity setup result: a head start with emitted power {} and unshot power {}, where "
+        "the solve starts from {} and its state holds {}",
+        p.emitted, p.unshot, emitted, unshot));
 }
 
 }  // namespace
@@ -350,6 +372,7 @@ void RadiositySolves::acceptSetup(const scheduler::Task& task, const std::string
             throw radiosity::RadiosityError("radiosity setup result: a head start for no solve");
           headStart = radiosity::deserializeProgress(toVector(result.head_start()), prepared.key,
                                                      prepared.mesh.patches.size());
+          checkHeadStart(*headStart, prepared);
         }
       } catch (const radiosity::RadiosityError& error) {
         problem = error.what();

@@ -344,8 +344,15 @@ struct FarmWorker::Impl {
               .needed) {
         const auto started = Clock::now();
         const auto until = started + std::chrono::milliseconds(task.radiosity_head_start_ms());
-        result.set_head_start(shooter->headStart(task.scene_hash(), scene, assetRoot, task.frame(),
-                                                 [&] { return !stop && Clock::now() < until; }));
+        try {
+          result.set_head_start(shooter->headStart(task.scene_hash(), scene, assetRoot,
+                                                   task.frame(),
+                                                   [&] { return !stop && Clock::now() < until; }));
+        } catch (const std::exception& error) {
+          // The preparation alone still lets the farm shoot every round.
+          spdlog::warn("worker {}: no head start for job {} frame {}'s radiosity solve: {}",
+                       workerId, task.job_id(), task.frame(), error.what());
+        }
         spdlog::debug(
             "worker {}: shot the first rounds of job {} frame {}'s radiosity solve in {} ms",
             workerId, task.job_id(), task.frame(),

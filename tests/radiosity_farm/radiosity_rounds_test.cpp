@@ -15,6 +15,7 @@
 #include "node/common/radiosity_problem.h"
 #include "node/master/master_core.h"
 #include "node/worker/radiosity_shooter.h"
+#include "renderer/radiosity/progress_serialization.h"
 #include "renderer/radiosity/radiosity_solve.h"
 #include "renderer/radiosity/solution_serialization.h"
 #include "renderer/scene_loader.h"
@@ -349,6 +350,44 @@ TEST_F(RadiosityRounds, ABadSetupResultIsRefusedAndTheSetupRetried) {
   farm.clock().advanceMs(1000);
   farm.prepare();
   EXPECT_EQ(farm.solve(), reference());
+}
+
+TEST_F(RadiosityRounds, AHeadStartThatIsNotThisSolvesProgressIsRefused) {
+  // An honest head start of two rounds, then copies with one field changed each.
+  v1::Scene scene = cubeScene();
+  const auto problem = farmRadiosityProblem(scene, kScenes, 0, true);
+  ASSERT_TRUE(problem);
+  RadiosityShooter shooter(1);
+  int shot = 0;
+  const std::string honest =
+      shooter.headStart("cube", scene, kScenes, 0, [&] { return ++shot < 2; });
+  const auto progress =
+      radiosity::deserializeProgress(std::vector<uint8_t>(honest.begin(), honest.end()),
+                                     problem->key, problem->mesh->patches.size());
+  ASSERT_EQ(progress.rounds, 2);
+  using Edit = std::function<void(radiosity::ProgressiveProgress&)>;
+  const std::vector<std::pair<std::string, Edit>> edits = {
+      {"rounds -2 (a setup task's number)", [](auto& p) { p.rounds = -2; }},
+      {"rounds -1 (a gate's number)", [](auto& p) { p.rounds = -1; }},
+      {"more rounds than shots", [](auto& p) { p.rounds = p.shots + 1; }},
+      {"rounds past int", [](auto& p) { p.rounds = p.shots = int64_t{1} << 40; }},
+      {"another emitted power", [](auto& p) { p.emitted *= 0.5; }},
+      {"an unshot power its state does not hold", [](auto& p) { p.unshot = 0.0; }},
+  };
+  for (const auto& [what, edit] : edits) {
+    Farm farm(scratch("hostile"));
+    farm.submit(scene, 0);
+    auto grant = farm.lease("w0");
+    ASSERT_TRUE(grant);
+    ASSERT_TRUE(scheduler::radiosityInfo(grant->task).setup());
+    radiosity::ProgressiveProgress changed = progress;
+    edit(changed);
+    const auto bytes = radiosity::serializeProgress(problem->key, changed);
+    v1::RadiositySetupResult result;
+    result.set_prepared_solve(prepareFarmSolve(scene, kScenes, 0));
+    result.set_head_start(std::string(bytes.begin(), bytes.end()));
+    EXPECT_THROW(farm.deliver(*grant, result.SerializeAsString()), RadiosityResultRejected) << what;
+  }
 }
 
 TEST_F(RadiosityRounds, ExpiredLeaseIsRedoneAndItsLateResultRefused) {

@@ -54,3 +54,9 @@ for ladder in cornell-integrator-spp cornell-depth cornell-radiosity cornell-hyb
     if [ -f "$out/$ladder/$f" ]; then cp "$out/$ladder/$f" "docs/accuracy/$ladder/"; fi
   done
 done
+
+# The tables at the end of docs/ACCURACY.md, from the CSV files just copied.
+/usr/bin/python3 tests/bench/accuracy_tables.py \
+  "They are from the run of $(date -u '+%Y-%m-%d %H:%M') UTC, tessera at $(git rev-parse --short HEAD 2>/dev/null || echo 'an unknown commit'), \`--threads 2\`." \
+  cornell-integrator-spp cornell-depth cornell-radiosity cornell-hybrid-cheap cornell-adaptive \
+  effects-spp-zones effects-adaptive cornell-presets effects-presets

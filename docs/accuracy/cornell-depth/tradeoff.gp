@@ -15,17 +15,17 @@ set label 4 "* 3: max-depth=8" at screen 0.68, screen 0.8670 font ',8'
 set label 5 "  4: max-depth=64" at screen 0.68, screen 0.8460 font ',8'
 set label 42 "* on the Pareto front" at screen 0.68, screen 0.97 font ',8'
 $points << EOD
-1.78475 0.0158966 0
-2.75789 0.00514913 1
-3.03513 0.00182122 2
-2.96417 0.00187871 3
-3.00607 0.0020159 4
+1.30201 0.0155143 0
+1.79964 0.00478326 1
+2.22634 0.00139631 2
+1.81317 0.0014552 3
+1.81722 0.00160257 4
 EOD
 $front << EOD
-1.78475 0.0158966
-2.75789 0.00514913
-2.96417 0.00187871
-3.03513 0.00182122
+1.30201 0.0155143
+1.79964 0.00478326
+1.81317 0.0014552
+2.22634 0.00139631
 EOD
 plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \
      $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \

@@ -16,20 +16,20 @@ set label 5 "* 4: hemicube-resolution=32 spp=16" at screen 0.68, screen 0.8460 f
 set label 6 "* 5: hemicube-resolution=32 spp=64" at screen 0.68, screen 0.8250 font ',8'
 set label 42 "* on the Pareto front" at screen 0.68, screen 0.97 font ',8'
 $points << EOD
-1.35982 0.00208791 0
-1.51025 0.00144502 1
-2.21188 0.00135715 2
-2.88009 0.000983569 3
-2.95245 0.000351439 4
-3.76498 0.000265185 5
+1.18842 0.00209465 0
+1.31399 0.00167008 1
+1.81741 0.00130056 2
+2.98174 0.00102254 3
+3.08055 0.000598776 4
+3.52975 0.000226409 5
 EOD
 $front << EOD
-1.35982 0.00208791
-1.51025 0.00144502
-2.21188 0.00135715
-2.88009 0.000983569
-2.95245 0.000351439
-3.76498 0.000265185
+1.18842 0.00209465
+1.31399 0.00167008
+1.81741 0.00130056
+2.98174 0.00102254
+3.08055 0.000598776
+3.52975 0.000226409
 EOD
 plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \
      $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \

@@ -10,24 +10,25 @@ set key top right
 set rmargin at screen 0.66
 set label 1 "* 0: quality=draft integrator=path" at screen 0.68, screen 0.9300 font ',8'
 set label 2 "* 1: quality=draft integrator=hybrid" at screen 0.68, screen 0.9090 font ',8'
-set label 3 "  2: quality=preview integrator=path" at screen 0.68, screen 0.8880 font ',8'
+set label 3 "* 2: quality=preview integrator=path" at screen 0.68, screen 0.8880 font ',8'
 set label 4 "* 3: quality=preview integrator=hybrid" at screen 0.68, screen 0.8670 font ',8'
 set label 5 "  4: quality=final integrator=path" at screen 0.68, screen 0.8460 font ',8'
 set label 6 "* 5: quality=final integrator=hybrid" at screen 0.68, screen 0.8250 font ',8'
 set label 42 "* on the Pareto front" at screen 0.68, screen 0.97 font ',8'
 $points << EOD
-0.285267 0.0122504 0
-1.34016 0.00197944 1
-1.36718 0.00333031 2
-3.07013 0.000311465 3
-8.58684 0.000603141 4
-8.91363 0.000135355 5
+0.210413 0.0110504 0
+1.14012 0.00170869 1
+1.01307 0.002826 2
+2.70868 0.000291451 3
+5.86076 0.000421867 4
+8.31678 0.000144927 5
 EOD
 $front << EOD
-0.285267 0.0122504
-1.34016 0.00197944
-3.07013 0.000311465
-8.91363 0.000135355
+0.210413 0.0110504
+1.01307 0.002826
+1.14012 0.00170869
+2.70868 0.000291451
+8.31678 0.000144927
 EOD
 plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \
      $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \

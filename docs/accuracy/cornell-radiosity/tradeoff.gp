@@ -12,29 +12,30 @@ set label 1 "* 0: hemicube-resolution=32 shooting-threshold=0.05" at screen 0.68
 set label 2 "* 1: hemicube-resolution=32 shooting-threshold=0.01" at screen 0.68, screen 0.9090 font ',8'
 set label 3 "* 2: hemicube-resolution=32 shooting-threshold=0.002" at screen 0.68, screen 0.8880 font ',8'
 set label 4 "  3: hemicube-resolution=64 shooting-threshold=0.05" at screen 0.68, screen 0.8670 font ',8'
-set label 5 "  4: hemicube-resolution=64 shooting-threshold=0.01" at screen 0.68, screen 0.8460 font ',8'
+set label 5 "* 4: hemicube-resolution=64 shooting-threshold=0.01" at screen 0.68, screen 0.8460 font ',8'
 set label 6 "* 5: hemicube-resolution=64 shooting-threshold=0.002" at screen 0.68, screen 0.8250 font ',8'
 set label 7 "  6: hemicube-resolution=128 shooting-threshold=0.05" at screen 0.68, screen 0.8040 font ',8'
 set label 8 "  7: hemicube-resolution=128 shooting-threshold=0.01" at screen 0.68, screen 0.7830 font ',8'
 set label 9 "* 8: hemicube-resolution=128 shooting-threshold=0.002" at screen 0.68, screen 0.7620 font ',8'
 set label 42 "* on the Pareto front" at screen 0.68, screen 0.97 font ',8'
 $points << EOD
-2.66618 0.00132681 0
-3.07163 0.000351439 1
-3.58788 0.00033149 2
-8.23315 0.0013119 3
-8.24524 0.00029303 4
-8.21536 0.000265433 5
-19.9126 0.00129384 6
-19.2411 0.000281868 7
-19.9506 0.000252816 8
+2.99812 0.000896995 0
+3.26601 0.000598776 1
+3.64332 0.000595473 2
+9.92989 0.000841373 3
+8.67484 0.000533002 4
+9.08573 0.000527276 5
+21.5917 0.000834613 6
+23.8882 0.000523078 7
+23.1922 0.000515353 8
 EOD
 $front << EOD
-2.66618 0.00132681
-3.07163 0.000351439
-3.58788 0.00033149
-8.21536 0.000265433
-19.9506 0.000252816
+2.99812 0.000896995
+3.26601 0.000598776
+3.64332 0.000595473
+8.67484 0.000533002
+9.08573 0.000527276
+23.1922 0.000515353
 EOD
 plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \
      $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \

@@ -13,14 +13,14 @@ set label 2 "* 1: quality=preview" at screen 0.68, screen 0.9090 font ',8'
 set label 3 "* 2: quality=final" at screen 0.68, screen 0.8880 font ',8'
 set label 42 "* on the Pareto front" at screen 0.68, screen 0.97 font ',8'
 $points << EOD
-0.087564 0.0506493 0
-0.323774 0.0266485 1
-1.58724 0.0209393 2
+0.074799 0.0410765 0
+0.269047 0.0269868 1
+1.45839 0.0212629 2
 EOD
 $front << EOD
-0.087564 0.0506493
-0.323774 0.0266485
-1.58724 0.0209393
+0.074799 0.0410765
+0.269047 0.0269868
+1.45839 0.0212629
 EOD
 plot $points using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'ladder point', \
      $points using 1:2:3 with labels offset char 0.7,0.5 left font ',9' notitle, \

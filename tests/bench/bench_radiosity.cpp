@@ -2,7 +2,7 @@
 // patches (shots/s, visibility rays/s), the cost of one shot as the patch count grows, and
 // Gauss-Seidel against progressive refinement as error against time.
 //
-// The box is read from $TESSERA_CORNELL_BOX or /work/shared/scenes/cornell-box/cornell_box.obj
+// The box is read from $TESSERA_CORNELL_BOX or ../shared/scenes/cornell-box/cornell_box.obj
 // (Kd -> rho, Ke radiance -> E = pi Ke); without the file the quad room of the tests is used.
 #include <benchmark/benchmark.h>
 #include <spdlog/spdlog.h>
@@ -71,8 +71,9 @@ std::vector<RadiositySurface> readObj(const std::filesystem::path& path) {
 const std::vector<RadiositySurface>& cornellBox() {
   static const std::vector<RadiositySurface> box = [] {
     const char* env = std::getenv("TESSERA_CORNELL_BOX");
-    const std::filesystem::path path =
-        env ? env : "/work/shared/scenes/cornell-box/cornell_box.obj";
+    const std::filesystem::path path = env ? std::filesystem::path(env)
+                                           : std::filesystem::path(TESSERA_BENCH_SOURCE_DIR) /
+                                                 "../shared/scenes/cornell-box/cornell_box.obj";
     auto surfaces = readObj(path);
     if (surfaces.empty()) {
       spdlog::warn("bench_radiosity: {} not readable, using the quad room", path.string());

@@ -33,8 +33,10 @@ struct SurfaceHit {
   Vec2 uv{0, 0};           // surface parameterisation (OBJ texcoords where present)
   float t = 0;             // ray distance
   bool frontFace = true;
-  // False for emitters that next-event estimation does not sample (emissive spheres and
-  // moving meshes): their emission is then counted wherever a ray finds it.
+  // False for emitters that next-event estimation does not sample (a moving emissive sphere,
+  // the inside of an emitting sphere): their emission is then counted wherever a ray finds it.
+  // Emissive mesh triangles, moving ones too (sampled where they are at shutter open), and
+  // static emissive spheres are lights.
   bool emitterSampled = false;
   const Material* material = nullptr;
   int object = -1;

@@ -40,6 +40,14 @@ float estimateWeights(const PreparedFrame& frame, const Vec3& p, const Vec3& n, 
   return total;
 }
 
+// The probability of picking light `index` by the frame's power CDF (0 when nothing emits).
+float powerPickProbability(const PreparedFrame& frame, size_t index) {
+  const auto& cdf = frame.lightPowerCdf();
+  const float total = cdf.back();
+  if (!(total > 0)) return 0.0f;
+  return (cdf[index] - (index ? cdf[index - 1] : 0.0f)) / total;
+}
+
 // The probability that directLight at `p` (normal `n`) sends a shadow ray to light `index`.
 float lightPickProbability(const PreparedFrame& frame, const Vec3& p, const Vec3& n, size_t index) {
   switch (lightPickOf(frame)) {
@@ -50,12 +58,8 @@ float lightPickProbability(const PreparedFrame& frame, const Vec3& p, const Vec3
       const float total = estimateWeights(frame, p, n, weights);
       return weights[index] / total;
     }
-    case LightPick::kByPower: {
-      const auto& cdf = frame.lightPowerCdf();
-      const float total = cdf.back();
-      if (!(total > 0)) return 0.0f;
-      return (cdf[index] - (index ? cdf[index - 1] : 0.0f)) / total;
-    }
+    case LightPick::kByPower:
+      return powerPickProbability(frame, index);
   }
   return 0.0f;
 }
@@ -139,7 +143,7 @@ Color directLight(const PreparedFrame& frame, const SurfaceHit& hit, const Bsdf&
       float u = sampler.next1D() * total;
       size_t i = std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin();
       i = std::min(i, lights.size() - 1);
-      float prob = (cdf[i] - (i ? cdf[i - 1] : 0.0f)) / total;
+      const float prob = powerPickProbability(frame, i);
       if (prob > 0) shade(*lights[i], prob, 1.0f / prob);
       break;
     }

@@ -196,39 +196,40 @@ float AreaLight::pdf(const Vec3& p, const Vec3& n, const Vec3& q) const {
   return pdfArea * dist2 / cosL;
 }
 
-std::optional<LightSample> SphereLight::sample(const Vec3& p, const Vec3&, float, Vec2 u) const {
-  Vec3 d = centre_ - p;
-  float dist2 = d.length2();
-  float r2 = radius_ * radius_;
+std::optional<SphereLight::Cone> SphereLight::coneSeenFrom(float dist2) const {
+  const float r2 = radius_ * radius_;
   // Inside the light its surface faces away, and a point on it (a hit on an emissive sphere,
   // whose rounded distance may fall either side of the radius) cannot see the convex surface.
   if (dist2 <= r2 * (1 + 1e-3f)) return std::nullopt;
+  const float sin2Max = r2 / dist2;
+  Cone cone;
+  cone.cosMax = std::sqrt(std::max(0.0f, 1 - sin2Max));
+  // 1 - cos computed as sin^2 / (1 + cos): exact for tiny, distant spheres.
+  const float oneMinusCos = sin2Max / (1 + cone.cosMax);
+  if (!(oneMinusCos > 0)) return std::nullopt;
+  cone.pdf = 1.0f / (2 * kPi * oneMinusCos);
+  return cone;
+}
+
+std::optional<LightSample> SphereLight::sample(const Vec3& p, const Vec3&, float, Vec2 u) const {
+  Vec3 d = centre_ - p;
+  float dist2 = d.length2();
+  const auto cone = coneSeenFrom(dist2);
+  if (!cone) return std::nullopt;
   float dist = std::sqrt(dist2);
-  float sin2Max = r2 / dist2;
-  float cosMax = std::sqrt(std::max(0.0f, 1 - sin2Max));
   Frame frame = Frame::fromNormal(d / dist);
-  Vec3 wi = frame.toWorld(sampleUniformCone(u, cosMax));
+  Vec3 wi = frame.toWorld(sampleUniformCone(u, cone->cosMax));
   // Distance to the near intersection with the sphere.
   float b = wi.dot(d);
-  float disc = std::max(0.0f, b * b - (dist2 - r2));
+  float disc = std::max(0.0f, b * b - (dist2 - radius_ * radius_));
   float t = b - std::sqrt(disc);
-  // 1 - cos computed as sin^2 / (1 + cos): exact for tiny, distant spheres.
-  float oneMinusCos = sin2Max / (1 + cosMax);
-  if (!(oneMinusCos > 0)) return std::nullopt;
-  float pdf = 1.0f / (2 * kPi * oneMinusCos);
-  return LightSample{p + wi * t, wi, t, radiance_ / pdf, pdf};
+  return LightSample{p + wi * t, wi, t, radiance_ / cone->pdf, cone->pdf};
 }
 
 float SphereLight::pdf(const Vec3& p, const Vec3&, const Vec3&) const {
   // Uniform in the cone the sphere subtends: every point a ray from p reaches first is in it.
-  float dist2 = (centre_ - p).length2();
-  float r2 = radius_ * radius_;
-  if (dist2 <= r2 * (1 + 1e-3f)) return 0;
-  float sin2Max = r2 / dist2;
-  float cosMax = std::sqrt(std::max(0.0f, 1 - sin2Max));
-  float oneMinusCos = sin2Max / (1 + cosMax);
-  if (!(oneMinusCos > 0)) return 0;
-  return 1.0f / (2 * kPi * oneMinusCos);
+  const auto cone = coneSeenFrom((centre_ - p).length2());
+  return cone ? cone->pdf : 0.0f;
 }
 
 namespace {

@@ -151,6 +151,14 @@ class SphereLight final : public Light {
   float estimate(const Vec3& p, const Vec3& n) const override;
 
  private:
+  // The cone the sphere subtends from a point at squared distance `dist2` from its centre, and
+  // the uniform density over it; none from within (or on) the sphere.
+  struct Cone {
+    float cosMax = 1;
+    float pdf = 0;
+  };
+  std::optional<Cone> coneSeenFrom(float dist2) const;
+
   Vec3 centre_;
   float radius_;
   Color radiance_;

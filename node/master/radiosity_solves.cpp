@@ -387,7 +387,7 @@ void RadiositySolves::acceptSetup(const scheduler::Task& task, const std::string
       store_.putPreparation(s->farmKey, writeBlob(result.prepared_solve()));
       s->problem = std::move(prepared);
       s->prepared = true;
-      s->preparedBytes = bytes.size();
+      s->preparedBytes = result.prepared_solve().size();
       s->headStart = std::move(headStart);
     }
   }

@@ -338,25 +338,26 @@ struct FarmWorker::Impl {
     result.set_prepared_solve(
         options.backend->prepareRadiosity(task.scene_hash(), scene, assetRoot, task.frame()));
     if (task.radiosity_head_start_ms() > 0 && !stop) {
-      const std::string& prepared = result.prepared_solve();
-      if (radiosity::deserializePreparedSolve(
-              std::vector<uint8_t>(prepared.begin(), prepared.end()))
-              .needed) {
+      const std::string& bytes = result.prepared_solve();
+      const radiosity::PreparedSolve prepared =
+          radiosity::deserializePreparedSolve(std::vector<uint8_t>(bytes.begin(), bytes.end()));
+      if (prepared.needed) {
         const auto started = Clock::now();
         const auto until = started + std::chrono::milliseconds(task.radiosity_head_start_ms());
         try {
           result.set_head_start(shooter->headStart(task.scene_hash(), scene, assetRoot,
-                                                   task.frame(),
+                                                   task.frame(), prepared,
                                                    [&] { return !stop && Clock::now() < until; }));
+          spdlog::debug(
+              "worker {}: shot the first rounds of job {} frame {}'s radiosity solve in {} ms",
+              workerId, task.job_id(), task.frame(),
+              std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - started)
+                  .count());
         } catch (const std::exception& error) {
           // The preparation alone still lets the farm shoot every round.
           spdlog::warn("worker {}: no head start for job {} frame {}'s radiosity solve: {}",
                        workerId, task.job_id(), task.frame(), error.what());
         }
-        spdlog::debug(
-            "worker {}: shot the first rounds of job {} frame {}'s radiosity solve in {} ms",
-            workerId, task.job_id(), task.frame(),
-            std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - started).count());
       }
     }
     if (!stop) upload(task, result.SerializeAsString(), nullptr, stop);

@@ -6,7 +6,6 @@
 #include "renderer/radiosity/form_factor_calculator.h"
 #include "renderer/radiosity/form_factor_rows.h"
 #include "renderer/radiosity/patch_scene.h"
-#include "renderer/radiosity/point_light_irradiance.h"
 #include "renderer/radiosity/progress_serialization.h"
 #include "renderer/radiosity/progressive_solver.h"
 #include "renderer/radiosity/round_partial.h"
@@ -83,17 +82,19 @@ std::string RadiosityShooter::shoot(const std::string& sceneHash, const v1::Scen
 
 std::string RadiosityShooter::headStart(const std::string& sceneHash, const v1::Scene& scene,
                                         const std::filesystem::path& assetRoot, int frame,
+                                        const radiosity::PreparedSolve& prepared,
                                         const std::function<bool()>& keepGoing) {
   const auto c = context(sceneHash, scene, assetRoot, frame);
+  if (c->problem.key != prepared.key)
+    throw std::runtime_error(fmt::format(
+        "radiosity head start: this worker's patch mesh has solution key {}, its preparation {}",
+        radiosity::keyToHex(c->problem.key), radiosity::keyToHex(prepared.key)));
   const radiosity::PatchMesh& mesh = *c->problem.mesh;
   std::vector<uint8_t> bytes;
   arena_.execute([&] {
-    // The initial state the master would start round 0 from (its PreparedSolve carries the same
-    // point-light irradiance, computed from the same mesh).
     radiosity::ProgressiveRounds solve(
         mesh, c->problem.settings,
-        radiosity::RadiosityState::initial(
-            mesh, radiosity::pointLightIrradiance(*c->scene, c->problem.input.pointLights)));
+        radiosity::RadiosityState::initial(mesh, prepared.pointIrradiance));
     radiosity::shootRounds(solve, mesh, *c->rows, keepGoing);
     bytes = radiosity::serializeProgress(c->problem.key, solve.progress());
   });

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <string>
 
+#include "renderer/radiosity/prepared_solve.h"
 #include "tessera/v1/farm.pb.h"
 #include "tessera/v1/scene.pb.h"
 
@@ -28,12 +29,14 @@ class RadiosityShooter {
                     const std::filesystem::path& assetRoot, int frame,
                     const v1::RadiosityShooterTask& task, const std::string& inputBytes);
 
-  // Shoots the solve of `frame` from its initial state, round after round as a local solve does
-  // (the same bits), until it is done or `keepGoing()` (asked after each round) says stop, and
-  // returns the progress's bytes (radiosity/progress_serialization.h). Throws like shoot() for a
-  // frame without a progressive solve.
+  // Shoots the solve of `frame` from the initial state of `prepared` (its setup task's result,
+  // whose point-light irradiance the master starts from too), round after round as a local
+  // solve does (the same bits), until it is done or `keepGoing()` (asked after each round) says
+  // stop, and returns the progress's bytes (radiosity/progress_serialization.h). Throws like
+  // shoot() for a frame without a progressive solve or a key that differs from `prepared`'s.
   std::string headStart(const std::string& sceneHash, const v1::Scene& scene,
                         const std::filesystem::path& assetRoot, int frame,
+                        const radiosity::PreparedSolve& prepared,
                         const std::function<bool()>& keepGoing);
 
  private:

@@ -15,6 +15,7 @@
 #include "node/common/radiosity_problem.h"
 #include "node/master/master_core.h"
 #include "node/worker/radiosity_shooter.h"
+#include "renderer/radiosity/prepared_solve.h"
 #include "renderer/radiosity/progress_serialization.h"
 #include "renderer/radiosity/radiosity_solve.h"
 #include "renderer/radiosity/solution_serialization.h"
@@ -115,8 +116,11 @@ class Farm {
       // test's), when the master offers one and the test asks for it.
       if (a.radiosity_head_start_ms() > 0 && headStartRounds_ > 0) {
         int shot = 0;
-        result.set_head_start(shooter_.headStart(a.scene_hash(), scene, kScenes, a.frame(),
-                                                 [&] { return ++shot < headStartRounds_; }));
+        const std::string& bytes = result.prepared_solve();
+        result.set_head_start(shooter_.headStart(
+            a.scene_hash(), scene, kScenes, a.frame(),
+            radiosity::deserializePreparedSolve(std::vector<uint8_t>(bytes.begin(), bytes.end())),
+            [&] { return ++shot < headStartRounds_; }));
       }
       return result.SerializeAsString();
     }
@@ -359,8 +363,12 @@ TEST_F(RadiosityRounds, AHeadStartThatIsNotThisSolvesProgressIsRefused) {
   ASSERT_TRUE(problem);
   RadiosityShooter shooter(1);
   int shot = 0;
+  const std::string preparedBytes = prepareFarmSolve(scene, kScenes, 0);
   const std::string honest =
-      shooter.headStart("cube", scene, kScenes, 0, [&] { return ++shot < 2; });
+      shooter.headStart("cube", scene, kScenes, 0,
+                        radiosity::deserializePreparedSolve(
+                            std::vector<uint8_t>(preparedBytes.begin(), preparedBytes.end())),
+                        [&] { return ++shot < 2; });
   const auto progress =
       radiosity::deserializeProgress(std::vector<uint8_t>(honest.begin(), honest.end()),
                                      problem->key, problem->mesh->patches.size());

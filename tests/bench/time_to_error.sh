@@ -22,6 +22,11 @@
 # auto 1 4. Environment: TTE_PATH_SPP, TTE_AUTO_SPP, TTE_CYCLES_SPP override them for every
 # resolution (space-separated), TTE_EXTRA='--in-process' adds flags to every Tessera render,
 # TTE_THREADS (default 2), TTE_SUMMARY_ONLY=1 only summarises OUT_DIR/points.csv again.
+# Other scenes: TTE_SCENE=ROOM.txtpb measures a Tessera scene whose OBJ (TTE_OBJ, default the
+# scene's path with .obj) Cycles renders, with the camera flags of the scene's "# Cycles: ..."
+# comment line (scenes/rooms/ has them); TTE_REF is then the converged Cycles reference and
+# TTE_REF_RES its (square) resolution, to which every image is box-averaged before the comparison
+# (scenes/rooms/reference/ holds 64 x 64 ones: TTE_REF_RES=64).
 # Last, each renderer's throughput: samples per second between its last two ladder points.
 set -eu
 build=${1:?usage: time_to_error.sh BUILD_DIR [OUT_DIR] [RES...]}
@@ -32,9 +37,22 @@ resolutions=${*:-128 256}
 tessera="$build/node/tessera"
 shared=${SHARED_DIR:-../shared}
 [ -d "$shared/scenes" ] || { echo "time_to_error.sh: no $shared/scenes (run from the repository root, or set SHARED_DIR)" >&2; exit 2; }
-cornell=scenes/cornell-box/cornell_box.txtpb
-obj="$shared/scenes/cornell-box/cornell_box.obj"
-ref="$shared/scenes/cornell-box/reference/cycles_ref_128.exr"
+scene=${TTE_SCENE:-scenes/cornell-box/cornell_box.txtpb}
+ref_res=${TTE_REF_RES:-128}
+cycles_args=
+if [ -n "${TTE_SCENE:-}" ]; then
+  [ -f "$scene" ] || { echo "time_to_error.sh: TTE_SCENE: no file $scene" >&2; exit 2; }
+  obj=${TTE_OBJ:-${scene%.txtpb}.obj}
+  ref=${TTE_REF:?time_to_error.sh: TTE_SCENE needs TTE_REF, the converged Cycles reference}
+  cycles_args=$(sed -n 's/^# Cycles: //p' "$scene" | head -1)
+else
+  obj="$shared/scenes/cornell-box/cornell_box.obj"
+  ref="$shared/scenes/cornell-box/reference/cycles_ref_128.exr"
+fi
+for f in "$obj" "$ref"; do
+  [ -f "$f" ] || { echo "time_to_error.sh: no file $f" >&2; exit 2; }
+done
+case "$ref_res" in '' | *[!0-9]*) echo "time_to_error.sh: TTE_REF_RES must be a positive integer, not '$ref_res'" >&2; exit 2 ;; esac
 cycles_py="$shared/peers/cycles/cycles_render.py"
 threads=${TTE_THREADS:-2}
 extra=${TTE_EXTRA:-}
@@ -63,9 +81,9 @@ timed() {
 # relmse IMAGE RES: the image's relative MSE against the 128 x 128 reference.
 relmse() {
   img=$1
-  if [ "$2" != 128 ]; then
-    oiiotool "$img" --resize:filter=box 128x128 -o "$img.128.exr"
-    img="$img.128.exr"
+  if [ "$2" != "$ref_res" ]; then
+    oiiotool "$img" --resize:filter=box "${ref_res}x$ref_res" -o "$img.$ref_res.exr"
+    img="$img.$ref_res.exr"
   fi
   "$tessera" compare "$img" "$ref" --exclude-above 1.5 | awk '/^relmse/ {print $2}'
 }
@@ -81,16 +99,17 @@ point() {  # point RES NAME SPP IMAGE (after timed)
 for res in $resolutions; do
   for spp in $(ladder cycles "$res"); do
     img="$out/cycles_${res}_$spp.exr"
+    # shellcheck disable=SC2086
     timed "$out/cycles_${res}_$spp.log" blender -b --factory-startup -noaudio --python \
       "$cycles_py" -- --obj "$obj" --res "$res" --spp "$spp" --threads "$threads" --seed 0 \
-      --out "$img"
+      --out "$img" $cycles_args
     point "$res" cycles "$spp" "$img"
   done
   for integrator in path auto; do
     for spp in $(ladder "$integrator" "$res"); do
       img="$out/${integrator}_${res}_$spp.exr"
       # shellcheck disable=SC2086
-      timed "$out/${integrator}_${res}_$spp.log" "$tessera" render "$cornell" -o "$img" \
+      timed "$out/${integrator}_${res}_$spp.log" "$tessera" render "$scene" -o "$img" \
         --integrator "$integrator" --spp "$spp" --res "${res}x$res" --threads "$threads" \
         --quiet $extra
       point "$res" "$integrator" "$spp" "$img"

@@ -1,7 +1,12 @@
-// Renderer throughput: the full pipeline's primary rays against a bare rtcIntersect1 loop over
-// the same rays and scene, and the Cornell box at 512 x 512, 16 spp, on 1 and 2 threads.
+// Renderer throughput: the full pipeline's primary rays against bare Embree loops over the same
+// rays and scene (rtcIntersect1 per ray, and rtcIntersect16 per pixel's 16 rays), and the Cornell
+// box at 512 x 512, 16 spp, on 1 and 2 threads.
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <limits>
+#include <vector>
 
 #include "renderer/embree_scene.h"
 #include "renderer/frame_renderer.h"
@@ -67,6 +72,56 @@ void BM_PrimaryRaysBareEmbree(benchmark::State& state) {
       benchmark::Counter(double(rays.size()) * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PrimaryRaysBareEmbree)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PrimaryRaysBareEmbreePackets(benchmark::State& state) {
+  v1::Scene s = cornell(256, 16, 0);
+  PreparedFrame frame(s, assets(), 0);
+  // The same rays as BM_PrimaryRaysBareEmbree, a pixel's 16 in one rtcIntersect16 packet with
+  // the coherent flag (as the pipeline traces them); the packet is filled inside the loop, as
+  // the single-ray loop fills its RTCRayHit.
+  std::vector<Ray> rays;
+  for (int y = 0; y < 256; ++y)
+    for (int x = 0; x < 256; ++x)
+      for (int k = 0; k < 16; ++k)
+        rays.push_back(frame.camera().generateRay(x + (k % 4 + 0.5f) / 4, y + (k / 4 + 0.5f) / 4,
+                                                  Vec2(0.5f, 0.5f), 0));
+  RTCScene scene = frame.embree().handle();
+  alignas(64) int valid[16];
+  std::fill(valid, valid + 16, -1);
+  for (auto _ : state) {
+    unsigned hits = 0;
+    for (size_t first = 0; first < rays.size(); first += 16) {
+      RTCRayHit16 packet;
+      for (int i = 0; i < 16; ++i) {
+        const Ray& r = rays[first + i];
+        packet.ray.org_x[i] = r.origin.x;
+        packet.ray.org_y[i] = r.origin.y;
+        packet.ray.org_z[i] = r.origin.z;
+        packet.ray.tnear[i] = 0;
+        packet.ray.dir_x[i] = r.direction.x;
+        packet.ray.dir_y[i] = r.direction.y;
+        packet.ray.dir_z[i] = r.direction.z;
+        packet.ray.time[i] = 0;
+        packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
+        packet.ray.mask[i] = 0xFFFFFFFF;
+        packet.ray.id[i] = i;
+        packet.ray.flags[i] = 0;
+        packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        packet.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+        packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      }
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      rtcIntersect16(valid, scene, &ctx, &packet);
+      for (int i = 0; i < 16; ++i) hits += packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    }
+    benchmark::DoNotOptimize(hits);
+  }
+  state.counters["rays/s"] =
+      benchmark::Counter(double(rays.size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PrimaryRaysBareEmbreePackets)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_CornellBox512x512x16spp(benchmark::State& state) {
   v1::Scene s = cornell(512, 16, 64);

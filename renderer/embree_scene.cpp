@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 #include "renderer/scene_error.h"
@@ -47,6 +48,7 @@ EmbreeScene::EmbreeScene(const std::vector<SceneObject>& objects)
                                   3 * sizeof(uint32_t), rec.mesh.indices.size() / 3));
       std::copy(rec.mesh.indices.begin(), rec.mesh.indices.end(), ib);
     } else {
+      packetsMatchSingleRays_ = false;
       bool disk = rec.kind == SceneObject::Kind::kDisk;
       g = rtcNewGeometry(device_->get(), disk ? RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT
                                               : RTC_GEOMETRY_TYPE_SPHERE_POINT);
@@ -126,6 +128,84 @@ std::optional<EmbreeHit> EmbreeScene::intersect(const Vec3& origin, const Vec3& 
   hit.v = rh.hit.v;
   hit.t = rh.ray.tfar;
   return hit;
+}
+
+namespace {
+
+void tracePacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit4* p) {
+  rtcIntersect4(valid, scene, ctx, p);
+}
+void tracePacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit8* p) {
+  rtcIntersect8(valid, scene, ctx, p);
+}
+void tracePacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit16* p) {
+  rtcIntersect16(valid, scene, ctx, p);
+}
+
+// One packet of width N (RTCRayHit4, 8 or 16) holding rays[0, count), count <= N.
+template <size_t N, typename RayHitN>
+void intersectPacket(RTCScene scene, std::span<const EmbreeRay> rays,
+                     std::span<std::optional<EmbreeHit>> hits) {
+  // Inactive lanes are neither read nor written by Embree: only the valid mask is set for them.
+  alignas(64) int valid[N];
+  RayHitN packet;
+  for (size_t i = 0; i < N; ++i) {
+    if (i >= rays.size()) {
+      valid[i] = 0;
+      continue;
+    }
+    const EmbreeRay& r = rays[i];
+    valid[i] = -1;
+    packet.ray.org_x[i] = r.origin.x;
+    packet.ray.org_y[i] = r.origin.y;
+    packet.ray.org_z[i] = r.origin.z;
+    packet.ray.tnear[i] = 0.0f;
+    packet.ray.dir_x[i] = r.direction.x;
+    packet.ray.dir_y[i] = r.direction.y;
+    packet.ray.dir_z[i] = r.direction.z;
+    packet.ray.time[i] = r.time;
+    packet.ray.tfar[i] = r.tMax;
+    packet.ray.mask[i] = 0xFFFFFFFF;
+    packet.ray.id[i] = static_cast<unsigned>(i);
+    packet.ray.flags[i] = 0;
+    packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  tracePacket(valid, scene, &ctx, &packet);
+  for (size_t i = 0; i < rays.size(); ++i) {
+    if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+      hits[i].reset();
+      continue;
+    }
+    EmbreeHit& hit = hits[i].emplace();
+    const unsigned inst = packet.hit.instID[0][i];
+    hit.object = inst != RTC_INVALID_GEOMETRY_ID ? inst : packet.hit.geomID[i];
+    hit.primitive = packet.hit.primID[i];
+    hit.u = packet.hit.u[i];
+    hit.v = packet.hit.v[i];
+    hit.t = packet.ray.tfar[i];
+  }
+}
+
+}  // namespace
+
+void EmbreeScene::intersectCoherent(std::span<const EmbreeRay> rays,
+                                    std::span<std::optional<EmbreeHit>> hits) const {
+  if (rays.size() > kMaxPacketRays || hits.size() < rays.size())
+    throw std::invalid_argument(
+        fmt::format("intersectCoherent: {} rays for {} hits (at most {} rays)", rays.size(),
+                    hits.size(), kMaxPacketRays));
+  if (rays.empty()) return;
+  if (rays.size() <= 4)
+    intersectPacket<4, RTCRayHit4>(scene_, rays, hits);
+  else if (rays.size() <= 8)
+    intersectPacket<8, RTCRayHit8>(scene_, rays, hits);
+  else
+    intersectPacket<16, RTCRayHit16>(scene_, rays, hits);
 }
 
 bool EmbreeScene::occluded(const Vec3& origin, const Vec3& dir, float tMax, float time) const {

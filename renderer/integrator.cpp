@@ -211,6 +211,15 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSa
                        RenderStats* stats, PrimaryInfo* primary,
                        const std::optional<textures::RayDifferential>& cameraDifferential,
                        EmitterStrategies strategies) {
+  return estimateRadiance(frame, cameraRay, frame.intersect(cameraRay), sampler, stats, primary,
+                          cameraDifferential, strategies);
+}
+
+Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay,
+                       const std::optional<SurfaceHit>& cameraHit, PixelSampler& sampler,
+                       RenderStats* stats, PrimaryInfo* primary,
+                       const std::optional<textures::RayDifferential>& cameraDifferential,
+                       EmitterStrategies strategies) {
   const IntegratorKind kind = frame.plan().integrator;
   const uint32_t maxDepth = frame.settings().maxDepth;
   const bool diffuseBounces = kind == IntegratorKind::kPath;
@@ -230,8 +239,10 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSa
   SurfaceHit lastHit;         // where that sample was drawn (for the lights' densities)
   std::optional<textures::RayDifferential> diff = cameraDifferential;
   Ray ray = cameraRay;
+  std::optional<SurfaceHit> bounceHit;
   for (uint32_t depth = 0;; ++depth) {
-    auto hit = frame.intersect(ray);
+    if (depth > 0) bounceHit = frame.intersect(ray);
+    const std::optional<SurfaceHit>& hit = depth == 0 ? cameraHit : bounceHit;
     if (!hit) {
       Color env = frame.background(ray.direction);
       // After a non-specular bounce the env samples found this direction too.

@@ -50,6 +50,14 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay, PixelSa
                        RenderStats* stats, PrimaryInfo* primary,
                        const std::optional<textures::RayDifferential>& cameraDifferential = {},
                        EmitterStrategies strategies = EmitterStrategies::kMultipleImportance);
+// The same from a camera ray whose first hit is known already (`cameraHit`, none when the ray
+// leaves the scene: frame.intersect(cameraRay), or the same bits from intersectCoherent, which
+// traces a pixel's camera rays together).
+Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay,
+                       const std::optional<SurfaceHit>& cameraHit, PixelSampler& sampler,
+                       RenderStats* stats, PrimaryInfo* primary,
+                       const std::optional<textures::RayDifferential>& cameraDifferential = {},
+                       EmitterStrategies strategies = EmitterStrategies::kMultipleImportance);
 
 // Light from the environment at a hit by one importance-sampled direction, MIS-weighted
 // against BSDF sampling of `lobes` (see above).

@@ -115,13 +115,44 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
   const std::optional<EmbreeHit> eh =
       build_->embree->intersect(ray.origin, ray.direction, tMax, ray.time);
   if (!eh) return std::nullopt;
-  const SceneObject& o = objects()[eh->object];
-  const std::vector<Material>& frameMaterials = materials();
   std::optional<SurfaceHit> result(std::in_place);  // built in place: no copy on return
-  SurfaceHit& hit = *result;
-  hit.t = eh->t;
-  hit.object = static_cast<int>(eh->object);
-  hit.primitive = static_cast<int>(eh->primitive);
+  describeHit(ray, *eh, *result);
+  return result;
+}
+
+void PreparedFrame::intersectCoherent(std::span<const Ray> rays,
+                                      std::span<std::optional<SurfaceHit>> hits) const {
+  const EmbreeScene& embree = *build_->embree;
+  if (!embree.packetsMatchSingleRays() || rays.size() < 2) {
+    for (size_t i = 0; i < rays.size(); ++i) hits[i] = intersect(rays[i]);
+    return;
+  }
+  for (size_t first = 0; first < rays.size(); first += kMaxPacketRays) {
+    const size_t count = std::min(kMaxPacketRays, rays.size() - first);
+    EmbreeRay packet[kMaxPacketRays];
+    for (size_t i = 0; i < count; ++i) {
+      const Ray& r = rays[first + i];
+      packet[i] = EmbreeRay{r.origin, r.direction, std::numeric_limits<float>::infinity(), r.time};
+    }
+    std::optional<EmbreeHit> found[kMaxPacketRays];
+    embree.intersectCoherent(std::span(packet, count), std::span(found, count));
+    for (size_t i = 0; i < count; ++i) {
+      std::optional<SurfaceHit>& hit = hits[first + i];
+      if (!found[i]) {
+        hit.reset();
+        continue;
+      }
+      describeHit(rays[first + i], *found[i], hit.emplace());
+    }
+  }
+}
+
+void PreparedFrame::describeHit(const Ray& ray, const EmbreeHit& embreeHit, SurfaceHit& hit) const {
+  const SceneObject& o = objects()[embreeHit.object];
+  const std::vector<Material>& frameMaterials = materials();
+  hit.t = embreeHit.t;
+  hit.object = static_cast<int>(embreeHit.object);
+  hit.primitive = static_cast<int>(embreeHit.primitive);
   // At the ray's time, for moving objects only (a static hit builds no matrices).
   struct Transforms {
     Imath::M44f toWorld, fromWorld;
@@ -137,7 +168,7 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
       const auto& mesh = o.mesh;
       uint32_t i0 = mesh.indices[3 * hit.primitive], i1 = mesh.indices[3 * hit.primitive + 1],
                i2 = mesh.indices[3 * hit.primitive + 2];
-      float u = eh->u, v = eh->v, w = 1 - u - v;
+      float u = embreeHit.u, v = embreeHit.v, w = 1 - u - v;
       hit.barycentric = Vec2(u, v);
       const Vec3 &a = mesh.positions[i0], &b = mesh.positions[i1], &c = mesh.positions[i2];
       pObj = a * w + b * u + c * v;
@@ -195,7 +226,6 @@ std::optional<SurfaceHit> PreparedFrame::intersect(const Ray& ray, float tMax) c
   // A sphere light samples its outside only (SphereLight::sample gives nothing from within), so
   // the inside of a two-sided emitting sphere is lit by the rays that hit it.
   if (o.kind == SceneObject::Kind::kSphere && !hit.frontFace) hit.emitterSampled = false;
-  return result;
 }
 
 float PreparedFrame::offsetFor(const Vec3& p) const {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@
 namespace tessera {
 
 class EmbreeScene;
+struct EmbreeHit;
 class RadiositySolutionView;  // diffuse light from a radiosity solution
 
 // A ray's hit, in world space.
@@ -90,6 +92,11 @@ class PreparedFrame {
 
   std::optional<SurfaceHit> intersect(const Ray& ray,
                                       float tMax = std::numeric_limits<float>::infinity()) const;
+  // hits[i] = intersect(rays[i]) for every ray, the same bits, but traced together as Embree
+  // packets when the scene's packet kernels give the single-ray bits (triangle meshes only): a
+  // pixel's camera rays start together and point alike, and share one traversal.
+  void intersectCoherent(std::span<const Ray> rays,
+                         std::span<std::optional<SurfaceHit>> hits) const;
   // True when something blocks the segment from `from` (a surface point with normal `n`)
   // in direction `dir` up to `distance` (the far end is shortened by its own offset).
   bool occluded(const Vec3& from, const Vec3& n, const Vec3& dir, float distance, float time) const;
@@ -139,6 +146,9 @@ class PreparedFrame {
   const std::vector<SceneObject>& objects() const { return build_->geometry.objects; }
 
  private:
+  // Fills `hit` (default-constructed) from Embree's hit of `ray`.
+  void describeHit(const Ray& ray, const EmbreeHit& embreeHit, SurfaceHit& hit) const;
+
   std::shared_ptr<const FrameBuild> build_;
   RenderPlan plan_;
   std::shared_ptr<const RadiositySolutionView> radiosity_;

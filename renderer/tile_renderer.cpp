@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "renderer/camera_ray_batch.h"
 #include "renderer/integrator.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/radiosity_bridge.h"
@@ -57,16 +58,12 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
       s.pixelGrid, static_cast<uint32_t>(std::sqrt(static_cast<double>(s.samplesPerPixel))));
   grid = std::max<uint32_t>(grid, 1);
   PixelSampler sampler(s.seed, frame.frame(), x, y, grid);
-  const Camera& camera = frame.camera();
-  const bool lens = camera.hasLens();
-  const bool time = frame.plan().movingObjects > 0 || camera.moves();
   const uint32_t setSize = sampler.samplesPerSet();
   const uint32_t baseSamples = s.samplesPerPixel;
   const uint32_t maxSamples =
       range ? range->end : (s.adaptiveThreshold > 0 ? s.adaptiveMaxSamples : baseSamples);
   // Texture footprints shrink with the samples that share the pixel (1 / sqrt(n), as pbrt); a
   // sample pass keeps the scene's n, so that every pass of a pixel filters alike.
-  const bool differentials = frame.hasSurfaceDetail();
   const float footprintScale = 1.0f / std::sqrt(static_cast<float>(baseSamples));
   PixelResult r;
   r.minDepth = std::numeric_limits<float>::max();
@@ -75,24 +72,20 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
   // Counted here and added to `stats` once per pixel: an atomic add per sample costs more than
   // the rest of the bookkeeping.
   uint64_t traced = 0, nonFinite = 0;
+  // The camera rays of up to kMaxSamples samples at a time are traced together; a run never
+  // passes `target`, where adaptive subdivision decides whether to go on.
+  CameraRayBatch batch(frame, x, y, sampler, footprintScale);
   while (index < target) {
-    sampler.startSample(index);
-    Vec2 pos = sampler.pixelPosition();
-    Vec2 lensSample = lens ? sampler.next2D() : Vec2(0.5f, 0.5f);
-    float timeSample = time ? sampler.next1D() : 0.0f;
-    Ray ray = camera.generateRay(x + pos.x, y + pos.y, lensSample, timeSample);
-    PrimaryInfo primary;
-    std::optional<textures::RayDifferential> differential;
-    if (differentials)
-      differential =
-          camera.rayDifferential(x + pos.x, y + pos.y, timeSample).scaled(footprintScale);
-    Color L = estimateRadiance(frame, ray, sampler, stats, &primary, differential);
-    ++index;
-    ++traced;
-    if (!isFinite(L)) {
-      // Counted, reported and dropped: a NaN never reaches the image.
-      ++nonFinite;
-    } else {
+    batch.trace(index, std::min(target - index, CameraRayBatch::kMaxSamples));
+    for (uint32_t i = 0; i < batch.size(); ++i) {
+      PrimaryInfo primary;
+      Color L = estimateRadiance(frame, batch.ray(i), batch.hit(i), batch.sampler(i), stats,
+                                 &primary, batch.differential(i));
+      if (!isFinite(L)) {
+        // Counted, reported and dropped: a NaN never reaches the image.
+        ++nonFinite;
+        continue;
+      }
       for (int c = 0; c < 3; ++c) {
         r.sum[c] += L[c];
         r.sumSq[c] += static_cast<double>(L[c]) * L[c];
@@ -105,7 +98,9 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
         r.albedoSum += primary.albedo;
       }
     }
-    if (index == target && target < maxSamples && r.count > 1) {
+    index += batch.size();
+    traced += batch.size();
+    if (target < maxSamples && r.count > 1) {  // the run ended at `target`
       // Adaptive subdivision: the standard error of the luminance relative to its mean.
       double n = r.count;
       double mean = 0, var = 0;

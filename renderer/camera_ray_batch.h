@@ -19,32 +19,32 @@ class CameraRayBatch {
  public:
   static constexpr uint32_t kMaxSamples = kMaxPacketRays;
 
-  // Camera rays of pixel (x, y) of `frame`, whose samples `pixel` draws; `footprintScale`
-  // scales the rays' differentials (made only when the frame has surface detail).
-  CameraRayBatch(const PreparedFrame& frame, int x, int y, const PixelSampler& pixel,
-                 float footprintScale);
+  // One batch serves many pixels of `frame` in turn (made once per block of pixels: its arrays
+  // are not cleared per pixel).
+  explicit CameraRayBatch(const PreparedFrame& frame);
 
-  // Makes and traces samples [first, first + count) of the pixel, count in [1, kMaxSamples].
-  void trace(uint32_t first, uint32_t count);
+  // Makes and traces samples [first, first + count) of pixel (x, y), count in [1, kMaxSamples];
+  // `pixel` is the pixel's sampler.
+  void trace(int x, int y, const PixelSampler& pixel, uint32_t first, uint32_t count);
 
   uint32_t size() const { return count_; }
   const Ray& ray(uint32_t i) const { return rays_[i]; }
   const std::optional<SurfaceHit>& hit(uint32_t i) const { return hits_[i]; }
   // Sample i's sampler, past the camera's dimensions (pixel position, lens, time).
-  PixelSampler& sampler(uint32_t i) { return samplers_[i]; }
+  PixelSampler& sampler(uint32_t i) { return *samplers_[i]; }
+  // Sample i's ray differentials (made only when the frame has surface detail).
   const std::optional<textures::RayDifferential>& differential(uint32_t i) const {
     return differentials_[i];
   }
 
  private:
   const PreparedFrame& frame_;
-  int x_, y_;
-  float footprintScale_;
   bool lens_, time_, wantDifferentials_;
+  float footprintScale_;
   uint32_t count_ = 0;
   std::array<Ray, kMaxSamples> rays_;
   std::array<std::optional<SurfaceHit>, kMaxSamples> hits_;
-  std::array<PixelSampler, kMaxSamples> samplers_;  // copies of the pixel's sampler
+  std::array<std::optional<PixelSampler>, kMaxSamples> samplers_;  // copies of the pixel's
   std::array<std::optional<textures::RayDifferential>, kMaxSamples> differentials_;
 };
 

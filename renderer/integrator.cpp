@@ -239,10 +239,10 @@ Color estimateRadiance(const PreparedFrame& frame, const Ray& cameraRay,
   SurfaceHit lastHit;         // where that sample was drawn (for the lights' densities)
   std::optional<textures::RayDifferential> diff = cameraDifferential;
   Ray ray = cameraRay;
-  std::optional<SurfaceHit> bounceHit;
   for (uint32_t depth = 0;; ++depth) {
-    if (depth > 0) bounceHit = frame.intersect(ray);
-    const std::optional<SurfaceHit>& hit = depth == 0 ? cameraHit : bounceHit;
+    // A copy of the camera ray's hit (trivially copyable), not a default-constructed optional:
+    // GCC clears the whole of that.
+    const std::optional<SurfaceHit> hit = depth == 0 ? cameraHit : frame.intersect(ray);
     if (!hit) {
       Color env = frame.background(ray.direction);
       // After a non-specular bounce the env samples found this direction too.

@@ -147,80 +147,87 @@ void PreparedFrame::intersectCoherent(std::span<const Ray> rays,
   }
 }
 
-void PreparedFrame::describeHit(const Ray& ray, const EmbreeHit& embreeHit, SurfaceHit& hit) const {
-  const SceneObject& o = objects()[embreeHit.object];
-  const std::vector<Material>& frameMaterials = materials();
-  hit.t = embreeHit.t;
-  hit.object = static_cast<int>(embreeHit.object);
-  hit.primitive = static_cast<int>(embreeHit.primitive);
-  // At the ray's time, for moving objects only (a static hit builds no matrices).
-  struct Transforms {
-    Imath::M44f toWorld, fromWorld;
-  };
-  std::optional<Transforms> moving;
-  if (o.moving) {
-    const Imath::M44f toWorld = objectToWorldAt(o, ray.time);
-    moving = Transforms{toWorld, toWorld.inverse()};
-  }
-  Vec3 pObj(0, 0, 0), ngObj(0, 0, 1), nsObj(0, 0, 1);
+namespace {
+
+// The hit on `o` in its object space (world space for a static object): p, ng, ns, uv,
+// barycentric and material. `fromWorld`: the inverse of a moving object's transform at the ray's
+// time (null for a static object).
+void describeObjectSpaceHit(const SceneObject& o, const std::vector<Material>& materials,
+                            const Ray& ray, const Imath::M44f* fromWorld, const EmbreeHit& eh,
+                            SurfaceHit& hit) {
   switch (o.kind) {
     case SceneObject::Kind::kMesh: {
       const auto& mesh = o.mesh;
-      uint32_t i0 = mesh.indices[3 * hit.primitive], i1 = mesh.indices[3 * hit.primitive + 1],
-               i2 = mesh.indices[3 * hit.primitive + 2];
-      float u = embreeHit.u, v = embreeHit.v, w = 1 - u - v;
+      const uint32_t* tri = &mesh.indices[3 * eh.primitive];
+      const uint32_t i0 = tri[0], i1 = tri[1], i2 = tri[2];
+      const float u = eh.u, v = eh.v, w = 1 - u - v;
       hit.barycentric = Vec2(u, v);
       const Vec3 &a = mesh.positions[i0], &b = mesh.positions[i1], &c = mesh.positions[i2];
-      pObj = a * w + b * u + c * v;
-      ngObj = mesh.faceNormals[hit.primitive];  // already on the author's front side
+      hit.p = a * w + b * u + c * v;
+      const Vec3& ng = mesh.faceNormals[eh.primitive];  // already on the author's front side
+      hit.ng = ng;
       if (!mesh.normals.empty()) {
-        nsObj = mesh.normals[i0] * w + mesh.normals[i1] * u + mesh.normals[i2] * v;
-        nsObj = normalizedSafe(nsObj, ngObj);
-        if (nsObj.dot(ngObj) < 0) nsObj = ngObj;
+        const Vec3 ns =
+            normalizedSafe(mesh.normals[i0] * w + mesh.normals[i1] * u + mesh.normals[i2] * v, ng);
+        hit.ns = ns.dot(ng) < 0 ? ng : ns;
       } else {
-        nsObj = ngObj;
+        hit.ns = ng;
       }
       if (!mesh.uvs.empty())
         hit.uv = mesh.uvs[i0] * w + mesh.uvs[i1] * u + mesh.uvs[i2] * v;
       else
         hit.uv = Vec2(u, v);
-      hit.material = &frameMaterials[mesh.triangleMaterial[hit.primitive]];
-      break;
+      hit.material = &materials[mesh.triangleMaterial[eh.primitive]];
+      return;
     }
     case SceneObject::Kind::kSphere: {
       Vec3 org = ray.origin, dir = ray.direction;
-      if (moving) {
-        moving->fromWorld.multVecMatrix(ray.origin, org);
-        moving->fromWorld.multDirMatrix(ray.direction, dir);
+      if (fromWorld) {
+        fromWorld->multVecMatrix(ray.origin, org);
+        fromWorld->multDirMatrix(ray.direction, dir);
       }
-      Vec3 local = org + dir * hit.t - o.centre;
-      ngObj = normalizedSafe(local);
-      pObj = o.centre + ngObj * o.radius;  // projected back onto the surface
-      nsObj = ngObj;
-      float phi = std::atan2(ngObj.z, ngObj.x);
-      hit.uv = Vec2(0.5f + phi / (2 * kPi), std::acos(std::clamp(ngObj.y, -1.0f, 1.0f)) / kPi);
-      hit.material = &frameMaterials[o.material];
-      break;
+      const Vec3 local = org + dir * eh.t - o.centre;
+      const Vec3 n = normalizedSafe(local);
+      hit.p = o.centre + n * o.radius;  // projected back onto the surface
+      hit.ng = n;
+      hit.ns = n;
+      const float phi = std::atan2(n.z, n.x);
+      hit.uv = Vec2(0.5f + phi / (2 * kPi), std::acos(std::clamp(n.y, -1.0f, 1.0f)) / kPi);
+      hit.material = &materials[o.material];
+      return;
     }
     case SceneObject::Kind::kDisk: {
-      Vec3 q = ray.origin + ray.direction * hit.t;
-      pObj = q - o.normal * (q - o.centre).dot(o.normal);
-      ngObj = o.normal;
-      nsObj = o.normal;
-      hit.material = &frameMaterials[o.material];
-      break;
+      const Vec3 q = ray.origin + ray.direction * eh.t;
+      hit.p = q - o.normal * (q - o.centre).dot(o.normal);
+      hit.ng = o.normal;
+      hit.ns = o.normal;
+      hit.material = &materials[o.material];
+      return;
     }
   }
-  hit.objectP = pObj;
+}
+
+}  // namespace
+
+void PreparedFrame::describeHit(const Ray& ray, const EmbreeHit& embreeHit, SurfaceHit& hit) const {
+  const SceneObject& o = objects()[embreeHit.object];
+  hit.t = embreeHit.t;
+  hit.object = static_cast<int>(embreeHit.object);
+  hit.primitive = static_cast<int>(embreeHit.primitive);
   hit.emitterSampled = o.emittersSampled;
-  if (moving) {
-    hit.p = transformPoint(moving->toWorld, pObj);
-    hit.ng = transformNormal(moving->fromWorld, ngObj);
-    hit.ns = transformNormal(moving->fromWorld, nsObj);
+  if (!o.moving) {
+    // Object space is world space: nothing to transform (a static hit builds no matrices).
+    describeObjectSpaceHit(o, materials(), ray, nullptr, embreeHit, hit);
+    hit.objectP = hit.p;
   } else {
-    hit.p = pObj;
-    hit.ng = ngObj;
-    hit.ns = nsObj;
+    // At the ray's time.
+    const Imath::M44f toWorld = objectToWorldAt(o, ray.time);
+    const Imath::M44f fromWorld = toWorld.inverse();
+    describeObjectSpaceHit(o, materials(), ray, &fromWorld, embreeHit, hit);
+    hit.objectP = hit.p;
+    hit.p = transformPoint(toWorld, hit.objectP);
+    hit.ng = transformNormal(fromWorld, hit.ng);
+    hit.ns = transformNormal(fromWorld, hit.ns);
   }
   hit.frontFace = ray.direction.dot(hit.ng) < 0;
   // A sphere light samples its outside only (SphereLight::sample gives nothing from within), so

@@ -50,8 +50,8 @@ struct PixelResult {
 
 // Renders one pixel: jittered sets of samples until the sample count (and, with adaptive
 // subdivision, the pixel's noise) is satisfied.
-PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* stats,
-                        const std::optional<SampleRange>& range) {
+PixelResult renderPixel(const PreparedFrame& frame, int x, int y, CameraRayBatch& batch,
+                        RenderStats* stats, const std::optional<SampleRange>& range) {
   const EffectiveSettings& s = frame.settings();
   // A set is grid x grid; fewer samples than a full grid shrink the grid so every cell is used.
   uint32_t grid = std::min<uint32_t>(
@@ -62,9 +62,6 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
   const uint32_t baseSamples = s.samplesPerPixel;
   const uint32_t maxSamples =
       range ? range->end : (s.adaptiveThreshold > 0 ? s.adaptiveMaxSamples : baseSamples);
-  // Texture footprints shrink with the samples that share the pixel (1 / sqrt(n), as pbrt); a
-  // sample pass keeps the scene's n, so that every pass of a pixel filters alike.
-  const float footprintScale = 1.0f / std::sqrt(static_cast<float>(baseSamples));
   PixelResult r;
   r.minDepth = std::numeric_limits<float>::max();
   uint32_t index = range ? range->begin : 0;
@@ -74,9 +71,8 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, RenderStats* s
   uint64_t traced = 0, nonFinite = 0;
   // The camera rays of up to kMaxSamples samples at a time are traced together; a run never
   // passes `target`, where adaptive subdivision decides whether to go on.
-  CameraRayBatch batch(frame, x, y, sampler, footprintScale);
   while (index < target) {
-    batch.trace(index, std::min(target - index, CameraRayBatch::kMaxSamples));
+    batch.trace(x, y, sampler, index, std::min(target - index, CameraRayBatch::kMaxSamples));
     for (uint32_t i = 0; i < batch.size(); ++i) {
       PrimaryInfo primary;
       Color L = estimateRadiance(frame, batch.ray(i), batch.hit(i), batch.sampler(i), stats,
@@ -144,9 +140,10 @@ ImageBuffer renderRect(const PreparedFrame& frame, PixelRect rect, RenderStats* 
                       // bounce their cache line between the cores.
                       RenderStats local;
                       RenderStats* counters = stats ? &local : nullptr;
+                      CameraRayBatch batch(frame);
                       for (int y = block.rows().begin(); y < block.rows().end(); ++y) {
                         for (int x = block.cols().begin(); x < block.cols().end(); ++x) {
-                          PixelResult r = renderPixel(frame, x, y, counters, samples);
+                          PixelResult r = renderPixel(frame, x, y, batch, counters, samples);
                           int lx = x - rect.x0, ly = y - rect.y0;
                           if (statistics) {
                             PixelSums& p = sums[static_cast<size_t>(ly) * rect.width() + lx];

@@ -2,12 +2,15 @@
 // bits that the single-ray kernel gives it, whatever the packet's width, fill and neighbours.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 
 #include "renderer/embree_scene.h"
+#include "renderer/integrator.h"
 #include "renderer/prepared_frame.h"
 #include "renderer/scene_loader.h"
+#include "renderer/tile_renderer.h"
 #include "tests/support/scene_builders.h"
 
 namespace tessera {
@@ -128,6 +131,66 @@ TEST(RayPacket, SphereHitsDifferFromSingleRaysInTheLastBits) {
                                    std::string(TESSERA_SOURCE_DIR) + "/scenes", false);
   printf("spheres: %zu of %zu\n", c.mismatches, c.compared);
   EXPECT_GT(c.mismatches, 0u);
+}
+
+// A pixel's mean radiance over samples [begin, end) as renderPixel made it before packets: one
+// camera ray at a time, each traced by itself (frame.intersect inside estimateRadiance).
+Color singleRayPixel(const PreparedFrame& frame, int x, int y, uint32_t begin, uint32_t end) {
+  const EffectiveSettings& s = frame.settings();
+  uint32_t grid = std::min<uint32_t>(
+      s.pixelGrid, static_cast<uint32_t>(std::sqrt(static_cast<double>(s.samplesPerPixel))));
+  PixelSampler sampler(s.seed, frame.frame(), x, y, std::max<uint32_t>(grid, 1));
+  const Camera& camera = frame.camera();
+  const bool time = frame.plan().movingObjects > 0 || camera.moves();
+  double sum[3] = {0, 0, 0};
+  for (uint32_t j = begin; j < end; ++j) {
+    sampler.startSample(j);
+    const Vec2 pos = sampler.pixelPosition();
+    const Vec2 lensSample = camera.hasLens() ? sampler.next2D() : Vec2(0.5f, 0.5f);
+    const float timeSample = time ? sampler.next1D() : 0.0f;
+    const Ray ray = camera.generateRay(x + pos.x, y + pos.y, lensSample, timeSample);
+    PrimaryInfo primary;
+    const Color L = estimateRadiance(frame, ray, sampler, nullptr, &primary);
+    for (int c = 0; c < 3; ++c) sum[c] += L[c];
+  }
+  const double n = end - begin;
+  return Color(static_cast<float>(sum[0] / n), static_cast<float>(sum[1] / n),
+               static_cast<float>(sum[2] / n));
+}
+
+// renderRect (camera rays in packets) against the single-ray loop above, pixel for pixel and
+// bit for bit: the path tracer on the box with a lens, a moving camera and a moving mesh.
+void expectPacketRenderIsTheSingleRayRender(uint32_t spp, std::optional<SampleRange> range) {
+  v1::Scene s = cornellInMotion(12, 8);
+  s.mutable_render()->set_samples_per_pixel(spp);
+  s.mutable_render()->set_max_depth(4);
+  s.mutable_render()->set_adaptive_threshold(0);
+  const auto frame = prepareFrame(s, kCornellRoot, 0);
+  ASSERT_TRUE(frame->embree().packetsMatchSingleRays());
+  ASSERT_TRUE(frame->camera().hasLens() && frame->camera().moves());
+  const ImageBuffer image = renderRect(*frame, PixelRect{0, 0, 12, 8}, nullptr, nullptr, range);
+  const uint32_t begin = range ? range->begin : 0, end = range ? range->end : spp;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 12; ++x) {
+      const Color expected = singleRayPixel(*frame, x, y, begin, end);
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(image.at(x, y, c), expected[c]) << "pixel " << x << "," << y << " channel " << c;
+    }
+}
+
+TEST(RayPacket, RenderIsTheSingleRayRenderWithFullPackets) {
+  expectPacketRenderIsTheSingleRayRender(32, std::nullopt);
+}
+
+TEST(RayPacket, RenderIsTheSingleRayRenderWithAPartialLastPacket) {
+  // 16 + 5 samples: a packet of 8 lanes with 5 valid.
+  expectPacketRenderIsTheSingleRayRender(21, std::nullopt);
+}
+
+TEST(RayPacket, SamplePassIsTheSingleRayRenderOfItsSamples) {
+  // A pass that starts inside what would be a whole render's first packet: [3, 22) is traced as
+  // packets of 16 and 3.
+  expectPacketRenderIsTheSingleRayRender(32, SampleRange{3, 22});
 }
 
 }  // namespace

@@ -156,21 +156,7 @@ void intersectPacket(RTCScene scene, std::span<const EmbreeRay> rays,
     }
     const EmbreeRay& r = rays[i];
     valid[i] = -1;
-    packet.ray.org_x[i] = r.origin.x;
-    packet.ray.org_y[i] = r.origin.y;
-    packet.ray.org_z[i] = r.origin.z;
-    packet.ray.tnear[i] = 0.0f;
-    packet.ray.dir_x[i] = r.direction.x;
-    packet.ray.dir_y[i] = r.direction.y;
-    packet.ray.dir_z[i] = r.direction.z;
-    packet.ray.time[i] = r.time;
-    packet.ray.tfar[i] = r.tMax;
-    packet.ray.mask[i] = 0xFFFFFFFF;
-    packet.ray.id[i] = static_cast<unsigned>(i);
-    packet.ray.flags[i] = 0;
-    packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-    packet.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
-    packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    setEmbreePacketLane(packet, i, r.origin, r.direction, r.tMax, r.time);
   }
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);

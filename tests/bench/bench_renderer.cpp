@@ -32,6 +32,17 @@ const std::string& assets() {
   return a;
 }
 
+// The full pipeline's camera rays, near enough: a pixel's 16 on a 4 x 4 grid, pixel by pixel.
+std::vector<Ray> jitteredCameraRays(const PreparedFrame& frame) {
+  std::vector<Ray> rays;
+  for (int y = 0; y < 256; ++y)
+    for (int x = 0; x < 256; ++x)
+      for (int k = 0; k < 16; ++k)
+        rays.push_back(frame.camera().generateRay(x + (k % 4 + 0.5f) / 4, y + (k / 4 + 0.5f) / 4,
+                                                  Vec2(0.5f, 0.5f), 0));
+  return rays;
+}
+
 void BM_PrimaryRaysFullPipeline(benchmark::State& state) {
   // max_depth 0: camera ray, hit, emission; no shading rays.
   v1::Scene s = cornell(256, 16, 0);
@@ -49,12 +60,7 @@ void BM_PrimaryRaysBareEmbree(benchmark::State& state) {
   v1::Scene s = cornell(256, 16, 0);
   PreparedFrame frame(s, assets(), 0);
   // The same jittered camera rays, generated up front so only rtcIntersect1 is timed.
-  std::vector<Ray> rays;
-  for (int y = 0; y < 256; ++y)
-    for (int x = 0; x < 256; ++x)
-      for (int k = 0; k < 16; ++k)
-        rays.push_back(frame.camera().generateRay(x + (k % 4 + 0.5f) / 4, y + (k / 4 + 0.5f) / 4,
-                                                  Vec2(0.5f, 0.5f), 0));
+  const std::vector<Ray> rays = jitteredCameraRays(frame);
   RTCScene scene = frame.embree().handle();
   for (auto _ : state) {
     unsigned hits = 0;
@@ -79,12 +85,7 @@ void BM_PrimaryRaysBareEmbreePackets(benchmark::State& state) {
   // The same rays as BM_PrimaryRaysBareEmbree, a pixel's 16 in one rtcIntersect16 packet with
   // the coherent flag (as the pipeline traces them); the packet is filled inside the loop, as
   // the single-ray loop fills its RTCRayHit.
-  std::vector<Ray> rays;
-  for (int y = 0; y < 256; ++y)
-    for (int x = 0; x < 256; ++x)
-      for (int k = 0; k < 16; ++k)
-        rays.push_back(frame.camera().generateRay(x + (k % 4 + 0.5f) / 4, y + (k / 4 + 0.5f) / 4,
-                                                  Vec2(0.5f, 0.5f), 0));
+  const std::vector<Ray> rays = jitteredCameraRays(frame);
   RTCScene scene = frame.embree().handle();
   alignas(64) int valid[16];
   std::fill(valid, valid + 16, -1);
@@ -94,21 +95,8 @@ void BM_PrimaryRaysBareEmbreePackets(benchmark::State& state) {
       RTCRayHit16 packet;
       for (int i = 0; i < 16; ++i) {
         const Ray& r = rays[first + i];
-        packet.ray.org_x[i] = r.origin.x;
-        packet.ray.org_y[i] = r.origin.y;
-        packet.ray.org_z[i] = r.origin.z;
-        packet.ray.tnear[i] = 0;
-        packet.ray.dir_x[i] = r.direction.x;
-        packet.ray.dir_y[i] = r.direction.y;
-        packet.ray.dir_z[i] = r.direction.z;
-        packet.ray.time[i] = 0;
-        packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
-        packet.ray.mask[i] = 0xFFFFFFFF;
-        packet.ray.id[i] = i;
-        packet.ray.flags[i] = 0;
-        packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-        packet.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
-        packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        setEmbreePacketLane(packet, i, r.origin, r.direction,
+                            std::numeric_limits<float>::infinity(), 0);
       }
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);

@@ -123,14 +123,20 @@ TEST(RayPacket, ScatteredRaysHitsMatchSingleRaysBitForBit) {
   EXPECT_EQ(c.mismatches, 0u) << "of " << c.compared;
 }
 
-TEST(RayPacket, SphereHitsDifferFromSingleRaysInTheLastBits) {
-  // Why scenes with spheres or disks keep single rays: Embree's packet kernel for points
-  // rounds t differently (1-2 ulps on about 1% of the hits here).
-  const Comparison c =
-      comparePacketsWithSingleRays(sceneFile("scenes/spheres-point-lights.txtpb", 48, 32),
-                                   std::string(TESSERA_SOURCE_DIR) + "/scenes", false);
-  printf("spheres: %zu of %zu\n", c.mismatches, c.compared);
-  EXPECT_GT(c.mismatches, 0u);
+TEST(RayPacket, ScenesWithSpheresKeepSingleRays) {
+  // Embree's packet kernel for points rounds a sphere's t differently from its single-ray
+  // kernel (here 1-2 ulps on about 1% of the hits; on CPUs without AVX-512 rtcIntersect16 may
+  // fall back to single rays and agree), so a scene with spheres or disks is not traced in
+  // packets. The count is recorded, not asserted: it is Embree's and the CPU's.
+  const std::string spheres = "scenes/spheres-point-lights.txtpb";
+  const v1::Scene s = sceneFile(spheres, 48, 32);
+  const std::string root = std::string(TESSERA_SOURCE_DIR) + "/scenes";
+  EXPECT_FALSE(PreparedFrame(s, root, 0).embree().packetsMatchSingleRays());
+  EXPECT_TRUE(
+      PreparedFrame(sceneFile(kCornell, 8, 8), kCornellRoot, 0).embree().packetsMatchSingleRays());
+  const Comparison c = comparePacketsWithSingleRays(s, root, false);
+  ::testing::Test::RecordProperty("sphere_hits_differing", static_cast<int>(c.mismatches));
+  ::testing::Test::RecordProperty("sphere_hits_compared", static_cast<int>(c.compared));
 }
 
 // A pixel's mean radiance over samples [begin, end) as renderPixel made it before packets: one

@@ -22,6 +22,9 @@ set_source_files_properties(
   "TESSERA_BUILD_DIR=\"${PROJECT_BINARY_DIR}\";TESSERA_BUILD_MODULE_DIR=\"${TESSERA_MODULE_BUILD_DIR}\"")
 install(TARGETS tessera_oiio LIBRARY DESTINATION lib/tessera)
 tessera_library(tessera_radiosity radiosity DEPS tessera_util embree TBB::tbb spdlog::spdlog)
+# The zone weights' loop vectorises only when sqrt need not set errno (its argument is never
+# negative there, and sqrtps rounds exactly as sqrtss: the same bits).
+set_source_files_properties(light_zones.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 tessera_library(tessera_renderer . DEPS tessera_util tessera_image_io tessera_textures
                 tessera_radiosity tessera_proto embree TBB::tbb tinyobjloader::tinyobjloader
                 spdlog::spdlog)

@@ -103,14 +103,28 @@ Vec2 PlanarShape::unitSquareOf(const Vec3& q) const {
   return Vec2(0, 0);
 }
 
-AreaLight::AreaLight(PlanarShape shape, Color radiance, bool twoSided, int zones, bool foundByRays)
-    : shape_(shape), radiance_(radiance), twoSided_(twoSided), foundByRays_(foundByRays) {
-  grid_ = std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<float>(zones)))));
-  zoneCentres_.reserve(grid_ * grid_);
-  for (int j = 0; j < grid_; ++j)
-    for (int i = 0; i < grid_; ++i)
-      zoneCentres_.push_back(shape_.pointAt(Vec2((i + 0.5f) / grid_, (j + 0.5f) / grid_)));
+namespace {
+int zoneGrid(int zones) {
+  return std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<float>(zones)))));
 }
+
+std::vector<Vec3> zoneCentres(const PlanarShape& shape, int grid) {
+  std::vector<Vec3> centres;
+  centres.reserve(grid * grid);
+  for (int j = 0; j < grid; ++j)
+    for (int i = 0; i < grid; ++i)
+      centres.push_back(shape.pointAt(Vec2((i + 0.5f) / grid, (j + 0.5f) / grid)));
+  return centres;
+}
+}  // namespace
+
+AreaLight::AreaLight(PlanarShape shape, Color radiance, bool twoSided, int zones, bool foundByRays)
+    : shape_(shape),
+      radiance_(radiance),
+      twoSided_(twoSided),
+      foundByRays_(foundByRays),
+      grid_(zoneGrid(zones)),
+      zones_(zoneCentres(shape_, grid_), shape_.normal, twoSided) {}
 
 float AreaLight::power() const {
   return luminance(radiance_) * kPi * shape_.area * (twoSided_ ? 2.0f : 1.0f);
@@ -121,37 +135,11 @@ float AreaLight::emittingCosine(const Vec3& wi) const {
   return twoSided_ ? std::fabs(cosL) : cosL;
 }
 
-float AreaLight::zoneWeights(const Vec3& p, const Vec3& n, float* weights) const {
-  const int zones = grid_ * grid_;
-  // Zone weights: projected solid angle of each zone seen from p, estimated at its centre.
-  // A floor of a tenth of the mean keeps every zone reachable, so the estimate stays unbiased.
-  // Only the first `zones` entries are written and used (the loader caps zones at 4096;
-  // clearing all 16 kB per shadow ray showed in profiles).
-  if (zones < 1 || zones > 4096) return 0;
-  float total = 0;
-  for (int z = 0; z < zones; ++z) {
-    Vec3 d = zoneCentres_[z] - p;
-    float dist2 = std::max(d.length2(), 1e-30f);
-    Vec3 w = d / std::sqrt(dist2);
-    float cosL = emittingCosine(w);
-    float cosS = n.length2() > 0 ? std::max(0.0f, w.dot(n)) : 1.0f;
-    weights[z] = std::max(0.0f, cosL) * cosS / dist2;
-    total += weights[z];
-  }
-  float floorW = total > 0 ? 0.1f * total / zones : 1.0f;
-  total = 0;
-  for (int z = 0; z < zones; ++z) {
-    weights[z] += floorW;
-    total += weights[z];
-  }
-  return total;
-}
-
 std::optional<LightSample> AreaLight::sample(const Vec3& p, const Vec3& n, float uZone,
                                              Vec2 u) const {
   const int zones = grid_ * grid_;
-  float weights[4096];
-  const float total = zoneWeights(p, n, weights);
+  float weights[LightZones::kMaxZones];
+  const float total = zones_.weigh(p, n, weights);
   if (!(total > 0)) return std::nullopt;
   // Invert the discrete CDF with the stratified zone sample.
   float target = uZone * total;
@@ -184,8 +172,8 @@ float AreaLight::pdf(const Vec3& p, const Vec3& n, const Vec3& q) const {
   if (!(dist2 > 0)) return 0;
   float cosL = emittingCosine(d / std::sqrt(dist2));
   if (cosL <= 0) return 0;
-  float weights[4096];
-  const float total = zoneWeights(p, n, weights);
+  float weights[LightZones::kMaxZones];
+  const float total = zones_.weigh(p, n, weights);
   if (!(total > 0)) return 0;
   // The zone sample() would have drawn q from: the cell of the zone grid q maps back to.
   Vec2 uv = shape_.unitSquareOf(q);

@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "renderer/light_zones.h"
 #include "renderer/util/math.h"
 
 namespace tessera {
@@ -124,9 +125,6 @@ class AreaLight final : public Light {
   const PlanarShape& shape() const { return shape_; }
 
  private:
-  // Writes the zones' weights seen from `p` (floor included) and returns their sum; 0 when the
-  // zone count is out of range.
-  float zoneWeights(const Vec3& p, const Vec3& n, float* weights) const;
   // Cosine at the light towards `p` along the unit `wi` (from p to the light), or <= 0 when
   // the light does not emit that way.
   float emittingCosine(const Vec3& wi) const;
@@ -136,7 +134,7 @@ class AreaLight final : public Light {
   bool twoSided_;
   bool foundByRays_;
   int grid_;
-  std::vector<Vec3> zoneCentres_;
+  LightZones zones_;
 };
 
 class SphereLight final : public Light {

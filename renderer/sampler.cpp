@@ -28,14 +28,27 @@ constexpr uint32_t laineKarras(uint32_t x, uint32_t seed) {
   return x;
 }
 
-constexpr uint32_t owenScramble(uint32_t x, uint32_t seed) {
-  return reverseBits(laineKarras(reverseBits(x), seed));
-}
+// (The Owen scramble of x is owenScramble(x, seed) = reverseBits(laineKarras(reverseBits(x),
+// seed)); the points below are written with as few reversals as give the same bits.)
 
-// Sobol's second dimension (the first is the bit reversal of the index): direction numbers
-// v_0 = 2^31, v_k = v_(k-1) ^ (v_(k-1) >> 1). Tabulated a byte of the index at a time.
+// Two bit reversals for the price of one: the 32-bit halves of a 64-bit word reversed each in
+// place (a 64-bit byte swap swaps the halves too, which the 32-bit shift undoes).
+constexpr uint64_t reverseBitsOfHalves(uint64_t x) {
+  x = __builtin_bswap64(x);
+  x = ((x >> 1) & 0x5555555555555555ull) | ((x & 0x5555555555555555ull) << 1);
+  x = ((x >> 2) & 0x3333333333333333ull) | ((x & 0x3333333333333333ull) << 2);
+  x = ((x >> 4) & 0x0f0f0f0f0f0f0f0full) | ((x & 0x0f0f0f0f0f0f0f0full) << 4);
+  return (x >> 32) | (x << 32);
+}
+static_assert(reverseBitsOfHalves(0x0000000100000003ull) == 0x80000000c0000000ull);
+
+// Sobol's second dimension (the first is the bit reversal of the index) has direction numbers
+// v_0 = 2^31, v_k = v_(k-1) ^ (v_(k-1) >> 1). Its Owen scramble of the shuffled index
+// i = reverseBits(r) is reverseBits(laineKarras(reverseBits(sobolSecond(reverseBits(r))), s));
+// the inner reverseBits(sobolSecond(reverseBits(r))) is the xor of reverseBits(v_(31-j)) over the
+// set bits j of r, tabulated here a byte of r at a time: no bit reversal at all.
 using SobolTable = std::array<std::array<uint32_t, 256>, 4>;
-constexpr SobolTable makeSobolTable() {
+constexpr SobolTable makeReversedSobolTable() {
   SobolTable t{};
   uint32_t v[32] = {};
   v[0] = 1u << 31;
@@ -44,16 +57,17 @@ constexpr SobolTable makeSobolTable() {
     for (uint32_t b = 0; b < 256; ++b) {
       uint32_t r = 0;
       for (int j = 0; j < 8; ++j)
-        if (b & (1u << j)) r ^= v[8 * byte + j];
+        if (b & (1u << j)) r ^= reverseBits(v[31 - (8 * byte + j)]);
       t[byte][b] = r;
     }
   return t;
 }
-constexpr SobolTable kSobolTable = makeSobolTable();
+constexpr SobolTable kReversedSobolTable = makeReversedSobolTable();
 
-inline uint32_t sobolSecond(uint32_t i) {
-  return kSobolTable[0][i & 0xff] ^ kSobolTable[1][(i >> 8) & 0xff] ^
-         kSobolTable[2][(i >> 16) & 0xff] ^ kSobolTable[3][i >> 24];
+// reverseBits(sobolSecond(reverseBits(r))).
+inline uint32_t reversedSobolSecond(uint32_t r) {
+  return kReversedSobolTable[0][r & 0xff] ^ kReversedSobolTable[1][(r >> 8) & 0xff] ^
+         kReversedSobolTable[2][(r >> 16) & 0xff] ^ kReversedSobolTable[3][r >> 24];
 }
 
 // 24 high bits: exactly representable, never 1.
@@ -65,52 +79,65 @@ inline uint32_t dimensionSeed(uint64_t pixelKey, uint32_t dimension) {
   return static_cast<uint32_t>(mixBits(pixelKey + 0x9e3779b97f4a7c15ULL * (dimension + 1)));
 }
 
+// Dimension `seed`'s point for the sample whose index, bit-reversed, is `reversedIndex`:
+// the index shuffled by the dimension's Owen scramble, i = owenScramble(index, seed), is
+// reverseBits(r) with r = laineKarras(reverseBits(index), seed); Sobol's first dimension,
+// reverseBits(i), scrambled: owenScramble(reverseBits(i), s1) = reverseBits(laineKarras(i, s1));
+// its second: see reversedSobolSecond. Three bit reversals per pair (two of them at once)
+// instead of five, the same bits.
+inline Vec2 scrambledPoint2D(uint32_t reversedIndex, uint32_t seed) {
+  const uint32_t r = laineKarras(reversedIndex, seed);
+  const uint32_t x = laineKarras(reverseBits(r), seed ^ 0x68bc21ebu);
+  const uint32_t y = laineKarras(reversedSobolSecond(r), seed ^ 0x02e5be93u);
+  const uint64_t xy = reverseBitsOfHalves((static_cast<uint64_t>(y) << 32) | x);
+  return Vec2(toUnit(static_cast<uint32_t>(xy)), toUnit(static_cast<uint32_t>(xy >> 32)));
+}
+
+inline float scrambledPoint1D(uint32_t reversedIndex, uint32_t seed) {
+  const uint32_t r = laineKarras(reversedIndex, seed);
+  return toUnit(reverseBits(laineKarras(reverseBits(r), seed ^ 0x68bc21ebu)));
+}
+
 }  // namespace
 
 PixelSampler::PixelSampler(uint64_t seed, int frame, int pixelX, int pixelY, uint32_t grid)
     : pixelKey_(hashValues(seed, static_cast<uint64_t>(static_cast<int64_t>(frame)),
                            static_cast<uint64_t>(pixelX), static_cast<uint64_t>(pixelY))),
-      pixelSeed_(dimensionSeed(pixelKey_, 0)),
-      cells_(grid < 1 ? 1 : grid * grid) {}
+      cells_(grid < 1 ? 1 : grid * grid) {
+  seeds_[0] = dimensionSeed(pixelKey_, 0);
+}
 
 void PixelSampler::startSample(uint32_t index) {
-  index_ = index;
+  reversedIndex_ = reverseBits(index);
   dimension_ = 1;
 }
 
-// Sobol's first dimension is reverseBits(i), so its Owen scramble,
-// owenScramble(reverseBits(i), s) = reverseBits(laineKarras(reverseBits(reverseBits(i)), s)),
-// is reverseBits(laineKarras(i, s)): two bit reversals fewer per sample, the same bits.
-namespace {
-Vec2 scrambledPoint2D(uint32_t sampleIndex, uint32_t seed) {
-  const uint32_t i = owenScramble(sampleIndex, seed);
-  const uint32_t x = reverseBits(laineKarras(i, seed ^ 0x68bc21ebu));
-  const uint32_t y = owenScramble(sobolSecond(i), seed ^ 0x02e5be93u);
-  return Vec2(toUnit(x), toUnit(y));
+uint32_t PixelSampler::seedOf(uint32_t dimension) {
+  if (dimension < seedsKnown_) return seeds_[dimension];
+  const uint32_t seed = dimensionSeed(pixelKey_, dimension);
+  // Dimensions are drawn in order from 1 in every sample: the next unknown one is this one.
+  if (dimension == seedsKnown_ && dimension < kSeedsKept) seeds_[seedsKnown_++] = seed;
+  return seed;
 }
-}  // namespace
 
 Vec2 PixelSampler::point2D(uint32_t sampleIndex, uint32_t dimension) const {
-  return scrambledPoint2D(sampleIndex,
-                          dimension == 0 ? pixelSeed_ : dimensionSeed(pixelKey_, dimension));
+  return scrambledPoint2D(reverseBits(sampleIndex), dimensionSeed(pixelKey_, dimension));
 }
 
 float PixelSampler::point1D(uint32_t sampleIndex, uint32_t dimension) const {
-  const uint32_t seed = dimensionSeed(pixelKey_, dimension);
-  const uint32_t i = owenScramble(sampleIndex, seed);
-  return toUnit(reverseBits(laineKarras(i, seed ^ 0x68bc21ebu)));
+  return scrambledPoint1D(reverseBits(sampleIndex), dimensionSeed(pixelKey_, dimension));
 }
 
 Vec2 PixelSampler::pixelPosition() const {
-  return scrambledPoint2D(index_, pixelSeed_);
+  return scrambledPoint2D(reversedIndex_, seeds_[0]);
 }
 
 float PixelSampler::next1D() {
-  return point1D(index_, dimension_++);
+  return scrambledPoint1D(reversedIndex_, seedOf(dimension_++));
 }
 
 Vec2 PixelSampler::next2D() {
-  return point2D(index_, dimension_++);
+  return scrambledPoint2D(reversedIndex_, seedOf(dimension_++));
 }
 
 }  // namespace tessera

@@ -33,11 +33,17 @@ class PixelSampler {
   float point1D(uint32_t sampleIndex, uint32_t dimension) const;
 
  private:
+  // The seed of `dimension`, hashed once per pixel for the first kSeedsKept dimensions (every
+  // sample of the pixel draws the same dimensions again).
+  uint32_t seedOf(uint32_t dimension);
+
+  static constexpr uint32_t kSeedsKept = 64;
   uint64_t pixelKey_;
-  uint32_t pixelSeed_;  // dimension 0's seed: every sample's pixel position uses it
   uint32_t cells_;
-  uint32_t index_ = 0;
+  uint32_t reversedIndex_ = 0;  // the sample's index, bit-reversed: every dimension starts from it
   uint32_t dimension_ = 1;
+  uint32_t seedsKnown_ = 1;  // seeds_[0, seedsKnown_) are the dimensions' seeds (0: the pixel's)
+  uint32_t seeds_[kSeedsKept];
 };
 
 }  // namespace tessera

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <set>
+#include <tuple>
 
 #include "renderer/util/hash.h"
 
@@ -106,6 +107,76 @@ TEST(Sampler, SameInputsGiveTheSameValuesAndDifferentSeedsDiffer) {
     }
   }
   EXPECT_GT(differ, 300);
+}
+
+// Burley's Owen-scrambled Sobol' pair written out the long way, one bit at a time: the sampler
+// computes it with fewer bit reversals, per-pixel seeds and a table; the values must be these.
+namespace reference {
+uint32_t reverseBits(uint32_t x) {
+  uint32_t r = 0;
+  for (int b = 0; b < 32; ++b)
+    if (x & (1u << b)) r |= 1u << (31 - b);
+  return r;
+}
+uint32_t laineKarras(uint32_t x, uint32_t seed) {
+  x += seed;
+  x ^= x * 0x6c50b47cu;
+  x ^= x * 0xb82f1e52u;
+  x ^= x * 0xc7afe638u;
+  x ^= x * 0x8d22f6e6u;
+  return x;
+}
+uint32_t owenScramble(uint32_t x, uint32_t seed) {
+  return reverseBits(laineKarras(reverseBits(x), seed));
+}
+uint32_t sobolSecond(uint32_t i) {
+  uint32_t v = 1u << 31, r = 0;
+  for (int k = 0; k < 32; ++k, v ^= v >> 1)
+    if (i & (1u << k)) r ^= v;
+  return r;
+}
+float toUnit(uint32_t x) {
+  return static_cast<float>(x >> 8) / 16777216.0f;
+}
+uint32_t seedOf(uint64_t seed, int frame, int x, int y, uint32_t dimension) {
+  const uint64_t pixel = hashValues(seed, static_cast<uint64_t>(static_cast<int64_t>(frame)),
+                                    static_cast<uint64_t>(x), static_cast<uint64_t>(y));
+  return static_cast<uint32_t>(mixBits(pixel + 0x9e3779b97f4a7c15ULL * (dimension + 1)));
+}
+Vec2 point2D(uint32_t index, uint32_t seed) {
+  const uint32_t i = owenScramble(index, seed);
+  return Vec2(toUnit(owenScramble(reverseBits(i), seed ^ 0x68bc21ebu)),
+              toUnit(owenScramble(sobolSecond(i), seed ^ 0x02e5be93u)));
+}
+float point1D(uint32_t index, uint32_t seed) {
+  return point2D(index, seed).x;
+}
+}  // namespace reference
+
+TEST(Sampler, ValuesAreBurleysOwenScrambledSobolPairs) {
+  for (auto [seed, frame, x, y] : {std::tuple<uint64_t, int, int, int>{0, 0, 0, 0},
+                                   {7, 3, 100, 37},
+                                   {0xfeedfacecafeull, -2, 5, 4095}}) {
+    PixelSampler s(seed, frame, x, y, 4);
+    // Samples out of order, each drawing a different number of dimensions (past the ones whose
+    // seeds the sampler keeps), alternately 1-D and 2-D.
+    for (uint32_t index : {0u, 5u, 1u, 200u, 3u, 0xfffffffeu, 17u, 65536u}) {
+      s.startSample(index);
+      ASSERT_EQ(s.pixelPosition(),
+                reference::point2D(index, reference::seedOf(seed, frame, x, y, 0)));
+      const uint32_t dimensions = 3 + (index * 37) % 90;
+      for (uint32_t d = 1; d <= dimensions; ++d) {
+        const uint32_t ds = reference::seedOf(seed, frame, x, y, d);
+        if ((d + index) % 2) {
+          ASSERT_EQ(s.next1D(), reference::point1D(index, ds)) << index << " " << d;
+          ASSERT_EQ(s.point1D(index, d), reference::point1D(index, ds));
+        } else {
+          ASSERT_EQ(s.next2D(), reference::point2D(index, ds)) << index << " " << d;
+          ASSERT_EQ(s.point2D(index, d), reference::point2D(index, ds));
+        }
+      }
+    }
+  }
 }
 
 TEST(Sampler, PermuteIndexIsABijectionForAnySize) {

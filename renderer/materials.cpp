@@ -117,7 +117,10 @@ NeeValue Bsdf::evalNeeParts(const Vec3& wo, const Vec3& wi) const {
 }
 
 float Bsdf::pdf(const Vec3& wo, const Vec3& wi, LobeSet lobes) const {
-  LobeProbabilities p = probabilities(lobes);
+  return pdf(wo, wi, probabilities(lobes));
+}
+
+float Bsdf::pdf(const Vec3& wo, const Vec3& wi, const LobeProbabilities& p) const {
   float density = 0;
   float cosI = wi.dot(ns_);
   if (p.diffuse > 0 && cosI > 0) density += p.diffuse * cosI * kInvPi;
@@ -175,7 +178,7 @@ std::optional<BsdfSample> Bsdf::sample(const Vec3& wo, float uLobe, Vec2 u, Lobe
     Frame frame = Frame::fromNormal(ns_);
     dir = frame.toWorld(sampleCosineHemisphere(u));
   }
-  float density = pdf(wo, dir, lobes);
+  float density = pdf(wo, dir, p);
   if (density <= 0) return std::nullopt;
   Color f = evalLobes(wo, dir, lobes == LobeSet::kAll);
   if (isBlack(f)) return std::nullopt;

@@ -102,6 +102,8 @@ class Bsdf {
     float diffuse = 0, specular = 0, dielectric = 0;
   };
   LobeProbabilities probabilities(LobeSet lobes) const;
+  // pdf() with the lobes' probabilities already worked out (sample() has them).
+  float pdf(const Vec3& wo, const Vec3& wi, const LobeProbabilities& p) const;
   Color evalLobes(const Vec3& wo, const Vec3& wi, bool withDiffuse) const;
   NeeValue evalParts(const Vec3& wo, const Vec3& wi) const;
 

@@ -42,7 +42,7 @@ void LightZones::projectedSolidAngles(const Vec3& p, const Vec3& n,
   }
 }
 
-float LightZones::weigh(const Vec3& p, const Vec3& n, float* weights, float* cumulative) const {
+float LightZones::weigh(const Vec3& p, const Vec3& n, float* weights) const {
   const int zones = count();
   if (zones < 1 || zones > kMaxZones) return 0;
   // (Without a receiver normal the cosine was 1, and x * 1 is x: the same bits.)
@@ -58,11 +58,7 @@ float LightZones::weigh(const Vec3& p, const Vec3& n, float* weights, float* cum
   const float floorW = total > 0 ? 0.1f * total / zones : 1.0f;
   for (int z = 0; z < zones; ++z) weights[z] += floorW;
   total = 0;
-  if (cumulative) {
-    for (int z = 0; z < zones; ++z) cumulative[z] = total += weights[z];
-  } else {
-    for (int z = 0; z < zones; ++z) total += weights[z];
-  }
+  for (int z = 0; z < zones; ++z) total += weights[z];
   return total;
 }
 

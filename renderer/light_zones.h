@@ -26,9 +26,8 @@ class LightZones {
   int count() const { return static_cast<int>(x_.size()); }
   // Writes the first count() entries of `weights` (floor included) with the zones' weights seen
   // from `p`, whose normal is `n` (zero for none: no receiver cosine), and returns their sum; 0
-  // when the zone count is out of range. `cumulative`, when given, gets the running sums, added
-  // in zone order: cumulative[z] = weights[0] + ... + weights[z], the last the sum returned.
-  float weigh(const Vec3& p, const Vec3& n, float* weights, float* cumulative = nullptr) const;
+  // when the zone count is out of range.
+  float weigh(const Vec3& p, const Vec3& n, float* weights) const;
 
  private:
   template <bool kTwoSided, bool kReceiverCosine>

@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-
 #include "renderer/proto_conversions.h"
 #include "renderer/scene_geometry.h"
 #include "renderer/util/sampling.h"
@@ -140,15 +138,17 @@ float AreaLight::emittingCosine(const Vec3& wi) const {
 std::optional<LightSample> AreaLight::sample(const Vec3& p, const Vec3& n, float uZone,
                                              Vec2 u) const {
   const int zones = grid_ * grid_;
-  float weights[LightZones::kMaxZones], cumulative[LightZones::kMaxZones];
-  const float total = zones_.weigh(p, n, weights, cumulative);
+  float weights[LightZones::kMaxZones];
+  const float total = zones_.weigh(p, n, weights);
   if (!(total > 0)) return std::nullopt;
-  // Invert the discrete CDF with the stratified zone sample: the first zone whose running sum
-  // exceeds the target (the last zone when none before it does). The running sums never
-  // decrease (the weights are not negative), so a binary search finds it.
-  const float target = uZone * total;
-  const int zone =
-      static_cast<int>(std::upper_bound(cumulative, cumulative + zones - 1, target) - cumulative);
+  // Invert the discrete CDF with the stratified zone sample.
+  float target = uZone * total;
+  int zone = 0;
+  float acc = 0;
+  for (; zone < zones - 1; ++zone) {
+    if (acc + weights[zone] > target) break;
+    acc += weights[zone];
+  }
   float zoneProb = weights[zone] / total;
   int zi = zone % grid_, zj = zone / grid_;
   Vec2 uv((zi + u.x) / grid_, (zj + u.y) / grid_);

@@ -1,6 +1,6 @@
-// Cook's zone weights (LightZones) and the area light's zone choice against the scalar code
-// they replaced, written out here with Vec3s: the vectorised weights, the running sums and the
-// binary search over them must give the same bits, so that renders do not change.
+// Cook's zone weights (LightZones) and the area light's samples against the scalar code they
+// replaced, written out here with Vec3s: the vectorised weights must give the same bits, so that
+// renders do not change.
 #include "renderer/light_zones.h"
 
 #include <gtest/gtest.h>
@@ -52,7 +52,7 @@ float zoneWeights(const std::vector<Vec3>& centres, const PlanarShape& s, bool t
   return total;
 }
 
-// AreaLight::sample as it was: the zone by a linear walk over the weights.
+// AreaLight::sample with the scalar zone weights.
 std::optional<LightSample> sample(const PlanarShape& s, bool twoSided, int grid, const Vec3& p,
                                   const Vec3& n, float uZone, Vec2 u) {
   const int zones = grid * grid;
@@ -123,20 +123,15 @@ TEST(LightZones, WeightsAreTheScalarLoopsBits) {
         const std::vector<Vec3> centres = reference::centres(shape.shape, grid);
         LightZones zones(centres, shape.shape.normal, twoSided);
         ASSERT_EQ(zones.count(), grid * grid);
-        std::vector<float> weights(LightZones::kMaxZones), cumulative(LightZones::kMaxZones),
-            expected;
+        std::vector<float> weights(LightZones::kMaxZones), expected;
         for (const Point& pt : points(shape.shape, grid == 64 ? 20 : 200)) {
           const float want =
               reference::zoneWeights(centres, shape.shape, twoSided, pt.p, pt.n, expected);
           const float total = zones.weigh(pt.p, pt.n, weights.data());
           ASSERT_TRUE(sameBits(total, want)) << shape.name << " grid " << grid;
-          ASSERT_TRUE(sameBits(zones.weigh(pt.p, pt.n, weights.data(), cumulative.data()), want));
-          float running = 0;
           for (int z = 0; z < grid * grid; ++z) {
             ASSERT_TRUE(sameBits(weights[z], expected[z]))
                 << shape.name << " grid " << grid << " zone " << z;
-            running += expected[z];
-            ASSERT_TRUE(sameBits(cumulative[z], running));
           }
         }
       }
@@ -153,7 +148,7 @@ TEST(LightZones, NoZonesOrTooManyWeighNothing) {
       0.0f);
 }
 
-TEST(LightZones, AreaLightSamplesAreTheLinearWalksBits) {
+TEST(LightZones, AreaLightSamplesAreTheScalarCodesBits) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> uni(0.0f, 1.0f);
   for (const Shape& shape : shapes())

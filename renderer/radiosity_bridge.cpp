@@ -138,6 +138,9 @@ radiosity::RadiositySettings radiositySettingsFor(const v1::RadiositySettings& p
     if (!proto.has_hemicube_origins()) s.hemicubeOrigins = kHybridHemicubeOrigins;
   }
   if (!proto.has_shooting_threshold()) s.shootingThreshold = kHybridShootingThreshold;
+  if (!proto.has_shooter_group() && s.solver == radiosity::RadiositySolver::kProgressive &&
+      s.method == radiosity::FormFactorMethod::kHemicube)
+    s.shooterGroup = kHybridShooterGroup;
   radiosity::validate(s);
   return s;
 }

@@ -250,8 +250,9 @@ RenderPlan planFrame(const v1::Scene& scene, int frame, const GeometrySummary& g
                     "filtered lookups",
                     g.surfaceDetailMaterials));
   if (plan.radiosity) {
-    // The form factors are most of the cost: about one row per patch (progressive refinement
-    // shoots every patch that receives light; rows are cached), each row a hemicube of 3 res^2
+    // The form factors are most of the cost: about one row per shooter (progressive refinement
+    // shoots every patch, or group of g x g patches, that receives light; rows are cached), each
+    // row a hemicube of 3 res^2
     // rays or raySamples rays per receiver. Then the shots: each adds to the patches its row
     // sees, about 0.45 per ray of a coarse hemicube row (the Cornell box at hemicube 12: 527k
     // contributions in 2,736 shots of 432-ray rows).
@@ -264,21 +265,28 @@ RenderPlan planFrame(const v1::Scene& scene, int frame, const GeometrySummary& g
                                                                       : settings.shootingThreshold;
     const double n = static_cast<double>(cheap ? g.estimatedCheapPatches : g.estimatedPatches);
     const bool hemicube = settings.method == radiosity::FormFactorMethod::kHemicube;
+    const bool progressive = settings.solver == radiosity::RadiositySolver::kProgressive;
+    const int group = cheap && !proto.has_shooter_group() && hemicube && progressive
+                          ? kHybridShooterGroup
+                          : settings.shooterGroup;
+    const double shooters = std::max(1.0, n / (group * group));
     const double raysPerRow =
         hemicube ? 3.0 * resolution * resolution : n * static_cast<double>(settings.raySamples);
-    const double rays = n * raysPerRow;
-    const double contributions =
-        settings.solver == radiosity::RadiositySolver::kProgressive
-            ? shotsPerPatch(threshold) * n * std::min(hemicube ? 0.45 * raysPerRow : n, n)
-            : 0.0;
+    const double rays = shooters * raysPerRow;
+    const double contributions = progressive ? shotsPerPatch(threshold) * shooters *
+                                                   std::min(hemicube ? 0.45 * raysPerRow : n, n)
+                                             : 0.0;
     const double seconds =
         rays / (kPlanRaysPerSecond * 1e6) + contributions / (kPlanContributionsPerSecond * 1e6);
     plan.notes.push_back(fmt::format(
-        "radiosity: about {:.0f} patches (hemicube {}, stop at {:.3g}% unshot); about {:.3g} M "
+        "radiosity: about {:.0f} patches{} (hemicube {}, stop at {:.3g}% unshot); about {:.3g} M "
         "form-factor rays and {:.3g} M shot contributions, roughly {:.2g} s on one core at {} M "
         "rays/s and {} M contributions/s (estimated, not solved for the plan: patches counted "
         "from the triangles' edges)",
-        n, resolution, 100.0 * threshold, rays * 1e-6, contributions * 1e-6, seconds,
+        n,
+        group > 1 ? fmt::format(" shot from about {:.0f} groups of {} x {}", shooters, group, group)
+                  : std::string(),
+        resolution, 100.0 * threshold, rays * 1e-6, contributions * 1e-6, seconds,
         kPlanRaysPerSecond, kPlanContributionsPerSecond));
   }
   std::string channels;

@@ -29,6 +29,11 @@ inline constexpr double kHybridPatchDivisor = 8.0;
 inline constexpr int kHybridHemicubeResolution = 12;
 inline constexpr int kHybridHemicubeOrigins = 1;
 inline constexpr double kHybridShootingThreshold = 0.01;
+// Shooter groups (Cohen et al.'s substructuring, radiosity/shooter_groups.h) are off: groups of
+// 2 x 2 patches cut the solve's CPU 3x but doubled the cheap hybrid's bias on the Cornell box
+// (relMSE against Cycles at 63 spp 8.0e-4 against 4.0e-4) and in HybridBias' rooms
+// (docs/PERFORMANCE.md, "Grouped shooters").
+inline constexpr int kHybridShooterGroup = 1;
 
 // The integrator kinds after the plan has resolved "auto".
 enum class IntegratorKind { kDistributed, kPath, kRadiosity, kHybrid };

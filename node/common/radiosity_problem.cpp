@@ -23,7 +23,7 @@ namespace {
 
 // Bumped when meshing or the prepared bytes change, so a stored preparation of an older build
 // is not reused.
-constexpr std::string_view kFarmSolveKeyVersion = "tessera farm radiosity solve 1";
+constexpr std::string_view kFarmSolveKeyVersion = "tessera farm radiosity solve 2";
 
 // Integrators that take no solution: known from the scene alone.
 bool integratorTakesSolution(const v1::Scene& scene) {
@@ -67,8 +67,9 @@ std::optional<RadiosityProblem> farmRadiosityProblem(const v1::Scene& scene,
   problem.key =
       radiosity::solutionKey(problem.input.surfaces, problem.settings, problem.input.pointLights);
   if (withMesh)
-    problem.mesh = std::make_shared<radiosity::PatchMesh>(radiosity::buildPatchMesh(
-        problem.input.surfaces, problem.settings.patchSize, problem.settings.maxPatches));
+    problem.mesh = std::make_shared<radiosity::PatchMesh>(
+        radiosity::buildPatchMesh(problem.input.surfaces, problem.settings.patchSize,
+                                  problem.settings.maxPatches, problem.settings.shooterGroup));
   return problem;
 }
 

@@ -303,8 +303,8 @@ void RadiositySolves::startRound(Solve& s) {
     finish(s);
     return;
   }
-  s.input =
-      radiosity::makeRoundInput(s.problem.key, s.round, progress.state, s.rounds->nextShooters());
+  s.input = radiosity::makeRoundInput(s.problem.mesh, s.problem.key, s.round, progress.state,
+                                      s.rounds->nextShooters());
   const std::string inputBytes = toString(radiosity::serializeRoundInput(s.input));
   s.inputHash = writeBlob(inputBytes);
   publish(s, s.inputHash);

@@ -47,8 +47,8 @@ std::shared_ptr<RadiosityShooter::Context> RadiosityShooter::context(
     context->calculator =
         radiosity::makeFormFactorCalculator(*context->scene, context->problem.settings);
     context->rows = std::make_unique<radiosity::FormFactorRows>(
-        *context->calculator, context->problem.mesh->patches.size(),
-        context->problem.settings.rowCacheBytes);
+        *context->calculator, context->problem.mesh->shooters.size(),
+        context->problem.mesh->patches.size(), context->problem.settings.rowCacheBytes);
   });
   last_ = context;
   return context;
@@ -65,9 +65,8 @@ std::string RadiosityShooter::shoot(const std::string& sceneHash, const v1::Scen
         "radiosity shooter: this worker's patch mesh has solution key {}, the master's is {} "
         "(a different build or scene assets)",
         key, task.solution_key()));
-  const size_t patches = c->problem.mesh->patches.size();
   const radiosity::RoundInput input = radiosity::deserializeRoundInput(
-      std::vector<uint8_t>(inputBytes.begin(), inputBytes.end()), patches);
+      std::vector<uint8_t>(inputBytes.begin(), inputBytes.end()), c->problem.mesh->shooters.size());
   if (input.key != c->problem.key || input.round != task.round())
     throw std::runtime_error(fmt::format(
         "radiosity shooter: the round input is round {} of key {}, the task round {} of key {}",

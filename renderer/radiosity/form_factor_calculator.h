@@ -13,7 +13,8 @@ namespace tessera::radiosity {
 class FormFactorCalculator {
  public:
   virtual ~FormFactorCalculator() = default;
-  // Fills `row` with F_shooter,j for all patches j (row.toPatch is resized to the patch count).
+  // Fills `row` with F_shooter,j for all patches j (row.toPatch is resized to the patch count);
+  // `shooter` is one of the mesh's shooter groups (a patch when ungrouped).
   virtual void computeRow(int shooter, FormFactorRow& row) const = 0;
 };
 

@@ -4,12 +4,12 @@
 
 namespace tessera::radiosity {
 
-FormFactorRows::FormFactorRows(const FormFactorCalculator& calculator, size_t patchCount,
-                               size_t cacheBytes)
+FormFactorRows::FormFactorRows(const FormFactorCalculator& calculator, size_t shooterCount,
+                               size_t patchCount, size_t cacheBytes)
     : calculator_(calculator),
       patchCount_(patchCount),
       maxCachedRows_(patchCount == 0 ? 0 : cacheBytes / (patchCount * sizeof(float))),
-      cached_(patchCount) {}
+      cached_(shooterCount) {}
 
 std::shared_ptr<const FormFactorRow> FormFactorRows::row(int shooter) const {
   {

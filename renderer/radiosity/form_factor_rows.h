@@ -15,7 +15,9 @@ namespace tessera::radiosity {
 
 class FormFactorRows {
  public:
-  FormFactorRows(const FormFactorCalculator& calculator, size_t patchCount, size_t cacheBytes);
+  // Rows of `shooterCount` shooters (PatchMesh::shooters) to `patchCount` patches.
+  FormFactorRows(const FormFactorCalculator& calculator, size_t shooterCount, size_t patchCount,
+                 size_t cacheBytes);
 
   // Thread-safe.
   std::shared_ptr<const FormFactorRow> row(int shooter) const;

@@ -82,13 +82,19 @@ HemicubeFormFactors::HemicubeFormFactors(const PatchScene& scene, int resolution
   // cost of a row does not depend on the number of origins.
   const int sub = std::max(2, (resolution / originsPerSide_) & ~1);
   pixels_ = buildPixels(sub);
+  const PatchMesh& mesh = scene.mesh();
+  if (originsPerSide_ > 1 && mesh.shooters.size() < mesh.patches.size())
+    wholePixels_ = buildPixels(resolution);
 }
 
 std::vector<Imath::V3f> HemicubeFormFactors::origins(int shooter) const {
   const PatchMesh& mesh = scene_.mesh();
-  const Patch& patch = mesh.patches[shooter];
+  const ShooterGroup& group = mesh.shooters.groups[shooter];
   const int n = originsPerSide_;
-  if (n == 1) return {patch.centre};
+  // A group of patches shoots one whole hemicube from its centre: spreading the rays over its
+  // members' centres (each ray from another) rendered the Cornell box further from Cycles.
+  if (n == 1 || group.memberCount > 1) return {group.centre};
+  const Patch& patch = mesh.patches[*mesh.shooters.begin(shooter)];
   const Imath::V3d a(mesh.vertexPositions[patch.vertices[0]]);
   const Imath::V3d b(mesh.vertexPositions[patch.vertices[1]]);
   const Imath::V3d c(mesh.vertexPositions[patch.vertices[2]]);
@@ -109,16 +115,18 @@ std::vector<Imath::V3f> HemicubeFormFactors::origins(int shooter) const {
 
 void HemicubeFormFactors::computeRow(int shooter, FormFactorRow& row) const {
   const PatchMesh& mesh = scene_.mesh();
-  const Patch& patch = mesh.patches[shooter];
-  const Imath::V3f n = patch.normal;
-  // Rays start on the patch plane; a near distance relative to the patch size skips the shooter
+  const ShooterGroup& group = mesh.shooters.groups[shooter];
+  const Imath::V3f n = group.normal;
+  // Rays start on the shooter's plane; a near distance relative to its size skips the shooter
   // itself at grazing angles at any scene scale.
-  const float tNear = static_cast<float>(1e-4 * std::sqrt(patch.area));
+  const float tNear = static_cast<float>(1e-4 * std::sqrt(group.area));
   const std::vector<Imath::V3f> from = origins(shooter);
-  const size_t perOrigin = pixels_.size();
+  const std::vector<Pixel>& pixels =
+      from.size() == 1 && originsPerSide_ > 1 ? wholePixels_ : pixels_;
+  const size_t perOrigin = pixels.size();
   std::vector<Imath::V3f> tangents(from.size()), bitangents(from.size());
   for (size_t o = 0; o < from.size(); ++o)
-    tangentFrame(mesh, shooter, static_cast<int>(shooter * from.size() + o), tangents[o],
+    tangentFrame(mesh, group.orientation, static_cast<int>(shooter * from.size() + o), tangents[o],
                  bitangents[o]);
 
   std::vector<int> seen(perOrigin * from.size());
@@ -133,7 +141,7 @@ void HemicubeFormFactors::computeRow(int shooter, FormFactorRow& row) const {
                         const int count = static_cast<int>(
                             std::min<size_t>(PatchScene::kPacket, perOrigin - first));
                         for (int k = 0; k < count; ++k) {
-                          const Imath::V3f& d = pixels_[first + k].direction;
+                          const Imath::V3f& d = pixels[first + k].direction;
                           dirs[k] = tangents[o] * d.x + bitangents[o] * d.y + n * d.z;
                         }
                         scene_.firstHits(from[o], dirs, count, tNear, &seen[o * perOrigin + first]);
@@ -144,8 +152,8 @@ void HemicubeFormFactors::computeRow(int shooter, FormFactorRow& row) const {
   std::vector<double> sums(mesh.patches.size(), 0.0);
   double escaped = 0.0;
   for (size_t k = 0; k < seen.size(); ++k) {
-    const double f = pixels_[k % perOrigin].deltaFormFactor * weight;
-    if (seen[k] >= 0 && seen[k] != shooter)
+    const double f = pixels[k % perOrigin].deltaFormFactor * weight;
+    if (seen[k] >= 0 && mesh.shooters.groupOf[seen[k]] != shooter)
       sums[seen[k]] += f;
     else
       escaped += f;

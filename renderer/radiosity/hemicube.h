@@ -31,7 +31,9 @@ class HemicubeFormFactors : public FormFactorCalculator {
   // `originsPerSide` > 1 places originsPerSide^2 hemicubes of resolution / originsPerSide
   // pixels each at the centroids of the shooter's similar sub-triangles and averages them: the
   // same number of rays, but the shooter's area is integrated instead of point-sampled at its
-  // centre, which is what patch-level reciprocity needs next to shared edges.
+  // centre, which is what patch-level reciprocity needs next to shared edges. A shooter group of
+  // several patches (shooter_groups.h) shoots one hemicube of the whole resolution from its
+  // centre.
   HemicubeFormFactors(const PatchScene& scene, int resolution, int originsPerSide = 1);
   void computeRow(int shooter, FormFactorRow& row) const override;
 
@@ -45,6 +47,7 @@ class HemicubeFormFactors : public FormFactorCalculator {
   const PatchScene& scene_;
   int originsPerSide_ = 1;
   std::vector<Pixel> pixels_;
+  std::vector<Pixel> wholePixels_;  // at the whole resolution, for groups when origins > 1
 };
 
 }  // namespace tessera::radiosity

@@ -78,7 +78,7 @@ Imath::V3f toV3f(const V3d& v) {
 }  // namespace
 
 PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double patchSize,
-                         int64_t maxPatches) {
+                         int64_t maxPatches, int shooterGroup) {
   PatchMesh mesh;
   Imath::Box3d bounds;
   for (size_t s = 0; s < surfaces.size(); ++s) {
@@ -268,6 +268,7 @@ PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double p
       }
     }
   }
+  mesh.shooters = groupShooters(mesh, shooterGroup);
   return mesh;
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "renderer/radiosity/radiosity_surface.h"
+#include "renderer/radiosity/shooter_groups.h"
 
 namespace tessera::radiosity {
 
@@ -61,6 +62,8 @@ struct PatchMesh {
   int degenerateTriangles = 0;
   double sceneDiagonal = 0.0;  // of the bounding box, the scale for epsilons
   double patchSize = 0.0;      // the target actually used
+  // Who shoots: groups of patches (shooter_groups.h); one patch each unless asked otherwise.
+  ShooterGroups shooters;
 };
 
 // Number of patches of an n-division grid, and the offset of sub-triangle (i, j, down) in it.
@@ -74,8 +77,9 @@ inline int gridPatchOffset(int n, int i, int j, bool down) {
 
 // Throws RadiosityError naming the surface and triangle for bad indices, non-finite positions,
 // reflectivity outside [0, 1), negative or non-finite emission, or too many patches.
-// `patchSize` 0 means 1/16 of the bounding-box diagonal.
+// `patchSize` 0 means 1/16 of the bounding-box diagonal. `shooterGroup` is the side of the
+// shooter groups in grid cells (groupShooters).
 PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double patchSize,
-                         int64_t maxPatches);
+                         int64_t maxPatches, int shooterGroup = 1);
 
 }  // namespace tessera::radiosity

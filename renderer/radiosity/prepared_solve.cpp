@@ -7,7 +7,7 @@ namespace tessera::radiosity {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'S', 'R', 'A', 'D', 'P', 'R', 'P'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // 2: settings.shooter_group
 constexpr const char* kWhat = "radiosity prepared-solve bytes";
 
 void putVector(ByteWriter& w, const Imath::V3f& v) {
@@ -36,6 +36,7 @@ void putSettings(ByteWriter& w, const RadiositySettings& s) {
   w.put(static_cast<uint64_t>(s.rowCacheBytes));
   w.put(static_cast<int32_t>(s.maxMatrixPatches));
   w.put(s.maxPatches);
+  w.put(static_cast<int32_t>(s.shooterGroup));
 }
 
 RadiositySettings getSettings(ByteReader& r) {
@@ -60,6 +61,7 @@ RadiositySettings getSettings(ByteReader& r) {
   s.rowCacheBytes = static_cast<size_t>(r.get<uint64_t>("settings.row_cache_bytes"));
   s.maxMatrixPatches = r.get<int32_t>("settings.max_matrix_patches");
   s.maxPatches = r.get<int64_t>("settings.max_patches");
+  s.shooterGroup = r.get<int32_t>("settings.shooter_group");
   try {
     validate(s);
   } catch (const RadiosityError& error) {
@@ -222,6 +224,7 @@ PreparedSolve deserializePreparedSolve(const std::vector<uint8_t>& bytes) {
     m.degenerateTriangles = r.get<int32_t>("degenerate_triangles");
     m.sceneDiagonal = r.finiteDouble("scene_diagonal");
     m.patchSize = r.finiteDouble("patch_size");
+    m.shooters = groupShooters(m, p.settings.shooterGroup);  // from the mesh, as its builder did
     const uint64_t irradiance = r.count("point_irradiance_count", 24);
     if (irradiance != 0 && irradiance != patches)
       bad(fmt::format("{} point-light irradiances for {} patches", irradiance, patches));

@@ -54,12 +54,12 @@ std::vector<int> ProgressiveRounds::nextShooters() const {
   if (done()) return {};
   const int64_t left = settings_.maxShots - progress_.shots;
   const int count =
-      static_cast<int>(std::min<int64_t>(shootersPerRound(settings_, mesh_.patches.size()), left));
+      static_cast<int>(std::min<int64_t>(shootersPerRound(settings_, mesh_.shooters.size()), left));
   return chooseShooters(mesh_, progress_.state, count);
 }
 
 void ProgressiveRounds::apply(const RoundDelta& delta) {
-  applyRound(progress_.state, delta);
+  applyRound(mesh_, progress_.state, delta);
   for (const ShotEnergy& e : delta.energy) {
     progress_.shotPower += channelSum(e.leaving);
     progress_.landedPower += channelSum(e.incident);

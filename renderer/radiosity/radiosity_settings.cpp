@@ -35,6 +35,15 @@ void validate(const RadiositySettings& s) {
       std::isfinite(s.shootingThreshold) && s.shootingThreshold > 0.0 && s.shootingThreshold < 1.0,
       "shooting_threshold", "a fraction in (0, 1)", s.shootingThreshold);
   require(s.maxShots >= 1, "max_shots", ">= 1", static_cast<double>(s.maxShots));
+  require(
+      s.shooterGroup >= 1 && s.shooterGroup <= 16 && (s.shooterGroup & (s.shooterGroup - 1)) == 0,
+      "shooter_group", "a power of two in [1, 16]", s.shooterGroup);
+  if (s.shooterGroup > 1 && s.solver != RadiositySolver::kProgressive)
+    throw RadiosityError("radiosity settings: shooter_group = " + std::to_string(s.shooterGroup) +
+                         " needs the progressive solver (Gauss-Seidel gathers at every patch)");
+  if (s.shooterGroup > 1 && s.method != FormFactorMethod::kHemicube)
+    throw RadiosityError("radiosity settings: shooter_group = " + std::to_string(s.shooterGroup) +
+                         " needs hemicube form factors (ray casting shoots from single patches)");
   require(s.shootersPerRound >= 0, "shooters_per_round", ">= 0 (0: from the patch count)",
           s.shootersPerRound);
   require(std::isfinite(s.tolerance) && s.tolerance > 0.0, "tolerance", "a finite value > 0",

@@ -31,6 +31,10 @@ struct RadiositySettings {
   // Ray-cast: sample points per source patch (rounded down to a square number, >= 1).
   int raySamples = 16;
   RadiositySolver solver = RadiositySolver::kProgressive;
+  // Progressive, hemicube: shooters are groups of shooterGroup x shooterGroup cells of each
+  // triangle's patch grid (shooter_groups.h; emitters alone), receivers the patches. A power of
+  // two in [1, 16]; 1 shoots from every patch.
+  int shooterGroup = 1;
   // Progressive: stop when the unshot power is below this fraction of the emitted power.
   double shootingThreshold = 0.01;
   // Progressive: cap on shots (a round of k shooters counts k).
@@ -51,11 +55,12 @@ struct RadiositySettings {
   int64_t maxPatches = int64_t{1} << 21;
 };
 
-// The shooters of each round for a mesh of `patches`: the setting, or when it is 0 about 1 in 32
-// patches, within [16, 1024]. Each round costs a pass over every patch (choosing, merging,
-// applying) and, on a farm, a round trip to the master; shooting 3% of the patches at once
-// costs about 3% more shots than one at a time (4,064 patches of the Cornell box: 11,040 shots
-// at 128 per round against 10,752 at 16) and makes rounds large enough to keep workers busy.
+// The shooters of each round for a mesh of `patches` shooters (patches or shooter groups): the
+// setting, or when it is 0 about 1 in 32 of them, within [16, 1024]. Each round costs a pass over
+// every patch (choosing, merging, applying) and, on a farm, a round trip to the master; shooting 3%
+// of the patches at once costs about 3% more shots than one at a time (4,064 patches of the Cornell
+// box: 11,040 shots at 128 per round against 10,752 at 16) and makes rounds large enough to keep
+// workers busy.
 int shootersPerRound(const RadiositySettings& settings, size_t patches);
 
 // Throws RadiosityError naming the first field out of range.

@@ -32,6 +32,8 @@ inline RadiositySettings fromProto(const v1::RadiositySettings& proto) {
   if (proto.has_tolerance()) s.tolerance = proto.tolerance();
   if (proto.has_max_iterations())
     s.maxIterations = static_cast<int>(std::min<uint32_t>(proto.max_iterations(), 1u << 30));
+  if (proto.has_shooter_group())
+    s.shooterGroup = static_cast<int>(std::min<uint32_t>(proto.shooter_group(), 1u << 30));
   s.hemicubeOrigins = proto.has_hemicube_origins()
                           ? static_cast<int>(std::min<uint32_t>(proto.hemicube_origins(), 1u << 30))
                           : std::max(1, std::min(4, s.hemicubeResolution / 2));

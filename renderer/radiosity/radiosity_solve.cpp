@@ -38,12 +38,14 @@ RadiositySolution solveRadiosity(const std::vector<RadiositySurface>& surfaces,
                              ": position and intensity must be finite, intensity >= 0");
   }
   const uint64_t key = solutionKey(surfaces, settings, pointLights);
-  const PatchMesh mesh = buildPatchMesh(surfaces, settings.patchSize, settings.maxPatches);
+  const PatchMesh mesh =
+      buildPatchMesh(surfaces, settings.patchSize, settings.maxPatches, settings.shooterGroup);
   if (mesh.degenerateTriangles > 0)
     spdlog::warn("radiosity: {} degenerate triangles have no patches", mesh.degenerateTriangles);
   const PatchScene scene(mesh);
   const auto calculator = makeFormFactorCalculator(scene, settings);
-  const FormFactorRows rows(*calculator, mesh.patches.size(), settings.rowCacheBytes);
+  const FormFactorRows rows(*calculator, mesh.shooters.size(), mesh.patches.size(),
+                            settings.rowCacheBytes);
   SolveReport report;
   report.method = settings.method;
   RadiosityState initial = RadiosityState::initial(mesh, pointLightIrradiance(scene, pointLights));

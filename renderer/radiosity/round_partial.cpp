@@ -74,22 +74,38 @@ int RoundInput::exponent() const {
   return e == std::numeric_limits<int>::min() ? 0 : e + 1;
 }
 
-RoundInput makeRoundInput(uint64_t key, int64_t round, const RadiosityState& state,
-                          std::vector<int> shooters) {
+RoundInput makeRoundInput(const PatchMesh& mesh, uint64_t key, int64_t round,
+                          const RadiosityState& state, std::vector<int> shooters) {
   RoundInput input;
   input.key = key;
   input.round = round;
-  const size_t n = state.unshot.size();
+  const ShooterGroups& groups = mesh.shooters;
+  const size_t n = groups.size();
+  if (state.unshot.size() != mesh.patches.size())
+    throw RadiosityError(fmt::format("shooting round: a state of {} patches for a mesh of {}",
+                                     state.unshot.size(), mesh.patches.size()));
   std::vector<char> listed(n, 0);
   for (int s : shooters) {
     if (s < 0 || static_cast<size_t>(s) >= n)
       throw RadiosityError(
-          fmt::format("shooting round: shooter {} is not a patch (expected 0..{})", s, n));
+          fmt::format("shooting round: shooter {} is not a shooter group (expected 0..{})", s, n));
     if (listed[s])
       throw RadiosityError(fmt::format("shooting round: shooter {} is listed twice", s));
     listed[s] = 1;
-    input.unshot.push_back(state.unshot[s]);
-    input.unshotEmission.push_back(state.unshotEmission[s]);
+    if (groups.groups[s].memberCount == 1) {
+      const uint32_t p = *groups.begin(s);
+      input.unshot.push_back(state.unshot[p]);
+      input.unshotEmission.push_back(state.unshotEmission[p]);
+      continue;
+    }
+    // The members' power over the group's area: the group shoots what they would have.
+    RgbD unshot(0.0), emission(0.0);
+    for (const uint32_t* m = groups.begin(s); m != groups.end(s); ++m) {
+      unshot += state.unshot[*m] * mesh.patches[*m].area;
+      emission += state.unshotEmission[*m] * mesh.patches[*m].area;
+    }
+    input.unshot.push_back(unshot / groups.groups[s].area);
+    input.unshotEmission.push_back(emission / groups.groups[s].area);
   }
   input.shooters = std::move(shooters);
   return input;
@@ -108,10 +124,11 @@ std::vector<uint32_t> partShooters(const RoundInput& input, uint32_t part, uint3
 RoundPartial shootPartial(const PatchMesh& mesh, const FormFactorRows& rows,
                           const RoundInput& input, uint32_t part, uint32_t parts) {
   const size_t n = mesh.patches.size();
+  const size_t groups = mesh.shooters.size();
   for (int shooter : input.shooters)
-    if (shooter < 0 || static_cast<size_t>(shooter) >= n)
-      throw RadiosityError(
-          fmt::format("shooting round: shooter {} is not a patch (expected 0..{})", shooter, n));
+    if (shooter < 0 || static_cast<size_t>(shooter) >= groups)
+      throw RadiosityError(fmt::format(
+          "shooting round: shooter {} is not a shooter group (expected 0..{})", shooter, groups));
   const std::vector<uint32_t> positions = partShooters(input, part, parts);
   const int exponent = input.exponent();
   const uint32_t count = static_cast<uint32_t>(positions.size());
@@ -133,8 +150,8 @@ RoundPartial shootPartial(const PatchMesh& mesh, const FormFactorRows& rows,
   });
   const auto contribution = [&](uint32_t k, size_t j, const RgbD& unshot) {
     const Patch& receiver = mesh.patches[j];
-    const double scale =
-        shotRows[k]->toPatch[j] * mesh.patches[input.shooters[positions[k]]].area / receiver.area;
+    const double scale = shotRows[k]->toPatch[j] *
+                         mesh.shooters.groups[input.shooters[positions[k]]].area / receiver.area;
     return times(toRgbD(receiver.reflectivity), unshot) * scale;
   };
   RoundPartial partial;
@@ -159,33 +176,32 @@ RoundPartial shootPartial(const PatchMesh& mesh, const FormFactorRows& rows,
   for (const auto& row : shotRows) contributions += row->seen.size();
   constexpr size_t kChunk = 32768;
   const size_t grain = std::max<size_t>(1, kChunk * count / std::max<size_t>(contributions, 1));
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, count, grain),
-                    [&](const tbb::blocked_range<uint32_t>& range) {
-                      Sums& sums = perThread.local();
-                      for (uint32_t k = range.begin(); k != range.end(); ++k) {
-                        const RgbD& unshot = input.unshot[positions[k]];
-                        const RgbD& emission = input.unshotEmission[positions[k]];
-                        const bool shootsEmission =
-                            emission.x != 0.0 || emission.y != 0.0 || emission.z != 0.0;
-                        const FormFactorRow& row = *shotRows[k];
-                        ShotEnergy& energy = partial.energy[k];
-                        double incidentFraction = 0.0;
-                        for (uint32_t j : row.seen) {
-                          incidentFraction += row.toPatch[j];
-                          const RgbD received = contribution(k, j, unshot);
-                          energy.reflected += received * mesh.patches[j].area;
-                          for (int c = 0; c < 3; ++c)
-                            sums.received[3 * j + c] += fixed(received[c]);
-                          if (!shootsEmission) continue;
-                          const RgbD direct = contribution(k, j, emission);
-                          for (int c = 0; c < 3; ++c) sums.direct[3 * j + c] += fixed(direct[c]);
-                        }
-                        const double shooterArea = mesh.patches[input.shooters[positions[k]]].area;
-                        energy.leaving = unshot * shooterArea;
-                        energy.incident = unshot * (shooterArea * incidentFraction);
-                        energy.escaped = unshot * (shooterArea * row.escaped);
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<uint32_t>(0, count, grain),
+      [&](const tbb::blocked_range<uint32_t>& range) {
+        Sums& sums = perThread.local();
+        for (uint32_t k = range.begin(); k != range.end(); ++k) {
+          const RgbD& unshot = input.unshot[positions[k]];
+          const RgbD& emission = input.unshotEmission[positions[k]];
+          const bool shootsEmission = emission.x != 0.0 || emission.y != 0.0 || emission.z != 0.0;
+          const FormFactorRow& row = *shotRows[k];
+          ShotEnergy& energy = partial.energy[k];
+          double incidentFraction = 0.0;
+          for (uint32_t j : row.seen) {
+            incidentFraction += row.toPatch[j];
+            const RgbD received = contribution(k, j, unshot);
+            energy.reflected += received * mesh.patches[j].area;
+            for (int c = 0; c < 3; ++c) sums.received[3 * j + c] += fixed(received[c]);
+            if (!shootsEmission) continue;
+            const RgbD direct = contribution(k, j, emission);
+            for (int c = 0; c < 3; ++c) sums.direct[3 * j + c] += fixed(direct[c]);
+          }
+          const double shooterArea = mesh.shooters.groups[input.shooters[positions[k]]].area;
+          energy.leaving = unshot * shooterArea;
+          energy.incident = unshot * (shooterArea * incidentFraction);
+          energy.escaped = unshot * (shooterArea * row.escaped);
+        }
+      });
   partial.received.assign(3 * n, 0);
   partial.direct.assign(3 * n, 0);
   for (const Sums& sums : perThread)
@@ -253,18 +269,19 @@ std::vector<uint8_t> serializeRoundInput(const RoundInput& input) {
   return std::move(w.bytes);
 }
 
-RoundInput deserializeRoundInput(const std::vector<uint8_t>& bytes, size_t patchCount) {
+RoundInput deserializeRoundInput(const std::vector<uint8_t>& bytes, size_t shooterCount) {
   const char* what = "radiosity round input bytes";
   ByteReader r(bytes, what);
   RoundInput input;
   readHeader(r, bytes, kInputMagic, what, input.key, input.round);
   const uint64_t count = r.count("shooter_count", 4 + 2 * 24);
-  std::vector<char> listed(patchCount, 0);
+  std::vector<char> listed(shooterCount, 0);
   for (uint64_t k = 0; k < count; ++k) {
     const int32_t s = r.get<int32_t>("shooters");
-    if (s < 0 || static_cast<size_t>(s) >= patchCount || listed[s])
-      throw RadiosityError(fmt::format("{}: shooter {} is {}, expected a distinct patch in [0, {})",
-                                       what, k, s, patchCount));
+    if (s < 0 || static_cast<size_t>(s) >= shooterCount || listed[s])
+      throw RadiosityError(
+          fmt::format("{}: shooter {} is {}, expected a distinct shooter group in [0, {})", what, k,
+                      s, shooterCount));
     listed[s] = 1;
     input.shooters.push_back(s);
   }

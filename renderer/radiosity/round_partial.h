@@ -18,21 +18,21 @@
 namespace tessera::radiosity {
 
 struct RoundInput {
-  uint64_t key = 0;   // solutionKey() of the solve
-  int64_t round = 0;  // 0-based round number
-  std::vector<int> shooters;
-  std::vector<RgbD> unshot;          // per shooter: the unshot radiosity it shoots
+  uint64_t key = 0;                  // solutionKey() of the solve
+  int64_t round = 0;                 // 0-based round number
+  std::vector<int> shooters;         // shooter groups (PatchMesh::shooters)
+  std::vector<RgbD> unshot;          // per shooter: the unshot radiosity it shoots (area mean)
   std::vector<RgbD> unshotEmission;  // per shooter: the own-emission part of it
   // Fixed-point quantum of the round is 2^(exponent - 64); from the largest shot channel.
   int exponent() const;
 };
 
-RoundInput makeRoundInput(uint64_t key, int64_t round, const RadiosityState& state,
-                          std::vector<int> shooters);
+RoundInput makeRoundInput(const PatchMesh& mesh, uint64_t key, int64_t round,
+                          const RadiosityState& state, std::vector<int> shooters);
 
-// Part `part` of a round split into `parts`: the round's shooters whose patch id is `part`
-// modulo `parts`, in the round's order. A patch is always in the same part of a split, so a
-// worker that keeps its part from round to round finds the patches' form-factor rows cached.
+// Part `part` of a round split into `parts`: the round's shooters whose (group) id is `part`
+// modulo `parts`, in the round's order. A shooter is always in the same part of a split, so a
+// worker that keeps its part from round to round finds the shooters' form-factor rows cached.
 std::vector<uint32_t> partShooters(const RoundInput& input, uint32_t part, uint32_t parts);
 
 // One part of a round: per receiver and channel, fixed-point sums.
@@ -45,7 +45,7 @@ struct RoundPartial {
   std::vector<ShotEnergy> energy;  // per shooter of the part (partShooters order)
 };
 
-// Throws RadiosityError for a part outside the split or a shooter that is not a patch.
+// Throws RadiosityError for a part outside the split or a shooter that is not a group.
 RoundPartial shootPartial(const PatchMesh& mesh, const FormFactorRows& rows,
                           const RoundInput& input, uint32_t part, uint32_t parts);
 
@@ -55,7 +55,8 @@ RoundDelta mergePartials(const RoundInput& input, std::vector<RoundPartial> part
                          size_t patchCount);
 
 std::vector<uint8_t> serializeRoundInput(const RoundInput& input);
-RoundInput deserializeRoundInput(const std::vector<uint8_t>& bytes, size_t patchCount);
+// `shooterCount`: the mesh's shooter groups, which the shooters must be among.
+RoundInput deserializeRoundInput(const std::vector<uint8_t>& bytes, size_t shooterCount);
 std::vector<uint8_t> serializeRoundPartial(const RoundPartial& partial);
 // Checks key, round and part against what the master expects, and every count.
 RoundPartial deserializeRoundPartial(const std::vector<uint8_t>& bytes, const RoundInput& input,

@@ -10,15 +10,16 @@ namespace tessera::radiosity {
 RoundDelta shootRound(const PatchMesh& mesh, const FormFactorRows& rows,
                       const RadiosityState& state, const std::vector<int>& shooters) {
   // One part covering the whole round: the same fixed-point sums as any split of it.
-  const RoundInput input = makeRoundInput(0, 0, state, shooters);
+  const RoundInput input = makeRoundInput(mesh, 0, 0, state, shooters);
   return mergePartials(input, {shootPartial(mesh, rows, input, 0, 1)}, mesh.patches.size());
 }
 
-void applyRound(RadiosityState& state, const RoundDelta& delta) {
-  for (int s : delta.shooters) {
-    state.unshot[s] = RgbD(0.0);
-    state.unshotEmission[s] = RgbD(0.0);
-  }
+void applyRound(const PatchMesh& mesh, RadiosityState& state, const RoundDelta& delta) {
+  for (int s : delta.shooters)
+    for (const uint32_t* m = mesh.shooters.begin(s); m != mesh.shooters.end(s); ++m) {
+      state.unshot[*m] = RgbD(0.0);
+      state.unshotEmission[*m] = RgbD(0.0);
+    }
   for (size_t j = 0; j < delta.received.size(); ++j) {
     state.radiosity[j] += delta.received[j];
     state.unshot[j] += delta.received[j];
@@ -28,9 +29,11 @@ void applyRound(RadiosityState& state, const RoundDelta& delta) {
 
 std::vector<int> chooseShooters(const PatchMesh& mesh, const RadiosityState& state, int count) {
   std::vector<std::pair<double, int>> candidates;
-  for (size_t i = 0; i < mesh.patches.size(); ++i) {
-    const double power = channelSum(state.unshot[i]) * mesh.patches[i].area;
-    if (power > 0.0) candidates.emplace_back(power, static_cast<int>(i));
+  for (size_t g = 0; g < mesh.shooters.size(); ++g) {
+    double power = 0.0;
+    for (const uint32_t* m = mesh.shooters.begin(g); m != mesh.shooters.end(g); ++m)
+      power += channelSum(state.unshot[*m]) * mesh.patches[*m].area;
+    if (power > 0.0) candidates.emplace_back(power, static_cast<int>(g));
   }
   const size_t k = std::min(candidates.size(), static_cast<size_t>(std::max(count, 0)));
   auto larger = [](const auto& a, const auto& b) {

@@ -56,6 +56,11 @@ uint64_t solutionKey(const std::vector<RadiositySurface>& surfaces, const Radios
     for (int c = 0; c < 3; ++c) h.f64(surface.emission[c]);
     h.u64(surface.twoSided ? 1 : 0);
   }
+  // Appended only when grouped, so keys of ungrouped solves are unchanged.
+  if (s.shooterGroup != 1) {
+    h.u64(0x67726f7570);  // "group"
+    h.u64(static_cast<uint64_t>(s.shooterGroup));
+  }
   // Appended only when present, so keys of scenes without point lights are unchanged.
   if (!pointLights.empty()) {
     h.u64(pointLights.size());

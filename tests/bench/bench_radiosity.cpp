@@ -135,14 +135,14 @@ void BM_ShotCost(benchmark::State& state) {
   const PatchMesh mesh = buildPatchMesh(cornellBox(), s.patchSize, s.maxPatches);
   const PatchScene scene(mesh);
   const auto calculator = makeFormFactorCalculator(scene, s);
-  const FormFactorRows rows(*calculator, mesh.patches.size(), 0);
+  const FormFactorRows rows(*calculator, mesh.shooters.size(), mesh.patches.size(), 0);
   RadiosityState radiosity = RadiosityState::initial(mesh);
   int64_t shots = 0;
   const uint64_t raysBefore = scene.raysTraced();
   for (auto _ : state) {
     const auto shooters = chooseShooters(mesh, radiosity, 1);
     if (shooters.empty()) break;
-    applyRound(radiosity, shootRound(mesh, rows, radiosity, shooters));
+    applyRound(mesh, radiosity, shootRound(mesh, rows, radiosity, shooters));
     ++shots;
   }
   state.counters["patches"] = static_cast<double>(mesh.patches.size());

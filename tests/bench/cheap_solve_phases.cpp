@@ -61,15 +61,16 @@ int main(int argc, char** argv) {
     const uint64_t key = radiosity::solutionKey(input.surfaces, settings, input.pointLights);
     const double tKey = msSince(t);
     t = Clock::now();
-    const auto mesh =
-        radiosity::buildPatchMesh(input.surfaces, settings.patchSize, settings.maxPatches);
+    const auto mesh = radiosity::buildPatchMesh(input.surfaces, settings.patchSize,
+                                                settings.maxPatches, settings.shooterGroup);
     const double tMesh = msSince(t);
     t = Clock::now();
     const radiosity::PatchScene patchScene(mesh);
     const double tScene = msSince(t);
     t = Clock::now();
     const auto calculator = radiosity::makeFormFactorCalculator(patchScene, settings);
-    const radiosity::FormFactorRows rows(*calculator, mesh.patches.size(), settings.rowCacheBytes);
+    const radiosity::FormFactorRows rows(*calculator, mesh.shooters.size(), mesh.patches.size(),
+                                         settings.rowCacheBytes);
     auto initial = radiosity::RadiosityState::initial(
         mesh, radiosity::pointLightIrradiance(patchScene, input.pointLights));
     const double tInitial = msSince(t);
@@ -85,10 +86,11 @@ int main(int argc, char** argv) {
     radiosity::solveRadiosity(input.surfaces, input.pointLights, settings);
     std::printf(
         "phases (ms): input %.1f, key %.1f, mesh %.1f, patch scene %.1f, initial %.1f, "
-        "progressive %.1f, solution %.1f; whole solve %.1f wall, %.1f cpu; %zu patches, %lld "
+        "progressive %.1f, solution %.1f; whole solve %.1f wall, %.1f cpu; %zu patches, %zu "
+        "shooters, %lld "
         "shots in %lld rounds, %llu rows, %llu rays\n",
         tInput, tKey, tMesh, tScene, tInitial, tSolve, tSolution, msSince(t), cpuMs() - cpu,
-        mesh.patches.size(), static_cast<long long>(report.shots),
+        mesh.patches.size(), mesh.shooters.size(), static_cast<long long>(report.shots),
         static_cast<long long>(report.rounds), static_cast<unsigned long long>(report.rowsComputed),
         static_cast<unsigned long long>(patchScene.raysTraced()));
   }
@@ -96,16 +98,17 @@ int main(int argc, char** argv) {
   const RadiosityInput input = radiosityInput(*build);
   const auto settings =
       radiositySettingsFor(scene.render().radiosity(), plan.cheapRadiosity, input);
-  const auto mesh =
-      radiosity::buildPatchMesh(input.surfaces, settings.patchSize, settings.maxPatches);
+  const auto mesh = radiosity::buildPatchMesh(input.surfaces, settings.patchSize,
+                                              settings.maxPatches, settings.shooterGroup);
   const radiosity::PatchScene patchScene(mesh);
   const auto calculator = radiosity::makeFormFactorCalculator(patchScene, settings);
-  const radiosity::FormFactorRows rows(*calculator, mesh.patches.size(), settings.rowCacheBytes);
+  const radiosity::FormFactorRows rows(*calculator, mesh.shooters.size(), mesh.patches.size(),
+                                       settings.rowCacheBytes);
   radiosity::ProgressiveRounds solve(
       mesh, settings,
       radiosity::RadiosityState::initial(
           mesh, radiosity::pointLightIrradiance(patchScene, input.pointLights)));
-  std::vector<double> power(mesh.patches.size(), 0.0);
+  std::vector<double> power(mesh.shooters.size(), 0.0);
   uint64_t contributions = 0;
   while (!solve.done()) {
     const auto shooters = solve.nextShooters();

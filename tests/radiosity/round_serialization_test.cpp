@@ -19,9 +19,11 @@ TEST(RoundSerialization, RemoteRoundEqualsLocalRound) {
   s.hemicubeResolution = 32;
   const auto room = cornellLikeRoom();
   PatchedScene scene(room, s);
-  const FormFactorRows rows(*scene.calculator, scene.mesh.patches.size(), s.rowCacheBytes);
+  const FormFactorRows rows(*scene.calculator, scene.mesh.shooters.size(),
+                            scene.mesh.patches.size(), s.rowCacheBytes);
   RadiosityState state = RadiosityState::initial(scene.mesh);
-  applyRound(state, shootRound(scene.mesh, rows, state, chooseShooters(scene.mesh, state, 2)));
+  applyRound(scene.mesh, state,
+             shootRound(scene.mesh, rows, state, chooseShooters(scene.mesh, state, 2)));
 
   RoundTask task{solutionKey(room, s), state, chooseShooters(scene.mesh, state, 3)};
   const RoundDelta local = shootRound(scene.mesh, rows, state, task.shooters);

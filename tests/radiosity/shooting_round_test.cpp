@@ -36,7 +36,8 @@ void expectShotsConserveEnergy(const std::vector<RadiositySurface>& surfaces, bo
   RadiositySettings s = roomSettings();
   s.method = method;
   PatchedScene scene(surfaces, s);
-  const FormFactorRows rows(*scene.calculator, scene.mesh.patches.size(), s.rowCacheBytes);
+  const FormFactorRows rows(*scene.calculator, scene.mesh.shooters.size(),
+                            scene.mesh.patches.size(), s.rowCacheBytes);
   RadiosityState state = RadiosityState::initial(scene.mesh);
   double emitted = emittedPower(scene.mesh), escapedTotal = 0.0, absorbedTotal = 0.0;
   for (int round = 0; round < 40; ++round) {
@@ -54,7 +55,7 @@ void expectShotsConserveEnergy(const std::vector<RadiositySurface>& surfaces, bo
         absorbedTotal += e.incident[c] - e.reflected[c];
       }
     }
-    applyRound(state, delta);
+    applyRound(scene.mesh, state, delta);
   }
   // Over the whole run: emitted = absorbed + escaped + still unshot.
   EXPECT_NEAR(emitted, absorbedTotal + escapedTotal + unshotPower(scene.mesh, state),
@@ -75,9 +76,11 @@ TEST(ShootingRound, ConservesEnergyInAClosedBox) {
 TEST(ShootingRound, IsAPureFunctionOfStateAndShooters) {
   const RadiositySettings s = roomSettings();
   PatchedScene scene(cornellLikeRoom(), s);
-  const FormFactorRows rows(*scene.calculator, scene.mesh.patches.size(), 0);  // no cache
+  const FormFactorRows rows(*scene.calculator, scene.mesh.shooters.size(),
+                            scene.mesh.patches.size(), 0);  // no cache
   RadiosityState state = RadiosityState::initial(scene.mesh);
-  applyRound(state, shootRound(scene.mesh, rows, state, chooseShooters(scene.mesh, state, 4)));
+  applyRound(scene.mesh, state,
+             shootRound(scene.mesh, rows, state, chooseShooters(scene.mesh, state, 4)));
   const RadiosityState before = state;
   const auto shooters = chooseShooters(scene.mesh, state, 5);
   const RoundDelta a = shootRound(scene.mesh, rows, state, shooters);
@@ -87,7 +90,7 @@ TEST(ShootingRound, IsAPureFunctionOfStateAndShooters) {
   EXPECT_EQ(0, std::memcmp(state.radiosity.data(), before.radiosity.data(),
                            state.radiosity.size() * sizeof(RgbD)));
   // A round of several shooters is the exact (fixed-point) sum of its parts.
-  const RoundInput input = makeRoundInput(0, 0, state, shooters);
+  const RoundInput input = makeRoundInput(scene.mesh, 0, 0, state, shooters);
   std::vector<RoundPartial> parts;
   for (uint32_t k = 0; k < 4; ++k) parts.push_back(shootPartial(scene.mesh, rows, input, k, 4));
   const RoundDelta summed = mergePartials(input, parts, scene.mesh.patches.size());
@@ -97,7 +100,8 @@ TEST(ShootingRound, IsAPureFunctionOfStateAndShooters) {
 
 TEST(ShootingRound, RefusesBadShooters) {
   PatchedScene scene(cornellLikeRoom(), roomSettings());
-  const FormFactorRows rows(*scene.calculator, scene.mesh.patches.size(), 0);
+  const FormFactorRows rows(*scene.calculator, scene.mesh.shooters.size(),
+                            scene.mesh.patches.size(), 0);
   const RadiosityState state = RadiosityState::initial(scene.mesh);
   EXPECT_THROW(shootRound(scene.mesh, rows, state, {0, 0}), RadiosityError);
   EXPECT_THROW(shootRound(scene.mesh, rows, state, {-1}), RadiosityError);

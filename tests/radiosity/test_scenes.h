@@ -93,7 +93,7 @@ struct PatchedScene {
   std::unique_ptr<FormFactorCalculator> calculator;
 
   PatchedScene(const std::vector<RadiositySurface>& surfaces, const RadiositySettings& settings) {
-    mesh = buildPatchMesh(surfaces, settings.patchSize, settings.maxPatches);
+    mesh = buildPatchMesh(surfaces, settings.patchSize, settings.maxPatches, settings.shooterGroup);
     scene = std::make_unique<PatchScene>(mesh);
     calculator = makeFormFactorCalculator(*scene, settings);
   }

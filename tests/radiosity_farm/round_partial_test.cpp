@@ -44,13 +44,16 @@ struct Box {
   std::unique_ptr<PatchScene> scene;
   std::unique_ptr<FormFactorCalculator> calculator;
   std::unique_ptr<FormFactorRows> rows;
-  Box() {
+  // `group`: shooter groups of group x group patch cells (1: every patch shoots).
+  explicit Box(int group = 1) {
     settings.patchSize = 0.25;
     settings.hemicubeResolution = 32;
-    mesh = buildPatchMesh(box(), settings.patchSize, settings.maxPatches);
+    settings.shooterGroup = group;
+    mesh = buildPatchMesh(box(), settings.patchSize, settings.maxPatches, group);
     scene = std::make_unique<PatchScene>(mesh);
     calculator = makeFormFactorCalculator(*scene, settings);
-    rows = std::make_unique<FormFactorRows>(*calculator, mesh.patches.size(), size_t{64} << 20);
+    rows = std::make_unique<FormFactorRows>(*calculator, mesh.shooters.size(), mesh.patches.size(),
+                                            size_t{64} << 20);
   }
 };
 
@@ -68,13 +71,14 @@ std::vector<uint8_t> energyBytes(const RoundDelta& d) {
   return bytes;
 }
 
-TEST(RoundPartial, AnySplitInAnyOrderGivesTheBitsOfTheWholeRound) {
-  Box b;
+void expectAnySplitGivesTheBitsOfTheWholeRound(int group) {
+  Box b(group);
   RadiosityState state = RadiosityState::initial(b.mesh);
   // Two rounds in, so that many patches carry unshot light of different magnitudes.
   for (int round = 0; round < 2; ++round)
-    applyRound(state, shootRound(b.mesh, *b.rows, state, chooseShooters(b.mesh, state, 24)));
-  const RoundInput input = makeRoundInput(7, 2, state, chooseShooters(b.mesh, state, 24));
+    applyRound(b.mesh, state,
+               shootRound(b.mesh, *b.rows, state, chooseShooters(b.mesh, state, 24)));
+  const RoundInput input = makeRoundInput(b.mesh, 7, 2, state, chooseShooters(b.mesh, state, 24));
   ASSERT_EQ(input.shooters.size(), 24u);
   const RoundDelta wholeDelta = shootRound(b.mesh, *b.rows, state, input.shooters);
   const auto whole = deltaBytes(wholeDelta);
@@ -97,12 +101,24 @@ TEST(RoundPartial, AnySplitInAnyOrderGivesTheBitsOfTheWholeRound) {
   }
 }
 
+TEST(RoundPartial, AnySplitInAnyOrderGivesTheBitsOfTheWholeRound) {
+  expectAnySplitGivesTheBitsOfTheWholeRound(1);
+}
+
+// Grouped shooters (2 x 2 cells: a quarter as many shooters, the light's patches alone) travel
+// as group ids and merge the same way.
+TEST(RoundPartial, AnySplitOfAGroupedRoundGivesTheBitsOfTheWholeRound) {
+  const Box grouped(2);
+  ASSERT_LT(grouped.mesh.shooters.size(), grouped.mesh.patches.size() / 2);
+  expectAnySplitGivesTheBitsOfTheWholeRound(2);
+}
+
 TEST(RoundPartial, APatchIsInTheSamePartOfASplitInEveryRound) {
   Box b;
   RadiosityState state = RadiosityState::initial(b.mesh);
-  const RoundInput first = makeRoundInput(7, 0, state, chooseShooters(b.mesh, state, 12));
-  applyRound(state, shootRound(b.mesh, *b.rows, state, first.shooters));
-  const RoundInput second = makeRoundInput(7, 1, state, chooseShooters(b.mesh, state, 12));
+  const RoundInput first = makeRoundInput(b.mesh, 7, 0, state, chooseShooters(b.mesh, state, 12));
+  applyRound(b.mesh, state, shootRound(b.mesh, *b.rows, state, first.shooters));
+  const RoundInput second = makeRoundInput(b.mesh, 7, 1, state, chooseShooters(b.mesh, state, 12));
   for (const RoundInput* input : {&first, &second})
     for (uint32_t part = 0; part < 3; ++part)
       for (uint32_t k : partShooters(*input, part, 3))
@@ -118,7 +134,7 @@ TEST(RoundPartial, PlainDoubleSumsWouldDependOnTheSplit) {
 TEST(RoundPartial, MergeRefusesMissingRepeatedAndForeignParts) {
   Box b;
   const RadiosityState state = RadiosityState::initial(b.mesh);
-  const RoundInput input = makeRoundInput(7, 0, state, chooseShooters(b.mesh, state, 4));
+  const RoundInput input = makeRoundInput(b.mesh, 7, 0, state, chooseShooters(b.mesh, state, 4));
   ASSERT_GE(input.shooters.size(), 2u);
   const size_t patches = b.mesh.patches.size();
   const auto first = shootPartial(b.mesh, *b.rows, input, 0, 2);
@@ -146,8 +162,8 @@ TEST(RoundPartial, MergeRefusesMissingRepeatedAndForeignParts) {
 TEST(RoundPartial, InputAndProgressSurviveTheirBytes) {
   Box b;
   RadiosityState state = RadiosityState::initial(b.mesh);
-  applyRound(state, shootRound(b.mesh, *b.rows, state, chooseShooters(b.mesh, state, 8)));
-  const RoundInput input = makeRoundInput(9, 1, state, chooseShooters(b.mesh, state, 8));
+  applyRound(b.mesh, state, shootRound(b.mesh, *b.rows, state, chooseShooters(b.mesh, state, 8)));
+  const RoundInput input = makeRoundInput(b.mesh, 9, 1, state, chooseShooters(b.mesh, state, 8));
   const RoundInput back = deserializeRoundInput(serializeRoundInput(input), b.mesh.patches.size());
   EXPECT_EQ(back.shooters, input.shooters);
   EXPECT_EQ(back.exponent(), input.exponent());
@@ -214,8 +230,10 @@ TEST(RoundPartial, APreparedSolveSurvivesItsBytesAndDamageIsRefused) {
   // Round 0 from the shipped mesh is round 0 from the original, bit for bit.
   const RadiosityState here = RadiosityState::initial(b.mesh, prepared.pointIrradiance);
   const RadiosityState there = RadiosityState::initial(back.mesh, back.pointIrradiance);
-  EXPECT_EQ(serializeRoundInput(makeRoundInput(1, 0, here, chooseShooters(b.mesh, here, 8))),
-            serializeRoundInput(makeRoundInput(1, 0, there, chooseShooters(back.mesh, there, 8))));
+  EXPECT_EQ(
+      serializeRoundInput(makeRoundInput(b.mesh, 1, 0, here, chooseShooters(b.mesh, here, 8))),
+      serializeRoundInput(
+          makeRoundInput(back.mesh, 1, 0, there, chooseShooters(back.mesh, there, 8))));
   EXPECT_EQ(back.mesh.layout.size(), b.mesh.layout.size());
   EXPECT_EQ(back.mesh.vertexPositions, b.mesh.vertexPositions);
   EXPECT_FALSE(deserializePreparedSolve(serializePreparedSolve({})).needed);
@@ -234,6 +252,27 @@ TEST(RoundPartial, APreparedSolveSurvivesItsBytesAndDamageIsRefused) {
   broken = prepared;
   broken.mesh.patches[0].reflectivity = Imath::C3f(1.5f, 0, 0);
   EXPECT_THROW(deserializePreparedSolve(serializePreparedSolve(broken)), RadiosityError);
+}
+
+// The master groups the shooters of the mesh it was sent as the worker grouped its own: the
+// same groups, so the same round inputs.
+TEST(RoundPartial, APreparedGroupedSolveHasTheWorkersGroups) {
+  const Box b(2);
+  PreparedSolve prepared;
+  prepared.needed = true;
+  prepared.key = 0x1234;
+  prepared.settings = b.settings;
+  prepared.mesh = b.mesh;
+  const PreparedSolve back = deserializePreparedSolve(serializePreparedSolve(prepared));
+  EXPECT_EQ(back.settings.shooterGroup, 2);
+  EXPECT_EQ(back.mesh.shooters.members, b.mesh.shooters.members);
+  EXPECT_EQ(back.mesh.shooters.groupOf, b.mesh.shooters.groupOf);
+  RadiosityState state = RadiosityState::initial(b.mesh);
+  applyRound(b.mesh, state, shootRound(b.mesh, *b.rows, state, chooseShooters(b.mesh, state, 4)));
+  EXPECT_EQ(
+      serializeRoundInput(makeRoundInput(b.mesh, 1, 1, state, chooseShooters(b.mesh, state, 8))),
+      serializeRoundInput(
+          makeRoundInput(back.mesh, 1, 1, state, chooseShooters(back.mesh, state, 8))));
 }
 
 }  // namespace

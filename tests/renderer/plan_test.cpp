@@ -4,6 +4,9 @@
 
 #include "renderer/frame_renderer.h"
 #include "renderer/prepared_frame.h"
+#include "renderer/radiosity/radiosity_error.h"
+#include "renderer/radiosity/radiosity_settings_proto.h"
+#include "renderer/radiosity_bridge.h"
 #include "renderer/tile_renderer.h"
 #include "tests/support/scene_builders.h"
 
@@ -121,6 +124,37 @@ TEST(Plan, RadiosityOnlyWhereDiffuseSurfacesAndAreaEmittersMeet) {
     EXPECT_EQ(f->plan().integrator, IntegratorKind::kDistributed);
     EXPECT_EQ(f->radiosity(), nullptr);
   }
+}
+
+// shooter_group (grouped shooters) is off unless the scene sets it, for an explicit solve and for
+// the cheap hybrid alike; a bad value is refused by name; the plan's estimate counts a row and
+// shots per group, not per patch.
+TEST(Plan, ShooterGroupsAreTheScenesChoiceAndThePlanCountsThem) {
+  v1::RadiositySettings proto;
+  EXPECT_EQ(radiosity::fromProto(proto).shooterGroup, 1);
+  EXPECT_EQ(radiositySettingsFor(proto, true, RadiosityInput{}).shooterGroup, kHybridShooterGroup);
+  proto.set_shooter_group(4);
+  EXPECT_EQ(radiosity::fromProto(proto).shooterGroup, 4);
+  EXPECT_EQ(radiositySettingsFor(proto, true, RadiosityInput{}).shooterGroup, 4);
+  proto.set_shooter_group(3);
+  try {
+    radiosity::fromProto(proto);
+    ADD_FAILURE() << "shooter_group 3 was accepted";
+  } catch (const radiosity::RadiosityError& e) {
+    EXPECT_NE(std::string(e.what()).find("shooter_group"), std::string::npos) << e.what();
+  }
+  v1::Scene s = baseScene();
+  s.mutable_render()->set_integrator(v1::INTEGRATOR_AUTO);
+  const SceneGeometry geometry = buildSceneGeometry(s, ".", 0.0, 0.0);
+  auto estimate = [&](int group) {
+    if (group > 0) s.mutable_render()->mutable_radiosity()->set_shooter_group(group);
+    for (const auto& n : planFrame(s, 0, summarizeGeometry(s, geometry)).notes)
+      if (n.rfind("radiosity:", 0) == 0) return n;
+    return std::string();
+  };
+  const std::string ungrouped = estimate(0), grouped = estimate(2);
+  EXPECT_EQ(ungrouped.find("groups"), std::string::npos) << ungrouped;
+  EXPECT_NE(grouped.find("groups of 2 x 2"), std::string::npos) << grouped;
 }
 
 TEST(Plan, PlanningEstimatesTheRadiositySolveWithoutSolvingIt) {

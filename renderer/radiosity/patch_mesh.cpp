@@ -10,6 +10,7 @@
 #include <string>
 #include <tuple>
 
+#include "renderer/radiosity/patch_exposure.h"
 #include "renderer/radiosity/radiosity_error.h"
 
 namespace tessera::radiosity {
@@ -268,6 +269,8 @@ PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double p
       }
     }
   }
+  // Exposure first: a group's centre and power come from its members' exposed areas.
+  applyPatchExposure(mesh);
   mesh.shooters = groupShooters(mesh, shooterGroup);
   return mesh;
 }

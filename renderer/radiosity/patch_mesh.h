@@ -78,7 +78,9 @@ inline int gridPatchOffset(int n, int i, int j, bool down) {
 // Throws RadiosityError naming the surface and triangle for bad indices, non-finite positions,
 // reflectivity outside [0, 1), negative or non-finite emission, or too many patches.
 // `patchSize` 0 means 1/16 of the bounding-box diagonal. `shooterGroup` is the side of the
-// shooter groups in grid cells (groupShooters).
+// shooter groups in grid cells (groupShooters). Patch areas and centres are those of the
+// patches' exposed parts (patch_exposure.h): a patch partly inside a closed object counts only
+// its free part.
 PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double patchSize,
                          int64_t maxPatches, int shooterGroup = 1);
 

@@ -30,7 +30,7 @@ class Fnv1a {
 uint64_t solutionKey(const std::vector<RadiositySurface>& surfaces, const RadiositySettings& s,
                      const std::vector<RadiosityPointLight>& pointLights) {
   Fnv1a h;
-  h.u64(1);  // version of this key's layout
+  h.u64(2);  // version of this key's layout and of the meshing (2: exposed patch areas)
   h.f64(s.patchSize);
   h.u64(static_cast<uint64_t>(s.method));
   h.u64(static_cast<uint64_t>(s.hemicubeResolution));

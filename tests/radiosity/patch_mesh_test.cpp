@@ -37,7 +37,11 @@ TEST(PatchMesh, AreasAddUpAndPatchesAreSmallEnough) {
       EXPECT_LE(e.length(), 0.1 * (1.0 + 1e-5));
     }
   }
-  for (int s = 0; s < 5; ++s) EXPECT_NEAR(area[s], 1.0, 1e-5);
+  for (int s : {0, 2, 3, 4}) EXPECT_NEAR(area[s], 1.0, 1e-5);
+  // The ceiling counts only its exposed part (patch_exposure.h): the light, a one-sided 0.3 x 0.3
+  // panel 1 mm below it, hides what is above it less a band of 1 mm / tan 5 degrees along its
+  // edge that grazing rays still reach.
+  EXPECT_NEAR(area[1], 1.0 - 0.09 + 1.2 * 0.001 / 0.08748866, 0.004);
   EXPECT_NEAR(area[5], 0.09, 1e-6);
 }
 

@@ -1,0 +1,110 @@
+#include "renderer/radiosity/patch_exposure.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "renderer/radiosity/patch_scene.h"
+
+namespace tessera::radiosity {
+
+namespace {
+
+// A unit tangent of the patch plane, from the patch's first edge.
+Imath::V3f tangentOf(const PatchMesh& mesh, const Patch& patch) {
+  Imath::V3f edge =
+      mesh.vertexPositions[patch.vertices[1]] - mesh.vertexPositions[patch.vertices[0]];
+  edge -= patch.normal * edge.dot(patch.normal);
+  if (!(edge.length() > 0.0f)) {
+    edge = std::abs(patch.normal.x) < 0.9f ? Imath::V3f(1, 0, 0) : Imath::V3f(0, 1, 0);
+    edge -= patch.normal * edge.dot(patch.normal);
+  }
+  return edge.normalized();
+}
+
+struct Exposure {
+  double fraction = 1.0;
+  Imath::V3f centre;
+};
+
+Exposure exposureOf(const PatchScene& scene, const Patch& patch, int n) {
+  const PatchMesh& mesh = scene.mesh();
+  const Imath::V3d a(mesh.vertexPositions[patch.vertices[0]]);
+  const Imath::V3d b(mesh.vertexPositions[patch.vertices[1]]);
+  const Imath::V3d c(mesh.vertexPositions[patch.vertices[2]]);
+  const Imath::V3f t = tangentOf(mesh, patch);
+  // As the hemicube's rays: a near distance relative to the patch size, at any scene scale.
+  const float tNear = static_cast<float>(1e-4 * std::sqrt(patch.area));
+  int free = 0, total = 0;
+  Imath::V3d freeSum(0.0, 0.0, 0.0);
+  auto sample = [&](double u, double v) {
+    const Imath::V3d q = a + (b - a) * (u / n) + (c - a) * (v / n);
+    const Imath::V3f p(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z));
+    ++total;
+    if (!enclosedPoint(scene, p, patch.normal, t, tNear)) {
+      ++free;
+      freeSum += q;
+    }
+  };
+  // Centroids of the n x n similar sub-triangles: each point stands for an equal area.
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i + j < n; ++i) {
+      sample(i + 1.0 / 3.0, j + 1.0 / 3.0);
+      if (i + j < n - 1) sample(i + 2.0 / 3.0, j + 2.0 / 3.0);
+    }
+  Exposure e;
+  e.centre = patch.centre;
+  if (free == total) return e;
+  e.fraction = std::max(0.5, static_cast<double>(free)) / total;
+  if (free > 0)
+    e.centre =
+        Imath::V3f(static_cast<float>(freeSum.x / free), static_cast<float>(freeSum.y / free),
+                   static_cast<float>(freeSum.z / free));
+  return e;
+}
+
+}  // namespace
+
+bool enclosedPoint(const PatchScene& scene, const Imath::V3f& p, const Imath::V3f& n,
+                   const Imath::V3f& t, float tNear) {
+  if (scene.firstHit(p, n, tNear) != PatchScene::kBackOfOneSided) return false;
+  // Eight nearly grazing rays, 85 degrees from the normal, 45 degrees apart around it.
+  const Imath::V3f s = n.cross(t);
+  const float cosTilt = 0.08715574f, sinTilt = 0.9961947f, h = 0.70710678f;
+  const float around[8][2] = {{1, 0}, {h, h}, {0, 1}, {-h, h}, {-1, 0}, {-h, -h}, {0, -1}, {h, -h}};
+  for (const auto& a : around) {
+    const Imath::V3f d = n * cosTilt + (t * a[0] + s * a[1]) * sinTilt;
+    if (scene.firstHit(p, d, tNear) != PatchScene::kBackOfOneSided) return false;
+  }
+  return true;
+}
+
+void applyPatchExposure(PatchMesh& mesh, int samplesPerSide) {
+  if (mesh.patches.empty()) return;
+  const int n = std::max(1, samplesPerSide);
+  std::vector<Exposure> exposure(mesh.patches.size());
+  {
+    const PatchScene scene(mesh);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.patches.size(), 16),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        for (size_t i = range.begin(); i != range.end(); ++i) {
+                          exposure[i] = exposureOf(scene, mesh.patches[i], n);
+                          // An edge crosses the patch: its free share sets B = power / area,
+                          // so resolve it 4x finer (a sampling error of 1/32 would be 20% of a
+                          // patch 15% free).
+                          if (exposure[i].fraction < 1.0)
+                            exposure[i] = exposureOf(scene, mesh.patches[i], 2 * n);
+                        }
+                      });
+  }
+  for (size_t i = 0; i < mesh.patches.size(); ++i) {
+    if (exposure[i].fraction >= 1.0) continue;
+    mesh.patches[i].area *= exposure[i].fraction;
+    mesh.patches[i].centre = exposure[i].centre;
+  }
+}
+
+}  // namespace tessera::radiosity

@@ -96,7 +96,8 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, CameraRayBatch
     }
     index += batch.size();
     traced += batch.size();
-    if (target < maxSamples && r.count > 1) {  // the run ended at `target`
+    // Only where the samples reached `target`: a run is at most a packet, so it can end before.
+    if (index == target && target < maxSamples && r.count > 1) {
       // Adaptive subdivision: the standard error of the luminance relative to its mean.
       double n = r.count;
       double mean = 0, var = 0;

@@ -23,7 +23,8 @@ namespace {
 
 // Bumped when meshing or the prepared bytes change, so a stored preparation of an older build
 // is not reused.
-constexpr std::string_view kFarmSolveKeyVersion = "tessera farm radiosity solve 2";
+constexpr std::string_view kFarmSolveKeyVersion =
+    "tessera farm radiosity solve 3";  // 3: exposed patch areas
 
 // Integrators that take no solution: known from the scene alone.
 bool integratorTakesSolution(const v1::Scene& scene) {

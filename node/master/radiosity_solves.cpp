@@ -271,7 +271,8 @@ void RadiositySolves::begin(Solve& s) {
     return;
   }
   s.inputHash = last->inputHash;
-  s.input = radiosity::deserializeRoundInput(toVector(readBlob(s.inputHash)), n);
+  s.input = radiosity::deserializeRoundInput(toVector(readBlob(s.inputHash)),
+                                             s.problem.mesh.shooters.size());
   publish(s, s.inputHash);
   for (const scheduler::Task& task :
        scheduler_.tasksOfKind(s.job.id, scheduler::TaskKind::Radiosity)) {

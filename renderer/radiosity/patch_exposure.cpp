@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "renderer/radiosity/patch_scene.h"
@@ -36,18 +37,21 @@ Exposure exposureOf(const PatchScene& scene, const Patch& patch, int n) {
   const Imath::V3d b(mesh.vertexPositions[patch.vertices[1]]);
   const Imath::V3d c(mesh.vertexPositions[patch.vertices[2]]);
   const Imath::V3f t = tangentOf(mesh, patch);
-  // As the hemicube's rays: a near distance relative to the patch size, at any scene scale.
-  const float tNear = static_cast<float>(1e-4 * std::sqrt(patch.area));
-  int free = 0, total = 0;
-  Imath::V3d freeSum(0.0, 0.0, 0.0);
+  // As the hemicube's rays, a near distance relative to the patch size, at any scene scale; and
+  // at least a few float steps of the coordinates, which a sample rounded to float can sit below
+  // a tilted plane by (its own triangle's back would otherwise enclose it).
+  const double extent =
+      std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z), std::abs(b.x), std::abs(b.y),
+                std::abs(b.z), std::abs(c.x), std::abs(c.y), std::abs(c.z)});
+  const float tNear = static_cast<float>(
+      std::max(1e-4 * std::sqrt(geometricArea(mesh, patch)), 64.0 * 1.2e-7 * extent));
+  int total = 0;
+  std::vector<Imath::V3f> freePoints;
   auto sample = [&](double u, double v) {
     const Imath::V3d q = a + (b - a) * (u / n) + (c - a) * (v / n);
     const Imath::V3f p(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z));
     ++total;
-    if (!enclosedPoint(scene, p, patch.normal, t, tNear)) {
-      ++free;
-      freeSum += q;
-    }
+    if (!enclosedPoint(scene, p, patch.normal, t, tNear)) freePoints.push_back(p);
   };
   // Centroids of the n x n similar sub-triangles: each point stands for an equal area.
   for (int j = 0; j < n; ++j)
@@ -57,12 +61,23 @@ Exposure exposureOf(const PatchScene& scene, const Patch& patch, int n) {
     }
   Exposure e;
   e.centre = patch.centre;
+  const int free = static_cast<int>(freePoints.size());
   if (free == total) return e;
   e.fraction = std::max(0.5, static_cast<double>(free)) / total;
-  if (free > 0)
-    e.centre =
-        Imath::V3f(static_cast<float>(freeSum.x / free), static_cast<float>(freeSum.y / free),
-                   static_cast<float>(freeSum.z / free));
+  if (free == 0) return e;
+  // The free sample nearest the free points' mean: the mean itself can fall inside the object
+  // when the free part surrounds it (a table leg standing in the middle of a patch).
+  Imath::V3d mean(0.0, 0.0, 0.0);
+  for (const Imath::V3f& p : freePoints) mean += Imath::V3d(p);
+  mean /= static_cast<double>(free);
+  double best = std::numeric_limits<double>::infinity();
+  for (const Imath::V3f& p : freePoints) {
+    const double d = (Imath::V3d(p) - mean).length2();
+    if (d < best) {
+      best = d;
+      e.centre = p;
+    }
+  }
   return e;
 }
 

@@ -30,7 +30,8 @@ bool enclosedPoint(const PatchScene& scene, const Imath::V3f& p, const Imath::V3
                    const Imath::V3f& t, float tNear);
 
 // Scales every patch's area by its share of free sample points (at least half a point's share,
-// so that an area stays positive) and moves its centre to the mean of its free points. Patches
+// so that an area stays positive) and moves its centre to the free point nearest the mean of
+// its free points (the mean may lie inside the object). Patches
 // with every point free keep their area and centre bit for bit. Deterministic: each patch is
 // decided by its own rays, in any thread order.
 void applyPatchExposure(PatchMesh& mesh, int samplesPerSide = kExposureSamplesPerSide);

@@ -66,6 +66,14 @@ struct PatchMesh {
   ShooterGroups shooters;
 };
 
+// The area of a patch's triangle, hidden part included (Patch::area is the exposed part's).
+inline double geometricArea(const PatchMesh& mesh, const Patch& patch) {
+  const Imath::V3d a(mesh.vertexPositions[patch.vertices[0]]);
+  const Imath::V3d b(mesh.vertexPositions[patch.vertices[1]]);
+  const Imath::V3d c(mesh.vertexPositions[patch.vertices[2]]);
+  return 0.5 * (b - a).cross(c - a).length();
+}
+
 // Number of patches of an n-division grid, and the offset of sub-triangle (i, j, down) in it.
 // Row j holds n - j upward and n - j - 1 downward triangles, interleaved up, down, up...
 inline int gridPatchCount(int n) {

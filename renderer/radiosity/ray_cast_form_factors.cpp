@@ -64,7 +64,8 @@ double RayCastFormFactors::pointToPiece(const Imath::V3d& x, const Imath::V3d& n
 double RayCastFormFactors::pointToPieces(const Imath::V3f& x, const Imath::V3f& normal,
                                          const Patch& source,
                                          const std::vector<Triangle>& pieces) const {
-  const double area = source.area / static_cast<double>(pieces.size());
+  // The pieces tile the whole triangle; where it is hidden the visibility rays say so.
+  const double area = geometricArea(scene_.mesh(), source) / static_cast<double>(pieces.size());
   double sum = 0.0;
   for (const Triangle& piece : pieces)
     sum += pointToPiece(Imath::V3d(x), Imath::V3d(normal), Imath::V3d(source.normal), piece, area,
@@ -118,10 +119,23 @@ void RayCastFormFactors::computeRow(int shooter, FormFactorRow& row) const {
                       for (size_t j = range.begin(); j != range.end(); ++j) {
                         if (static_cast<int>(j) == shooter) continue;
                         const Patch& receiver = mesh.patches[j];
+                        // A_j F_ji, the receiver's integral of the point-to-source factor, over
+                        // the shooter's exposed area (where the power it shoots comes from) is
+                        // the share of that power j receives. A partly hidden receiver (exposed
+                        // area below its triangle's, patch_exposure.h) is taken at its free
+                        // centre: its integral over the triangle rests on a few points, which
+                        // resolve neither side of the hidden part's edge.
+                        const double whole = geometricArea(mesh, receiver);
+                        if (receiver.area < whole) {
+                          values[j] =
+                              pointToPieces(receiver.centre, receiver.normal, source, pieces) *
+                              receiver.area / source.area;
+                          continue;
+                        }
                         const double toSource = receiverPieceToSource(
-                            gridTriangles(static_cast<int>(j), 1).front(), receiver.area,
-                            receiver.normal, source, sourceRadius, pieces, kMaxSplits);
-                        values[j] = toSource * receiver.area / source.area;
+                            gridTriangles(static_cast<int>(j), 1).front(), whole, receiver.normal,
+                            source, sourceRadius, pieces, kMaxSplits);
+                        values[j] = toSource * whole / source.area;
                       }
                     });
   row.toPatch.assign(mesh.patches.size(), 0.0f);

@@ -88,24 +88,44 @@ TEST(PatchExposure, ACentreUnderTheBoxMovesToTheFreePart) {
   const auto box = standingBox({0.3f, 0.0f, 0.2f}, {0.6f, 0.3f, 0.5f});
   scene.insert(scene.end(), box.begin(), box.end());
   const PatchMesh mesh = buildPatchMesh(scene, 1.0 / 4, 1 << 20);
-  int moved = 0;
+  int partial = 0;
   for (const Patch& p : mesh.patches) {
     if (p.surface != 0) continue;
+    const double whole = geometricArea(mesh, p);
     const bool under =
         p.centre.x > 0.3f && p.centre.x < 0.6f && p.centre.z > 0.2f && p.centre.z < 0.5f;
-    // A patch with any free part has its centre there, not under the box.
-    if (p.area > 0.5 * (1.0 / 16) / 16) {
+    if (p.area < 0.99 * whole && p.area > 0.5 * whole / 64) {
+      // Partly hidden: the centre (the hemicube's origin) is on the free part.
+      ++partial;
       EXPECT_FALSE(under) << p.centre;
     }
-    if (p.area < 0.99 * (1.0 / 32)) ++moved;
+    if (p.area >= whole) {
+      EXPECT_EQ(p.area, whole);
+    }
   }
-  EXPECT_GT(moved, 0);
+  EXPECT_GT(partial, 0);
+}
+
+// A leg standing in the middle of a patch: the free part surrounds it, so the mean of the free
+// points is inside the leg; the centre is a free point instead.
+TEST(PatchExposure, ACentreStaysOutOfALegInTheMiddleOfItsPatch) {
+  std::vector<RadiositySurface> scene = {floorQuad()};
+  // The floor's triangle x >= z holds (0.7, 0.3); a 6 cm leg there.
+  const auto leg = standingBox({0.64f, 0.0f, 0.24f}, {0.76f, 0.5f, 0.36f});
+  scene.insert(scene.end(), leg.begin(), leg.end());
+  const PatchMesh mesh = buildPatchMesh(scene, 2.0, 100);
+  for (const Patch& p : mesh.patches) {
+    if (p.surface != 0) continue;
+    const bool inLeg =
+        p.centre.x > 0.64f && p.centre.x < 0.76f && p.centre.z > 0.24f && p.centre.z < 0.36f;
+    EXPECT_FALSE(inLeg) << p.centre;
+  }
 }
 
 // Beside a thin closed slab (2 mm high) the floor gets the light it would get without the slab:
 // the slab blocks almost nothing, it only covers the floor. With whole patch areas, the patches
 // its edges cross came out up to half as bright, and their vertices darkened the free floor.
-TEST(PatchExposure, TheFloorBesideAThinSlabIsAsBrightAsWithoutIt) {
+void expectTheFloorBesideAThinSlabAsBrightAsWithoutIt(FormFactorMethod method) {
   RadiositySurface light =
       quad(Imath::V3f(-0.1f, 1.0f, -0.1f), X * 1.2f, Z * 1.2f, Imath::C3f(0.0f), Imath::C3f(10.0f));
   std::vector<RadiositySurface> bare = {floorQuad(), light};
@@ -116,6 +136,7 @@ TEST(PatchExposure, TheFloorBesideAThinSlabIsAsBrightAsWithoutIt) {
   settings.patchSize = 1.0 / 12;
   settings.hemicubeResolution = 48;
   settings.hemicubeOrigins = 1;
+  settings.method = method;
   const RadiositySolution without = solveRadiosity(bare, settings);
   const RadiositySolution with = solveRadiosity(slab, settings);
   // What is left: the Gouraud vertices under the slab, which only hidden patches share, are
@@ -136,6 +157,16 @@ TEST(PatchExposure, TheFloorBesideAThinSlabIsAsBrightAsWithoutIt) {
     std::printf("(%.2f, %.2f): B %.4f beside the slab, %.4f without it\n", p.x, p.z, b1, b0);
     EXPECT_NEAR(b1, b0, kTolerance * b0) << p;
   }
+}
+
+TEST(PatchExposure, TheFloorBesideAThinSlabIsAsBrightAsWithoutIt) {
+  expectTheFloorBesideAThinSlabAsBrightAsWithoutIt(FormFactorMethod::kHemicube);
+}
+
+// Ray-cast rows integrate over the whole receiver and source triangles (hidden points see
+// nothing); over the exposed areas they give the same free-part radiosity.
+TEST(PatchExposure, TheFloorBesideAThinSlabIsAsBrightAsWithoutItWithRayCastFormFactors) {
+  expectTheFloorBesideAThinSlabAsBrightAsWithoutIt(FormFactorMethod::kRayCast);
 }
 
 TEST(PatchExposure, EnclosedPointIsDecidedByTheGrazingRaysToo) {

@@ -140,16 +140,21 @@ TEST(RayPacket, ScenesWithSpheresKeepSingleRays) {
 }
 
 // A pixel's mean radiance over samples [begin, end) as renderPixel made it before packets: one
-// camera ray at a time, each traced by itself (frame.intersect inside estimateRadiance).
-Color singleRayPixel(const PreparedFrame& frame, int x, int y, uint32_t begin, uint32_t end) {
+// camera ray at a time, each traced by itself (frame.intersect inside estimateRadiance). With
+// `adaptive`, `end` is only the first target: as renderPixel did, each time the samples reach the
+// target and the luminance's relative standard error is above the threshold, the target grows
+// by a set, up to the adaptive maximum.
+Color singleRayPixel(const PreparedFrame& frame, int x, int y, uint32_t begin, uint32_t end,
+                     bool adaptive = false) {
   const EffectiveSettings& s = frame.settings();
   uint32_t grid = std::min<uint32_t>(
       s.pixelGrid, static_cast<uint32_t>(std::sqrt(static_cast<double>(s.samplesPerPixel))));
   PixelSampler sampler(s.seed, frame.frame(), x, y, std::max<uint32_t>(grid, 1));
   const Camera& camera = frame.camera();
   const bool time = frame.plan().movingObjects > 0 || camera.moves();
-  double sum[3] = {0, 0, 0};
-  for (uint32_t j = begin; j < end; ++j) {
+  double sum[3] = {0, 0, 0}, sumSq[3] = {0, 0, 0};
+  uint32_t target = end, count = 0;
+  for (uint32_t j = begin; j < target; ++j) {
     sampler.startSample(j);
     const Vec2 pos = sampler.pixelPosition();
     const Vec2 lensSample = camera.hasLens() ? sampler.next2D() : Vec2(0.5f, 0.5f);
@@ -157,20 +162,37 @@ Color singleRayPixel(const PreparedFrame& frame, int x, int y, uint32_t begin, u
     const Ray ray = camera.generateRay(x + pos.x, y + pos.y, lensSample, timeSample);
     PrimaryInfo primary;
     const Color L = estimateRadiance(frame, ray, sampler, nullptr, &primary);
-    for (int c = 0; c < 3; ++c) sum[c] += L[c];
+    for (int c = 0; c < 3; ++c) {
+      sum[c] += L[c];
+      sumSq[c] += static_cast<double>(L[c]) * L[c];
+    }
+    ++count;
+    if (adaptive && j + 1 == target && target < s.adaptiveMaxSamples && count > 1) {
+      double mean = 0, var = 0;
+      const double w[3] = {0.2126, 0.7152, 0.0722};
+      for (int c = 0; c < 3; ++c) {
+        const double m = sum[c] / count;
+        mean += w[c] * m;
+        var += w[c] * std::max(0.0, sumSq[c] / count - m * m);
+      }
+      if (std::sqrt(var / count) / std::max(mean, 1e-3) > s.adaptiveThreshold)
+        target = std::min(s.adaptiveMaxSamples, target + sampler.samplesPerSet());
+    }
   }
-  const double n = end - begin;
+  const double n = count;
   return Color(static_cast<float>(sum[0] / n), static_cast<float>(sum[1] / n),
                static_cast<float>(sum[2] / n));
 }
 
 // renderRect (camera rays in packets) against the single-ray loop above, pixel for pixel and
 // bit for bit: the path tracer on the box with a lens, a moving camera and a moving mesh.
-void expectPacketRenderIsTheSingleRayRender(uint32_t spp, std::optional<SampleRange> range) {
+void expectPacketRenderIsTheSingleRayRender(uint32_t spp, std::optional<SampleRange> range,
+                                            double adaptiveThreshold = 0) {
   v1::Scene s = cornellInMotion(12, 8);
   s.mutable_render()->set_samples_per_pixel(spp);
   s.mutable_render()->set_max_depth(4);
-  s.mutable_render()->set_adaptive_threshold(0);
+  s.mutable_render()->set_adaptive_threshold(adaptiveThreshold);
+  if (adaptiveThreshold > 0) s.mutable_render()->set_adaptive_max_samples(4 * spp);
   const auto frame = prepareFrame(s, kCornellRoot, 0);
   ASSERT_TRUE(frame->embree().packetsMatchSingleRays());
   ASSERT_TRUE(frame->camera().hasLens() && frame->camera().moves());
@@ -178,7 +200,7 @@ void expectPacketRenderIsTheSingleRayRender(uint32_t spp, std::optional<SampleRa
   const uint32_t begin = range ? range->begin : 0, end = range ? range->end : spp;
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 12; ++x) {
-      const Color expected = singleRayPixel(*frame, x, y, begin, end);
+      const Color expected = singleRayPixel(*frame, x, y, begin, end, adaptiveThreshold > 0);
       for (int c = 0; c < 3; ++c)
         ASSERT_EQ(image.at(x, y, c), expected[c]) << "pixel " << x << "," << y << " channel " << c;
     }
@@ -197,6 +219,12 @@ TEST(RayPacket, SamplePassIsTheSingleRayRenderOfItsSamples) {
   // A pass that starts inside what would be a whole render's first packet: [3, 22) is traced as
   // packets of 16 and 3.
   expectPacketRenderIsTheSingleRayRender(32, SampleRange{3, 22});
+}
+
+TEST(RayPacket, AdaptiveSamplingDecidesOnlyWhereTheSamplesReachTheTarget) {
+  // 64 samples in packets of 16: the noise is judged at 64 (and at each grown target), as with
+  // one ray at a time, not after every packet.
+  expectPacketRenderIsTheSingleRayRender(64, std::nullopt, 0.05);
 }
 
 }  // namespace

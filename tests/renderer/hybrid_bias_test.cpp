@@ -88,7 +88,7 @@ void expectSmallBias(const std::string& name, const v1::Scene& s) {
     const ImageError e = compareImages(hybrid, path, 1.5);
     std::printf("%s: hybrid vs path relMSE %.3g (2x2 blocks), mean %.4g vs %.4g\n", name.c_str(),
                 e.relMse, e.meanTest, e.meanRef);
-    // Measured 1.9e-4, 1.8e-4, 2.4e-4 and 2.6e-4 with exposed patch areas (5.4e-4 for the
+    // Measured 1.9e-4, 1.8e-4, 2.7e-4 and 2.6e-4 with exposed patch areas (5.4e-4 for the
     // emitting floor panel before: the floor under it darkened the floor beside it; see
     // docs/PERFORMANCE.md), far below a lost or doubled bounce (direct light alone: ~1e-1).
     EXPECT_LT(e.relMse, 4e-4) << name;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "renderer/radiosity/patch_exposure.h"
+
 namespace tessera::radiosity {
 
 namespace {
@@ -102,14 +104,21 @@ std::vector<Imath::V3f> HemicubeFormFactors::origins(int shooter) const {
     const Imath::V3d q = a + (b - a) * (u / n) + (c - a) * (v / n);
     return Imath::V3f(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z));
   };
-  // Centroids of the n x n similar sub-triangles: each origin stands for an equal area.
+  // Centroids of the n x n similar sub-triangles: each origin stands for an equal area. On a
+  // partly hidden patch (patch_exposure.h) the origins inside the object would shoot into it and
+  // lose their share of the power: only the free ones shoot (the free centre if none is).
+  const bool partlyHidden = patch.area < geometricArea(mesh, patch);
   std::vector<Imath::V3f> points;
+  auto add = [&](const Imath::V3f& p) {
+    if (!partlyHidden || !enclosedOnPatch(scene_, patch, p)) points.push_back(p);
+  };
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i + j < n; ++i) {
-      points.push_back(at(i + 1.0 / 3.0, j + 1.0 / 3.0));
-      if (i + j < n - 1) points.push_back(at(i + 2.0 / 3.0, j + 2.0 / 3.0));
+      add(at(i + 1.0 / 3.0, j + 1.0 / 3.0));
+      if (i + j < n - 1) add(at(i + 2.0 / 3.0, j + 2.0 / 3.0));
     }
   }
+  if (points.empty()) points.push_back(patch.centre);
   return points;
 }
 
@@ -121,8 +130,9 @@ void HemicubeFormFactors::computeRow(int shooter, FormFactorRow& row) const {
   // itself at grazing angles at any scene scale.
   const float tNear = static_cast<float>(1e-4 * std::sqrt(group.area));
   const std::vector<Imath::V3f> from = origins(shooter);
+  // A group shoots one whole hemicube; a patch's origins (however many are free) share one.
   const std::vector<Pixel>& pixels =
-      from.size() == 1 && originsPerSide_ > 1 ? wholePixels_ : pixels_;
+      originsPerSide_ > 1 && group.memberCount > 1 ? wholePixels_ : pixels_;
   const size_t perOrigin = pixels.size();
   std::vector<Imath::V3f> tangents(from.size()), bitangents(from.size());
   for (size_t o = 0; o < from.size(); ++o)

@@ -26,6 +26,18 @@ Imath::V3f tangentOf(const PatchMesh& mesh, const Patch& patch) {
   return edge.normalized();
 }
 
+float nearDistance(const PatchMesh& mesh, const Patch& patch) {
+  // As the hemicube's rays, a near distance relative to the patch size, at any scene scale; and
+  // at least a few float steps of the coordinates, which a sample rounded to float can sit below
+  // a tilted plane by (its own triangle's back would otherwise enclose it).
+  double extent = 0.0;
+  for (uint32_t v : patch.vertices)
+    for (int k = 0; k < 3; ++k)
+      extent = std::max(extent, std::abs(static_cast<double>(mesh.vertexPositions[v][k])));
+  return static_cast<float>(
+      std::max(1e-4 * std::sqrt(geometricArea(mesh, patch)), 64.0 * 1.2e-7 * extent));
+}
+
 struct Exposure {
   double fraction = 1.0;
   Imath::V3f centre;
@@ -37,14 +49,7 @@ Exposure exposureOf(const PatchScene& scene, const Patch& patch, int n) {
   const Imath::V3d b(mesh.vertexPositions[patch.vertices[1]]);
   const Imath::V3d c(mesh.vertexPositions[patch.vertices[2]]);
   const Imath::V3f t = tangentOf(mesh, patch);
-  // As the hemicube's rays, a near distance relative to the patch size, at any scene scale; and
-  // at least a few float steps of the coordinates, which a sample rounded to float can sit below
-  // a tilted plane by (its own triangle's back would otherwise enclose it).
-  const double extent =
-      std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z), std::abs(b.x), std::abs(b.y),
-                std::abs(b.z), std::abs(c.x), std::abs(c.y), std::abs(c.z)});
-  const float tNear = static_cast<float>(
-      std::max(1e-4 * std::sqrt(geometricArea(mesh, patch)), 64.0 * 1.2e-7 * extent));
+  const float tNear = nearDistance(mesh, patch);
   int total = 0;
   std::vector<Imath::V3f> freePoints;
   auto sample = [&](double u, double v) {
@@ -95,6 +100,11 @@ bool enclosedPoint(const PatchScene& scene, const Imath::V3f& p, const Imath::V3
     if (scene.firstHit(p, d, tNear) != PatchScene::kBackOfOneSided) return false;
   }
   return true;
+}
+
+bool enclosedOnPatch(const PatchScene& scene, const Patch& patch, const Imath::V3f& p) {
+  return enclosedPoint(scene, p, patch.normal, tangentOf(scene.mesh(), patch),
+                       nearDistance(scene.mesh(), patch));
 }
 
 void applyPatchExposure(PatchMesh& mesh, int samplesPerSide) {

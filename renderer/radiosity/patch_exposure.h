@@ -29,6 +29,10 @@ inline constexpr int kExposureSamplesPerSide = 4;
 bool enclosedPoint(const PatchScene& scene, const Imath::V3f& p, const Imath::V3f& n,
                    const Imath::V3f& t, float tNear);
 
+// enclosedPoint for a point p on `patch`, with the patch's own tangent and near distance (a
+// step relative to its size, and at least a few float steps of its coordinates).
+bool enclosedOnPatch(const PatchScene& scene, const Patch& patch, const Imath::V3f& p);
+
 // Scales every patch's area by its share of free sample points (at least half a point's share,
 // so that an area stays positive) and moves its centre to the free point nearest the mean of
 // its free points (the mean may lie inside the object). Patches

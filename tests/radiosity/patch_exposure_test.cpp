@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <vector>
 
+#include "renderer/radiosity/form_factor_row.h"
+#include "renderer/radiosity/hemicube.h"
 #include "renderer/radiosity/patch_mesh.h"
 #include "renderer/radiosity/radiosity_lookup.h"
 #include "renderer/radiosity/radiosity_solve.h"
@@ -167,6 +169,29 @@ TEST(PatchExposure, TheFloorBesideAThinSlabIsAsBrightAsWithoutIt) {
 // nothing); over the exposed areas they give the same free-part radiosity.
 TEST(PatchExposure, TheFloorBesideAThinSlabIsAsBrightAsWithoutItWithRayCastFormFactors) {
   expectTheFloorBesideAThinSlabAsBrightAsWithoutIt(FormFactorMethod::kRayCast);
+}
+
+// With several hemicube origins a shooter integrates over its area; on a patch partly under a
+// box the origins inside the box shot into it and their share of the patch's power was lost.
+// In a closed room nothing escapes: every free origin's rays land on a patch.
+TEST(PatchExposure, APartlyHiddenShooterLosesNoPowerIntoTheObject) {
+  std::vector<RadiositySurface> room = closedBox(1.0f, Imath::C3f(0.5f));
+  const auto box = standingBox({0.3f, 0.0f, 0.2f}, {0.6f, 0.3f, 0.5f});
+  room.insert(room.end(), box.begin(), box.end());
+  const PatchMesh mesh = buildPatchMesh(room, 1.0 / 4, 1 << 20);
+  const PatchScene scene(mesh);
+  const HemicubeFormFactors hemicube(scene, 32, 4);
+  int tested = 0;
+  for (size_t i = 0; i < mesh.patches.size(); ++i) {
+    const Patch& p = mesh.patches[i];
+    const double share = p.area / geometricArea(mesh, p);
+    if (p.surface != 0 || share < 0.2 || share > 0.8) continue;
+    FormFactorRow row;
+    hemicube.computeRow(static_cast<int>(i), row);
+    EXPECT_LT(row.escaped, 0.02) << "patch " << i << ", free share " << share;
+    ++tested;
+  }
+  EXPECT_GT(tested, 0);
 }
 
 TEST(PatchExposure, EnclosedPointIsDecidedByTheGrazingRaysToo) {

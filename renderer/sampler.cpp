@@ -120,6 +120,12 @@ uint32_t PixelSampler::seedOf(uint32_t dimension) {
   return seed;
 }
 
+void PixelSampler::adoptSeeds(const PixelSampler& other) {
+  if (other.pixelKey_ != pixelKey_ || other.seedsKnown_ <= seedsKnown_) return;
+  for (uint32_t d = seedsKnown_; d < other.seedsKnown_; ++d) seeds_[d] = other.seeds_[d];
+  seedsKnown_ = other.seedsKnown_;
+}
+
 Vec2 PixelSampler::point2D(uint32_t sampleIndex, uint32_t dimension) const {
   return scrambledPoint2D(reverseBits(sampleIndex), dimensionSeed(pixelKey_, dimension));
 }

@@ -28,13 +28,19 @@ class PixelSampler {
   float next1D();
   Vec2 next2D();
 
+  // Keeps the dimensions' seeds that `other`, a copy of this pixel's sampler that drew further
+  // (a sample traced in a camera-ray batch), has hashed: later copies then start with them. The
+  // seeds are functions of the pixel and the dimension, so no value changes; another pixel's
+  // sampler is ignored.
+  void adoptSeeds(const PixelSampler& other);
+
   // Dimension `dimension` of sample `sampleIndex`, for tests (dimension 0 is the pixel).
   Vec2 point2D(uint32_t sampleIndex, uint32_t dimension) const;
   float point1D(uint32_t sampleIndex, uint32_t dimension) const;
 
  private:
   // The seed of `dimension`, hashed once per pixel for the first kSeedsKept dimensions (every
-  // sample of the pixel draws the same dimensions again).
+  // sample of the pixel draws the same dimensions again; copies hand theirs back by adoptSeeds).
   uint32_t seedOf(uint32_t dimension);
 
   static constexpr uint32_t kSeedsKept = 64;

@@ -94,6 +94,8 @@ PixelResult renderPixel(const PreparedFrame& frame, int x, int y, CameraRayBatch
         r.albedoSum += primary.albedo;
       }
     }
+    // The next batch's samplers start from the seeds these samples hashed.
+    for (uint32_t i = 0; i < batch.size(); ++i) sampler.adoptSeeds(batch.sampler(i));
     index += batch.size();
     traced += batch.size();
     // Only where the samples reached `target`: a run is at most a packet, so it can end before.

@@ -179,6 +179,33 @@ TEST(Sampler, ValuesAreBurleysOwenScrambledSobolPairs) {
   }
 }
 
+// A camera-ray batch traces copies of a pixel's sampler and hands the seeds they hashed back
+// (adoptSeeds): a sampler that adopted them draws the same values as one that never did, past
+// the kept dimensions too; another pixel's seeds are not taken.
+TEST(Sampler, AdoptedSeedsChangeNoValue) {
+  PixelSampler fresh(7, 2, 5, 9, 4), adopting(7, 2, 5, 9, 4), copy(7, 2, 5, 9, 4);
+  copy.startSample(3);
+  for (int d = 0; d < 40; ++d) copy.next2D();
+  adopting.adoptSeeds(copy);
+  PixelSampler otherPixel(7, 2, 6, 9, 4);
+  for (int d = 0; d < 90; ++d) otherPixel.next1D();
+  adopting.adoptSeeds(otherPixel);
+  for (uint32_t index : {0u, 1u, 17u, 255u, 4096u}) {
+    fresh.startSample(index);
+    adopting.startSample(index);
+    ASSERT_EQ(fresh.pixelPosition().x, adopting.pixelPosition().x);
+    for (int d = 0; d < 100; ++d) {
+      if (d % 3 == 0) {
+        ASSERT_EQ(fresh.next1D(), adopting.next1D()) << index << " " << d;
+      } else {
+        const Vec2 a = fresh.next2D(), b = adopting.next2D();
+        ASSERT_EQ(a.x, b.x) << index << " " << d;
+        ASSERT_EQ(a.y, b.y) << index << " " << d;
+      }
+    }
+  }
+}
+
 TEST(Sampler, PermuteIndexIsABijectionForAnySize) {
   for (uint32_t n : {1u, 2u, 3u, 7u, 9u, 16u, 25u, 100u, 1000u}) {
     for (uint64_t key : {0ull, 1ull, 0xdeadbeefull, 123456789123ull}) {

@@ -17,15 +17,7 @@ namespace {
 void tangentFrame(const PatchMesh& mesh, int patchIndex, int turnIndex, Imath::V3f& t,
                   Imath::V3f& b) {
   const Patch& patch = mesh.patches[patchIndex];
-  const Imath::V3f& p0 = mesh.vertexPositions[patch.vertices[0]];
-  const Imath::V3f& p1 = mesh.vertexPositions[patch.vertices[1]];
-  Imath::V3f edge = p1 - p0;
-  edge -= patch.normal * edge.dot(patch.normal);
-  if (edge.length() <= 0.0f) {
-    edge = std::abs(patch.normal.x) < 0.9f ? Imath::V3f(1, 0, 0) : Imath::V3f(0, 1, 0);
-    edge -= patch.normal * edge.dot(patch.normal);
-  }
-  const Imath::V3f t0 = edge.normalized();
+  const Imath::V3f t0 = patchTangent(mesh, patch);
   const Imath::V3f b0 = patch.normal.cross(t0);
   // Turn each hemicube about the normal by its own angle (golden-ratio sequence over the
   // hemicube index). Aligned hemicubes on a regular patch grid alias the same way everywhere and
@@ -97,28 +89,14 @@ std::vector<Imath::V3f> HemicubeFormFactors::origins(int shooter) const {
   // members' centres (each ray from another) rendered the Cornell box further from Cycles.
   if (n == 1 || group.memberCount > 1) return {group.centre};
   const Patch& patch = mesh.patches[*mesh.shooters.begin(shooter)];
-  const Imath::V3d a(mesh.vertexPositions[patch.vertices[0]]);
-  const Imath::V3d b(mesh.vertexPositions[patch.vertices[1]]);
-  const Imath::V3d c(mesh.vertexPositions[patch.vertices[2]]);
-  auto at = [&](double u, double v) {
-    const Imath::V3d q = a + (b - a) * (u / n) + (c - a) * (v / n);
-    return Imath::V3f(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z));
-  };
-  // Centroids of the n x n similar sub-triangles: each origin stands for an equal area. On a
-  // partly hidden patch (patch_exposure.h) the origins inside the object would shoot into it and
-  // lose their share of the power: only the free ones shoot (the free centre if none is).
-  const bool partlyHidden = patch.area < geometricArea(mesh, patch);
-  std::vector<Imath::V3f> points;
-  auto add = [&](const Imath::V3f& p) {
-    if (!partlyHidden || !enclosedOnPatch(scene_, patch, p)) points.push_back(p);
-  };
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i + j < n; ++i) {
-      add(at(i + 1.0 / 3.0, j + 1.0 / 3.0));
-      if (i + j < n - 1) add(at(i + 2.0 / 3.0, j + 2.0 / 3.0));
-    }
+  // Each origin stands for an equal share of the area. On a partly hidden patch
+  // (patch_exposure.h) the origins inside the object would shoot into it and lose their share
+  // of the power: only the free ones shoot (the free centre if none is).
+  std::vector<Imath::V3f> points = subTriangleCentroids(mesh, patch, n);
+  if (patch.area < geometricArea(mesh, patch)) {
+    std::erase_if(points, [&](const Imath::V3f& p) { return enclosedOnPatch(scene_, patch, p); });
+    if (points.empty()) points.push_back(patch.centre);
   }
-  if (points.empty()) points.push_back(patch.centre);
   return points;
 }
 

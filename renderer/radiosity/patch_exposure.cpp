@@ -14,18 +14,6 @@ namespace tessera::radiosity {
 
 namespace {
 
-// A unit tangent of the patch plane, from the patch's first edge.
-Imath::V3f tangentOf(const PatchMesh& mesh, const Patch& patch) {
-  Imath::V3f edge =
-      mesh.vertexPositions[patch.vertices[1]] - mesh.vertexPositions[patch.vertices[0]];
-  edge -= patch.normal * edge.dot(patch.normal);
-  if (!(edge.length() > 0.0f)) {
-    edge = std::abs(patch.normal.x) < 0.9f ? Imath::V3f(1, 0, 0) : Imath::V3f(0, 1, 0);
-    edge -= patch.normal * edge.dot(patch.normal);
-  }
-  return edge.normalized();
-}
-
 float nearDistance(const PatchMesh& mesh, const Patch& patch) {
   // As the hemicube's rays, a near distance relative to the patch size, at any scene scale; and
   // at least a few float steps of the coordinates, which a sample rounded to float can sit below
@@ -45,30 +33,18 @@ struct Exposure {
 
 Exposure exposureOf(const PatchScene& scene, const Patch& patch, int n) {
   const PatchMesh& mesh = scene.mesh();
-  const Imath::V3d a(mesh.vertexPositions[patch.vertices[0]]);
-  const Imath::V3d b(mesh.vertexPositions[patch.vertices[1]]);
-  const Imath::V3d c(mesh.vertexPositions[patch.vertices[2]]);
-  const Imath::V3f t = tangentOf(mesh, patch);
+  const Imath::V3f t = patchTangent(mesh, patch);
   const float tNear = nearDistance(mesh, patch);
-  int total = 0;
-  std::vector<Imath::V3f> freePoints;
-  auto sample = [&](double u, double v) {
-    const Imath::V3d q = a + (b - a) * (u / n) + (c - a) * (v / n);
-    const Imath::V3f p(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z));
-    ++total;
-    if (!enclosedPoint(scene, p, patch.normal, t, tNear)) freePoints.push_back(p);
-  };
-  // Centroids of the n x n similar sub-triangles: each point stands for an equal area.
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i + j < n; ++i) {
-      sample(i + 1.0 / 3.0, j + 1.0 / 3.0);
-      if (i + j < n - 1) sample(i + 2.0 / 3.0, j + 2.0 / 3.0);
-    }
+  std::vector<Imath::V3f> freePoints = subTriangleCentroids(mesh, patch, n);
+  const size_t total = freePoints.size();
+  std::erase_if(freePoints, [&](const Imath::V3f& p) {
+    return enclosedPoint(scene, p, patch.normal, t, tNear);
+  });
   Exposure e;
   e.centre = patch.centre;
-  const int free = static_cast<int>(freePoints.size());
+  const size_t free = freePoints.size();
   if (free == total) return e;
-  e.fraction = std::max(0.5, static_cast<double>(free)) / total;
+  e.fraction = std::max(0.5, static_cast<double>(free)) / static_cast<double>(total);
   if (free == 0) return e;
   // The free sample nearest the free points' mean: the mean itself can fall inside the object
   // when the free part surrounds it (a table leg standing in the middle of a patch).
@@ -103,7 +79,7 @@ bool enclosedPoint(const PatchScene& scene, const Imath::V3f& p, const Imath::V3
 }
 
 bool enclosedOnPatch(const PatchScene& scene, const Patch& patch, const Imath::V3f& p) {
-  return enclosedPoint(scene, p, patch.normal, tangentOf(scene.mesh(), patch),
+  return enclosedPoint(scene, p, patch.normal, patchTangent(scene.mesh(), patch),
                        nearDistance(scene.mesh(), patch));
 }
 

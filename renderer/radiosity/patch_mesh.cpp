@@ -78,6 +78,32 @@ Imath::V3f toV3f(const V3d& v) {
 
 }  // namespace
 
+Imath::V3f patchTangent(const PatchMesh& mesh, const Patch& patch) {
+  Imath::V3f edge =
+      mesh.vertexPositions[patch.vertices[1]] - mesh.vertexPositions[patch.vertices[0]];
+  edge -= patch.normal * edge.dot(patch.normal);
+  if (edge.length() <= 0.0f) {
+    edge = std::abs(patch.normal.x) < 0.9f ? Imath::V3f(1, 0, 0) : Imath::V3f(0, 1, 0);
+    edge -= patch.normal * edge.dot(patch.normal);
+  }
+  return edge.normalized();
+}
+
+std::vector<Imath::V3f> subTriangleCentroids(const PatchMesh& mesh, const Patch& patch, int n) {
+  const V3d a(mesh.vertexPositions[patch.vertices[0]]);
+  const V3d b(mesh.vertexPositions[patch.vertices[1]]);
+  const V3d c(mesh.vertexPositions[patch.vertices[2]]);
+  auto at = [&](double u, double v) { return toV3f(a + (b - a) * (u / n) + (c - a) * (v / n)); };
+  std::vector<Imath::V3f> points;
+  points.reserve(static_cast<size_t>(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i + j < n; ++i) {
+      points.push_back(at(i + 1.0 / 3.0, j + 1.0 / 3.0));
+      if (i + j < n - 1) points.push_back(at(i + 2.0 / 3.0, j + 2.0 / 3.0));
+    }
+  return points;
+}
+
 PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double patchSize,
                          int64_t maxPatches, int shooterGroup) {
   PatchMesh mesh;
@@ -223,7 +249,7 @@ PatchMesh buildPatchMesh(const std::vector<RadiositySurface>& surfaces, double p
           const Imath::V3f& p1 = mesh.vertexPositions[v1];
           const Imath::V3f& p2 = mesh.vertexPositions[v2];
           const V3d d0(p0.x, p0.y, p0.z), d1(p1.x, p1.y, p1.z), d2(p2.x, p2.y, p2.z);
-          patch.area = 0.5 * (d1 - d0).cross(d2 - d0).length();
+          patch.area = geometricArea(mesh, patch);
           patch.centre = toV3f((d0 + d1 + d2) / 3.0);
           patch.normal = toV3f(back ? -normal : normal);
           patch.reflectivity = surface.reflectivity;

@@ -74,6 +74,14 @@ inline double geometricArea(const PatchMesh& mesh, const Patch& patch) {
   return 0.5 * (b - a).cross(c - a).length();
 }
 
+// A unit tangent of the patch's plane along its first edge (any in-plane axis if that edge
+// has no length in the plane): what orients a hemicube and the exposure's rays.
+Imath::V3f patchTangent(const PatchMesh& mesh, const Patch& patch);
+
+// The centroids of the patch's n x n similar sub-triangles, each standing for an equal share of
+// its area (hemicube origins, exposure samples), computed in double and rounded to float.
+std::vector<Imath::V3f> subTriangleCentroids(const PatchMesh& mesh, const Patch& patch, int n);
+
 // Number of patches of an n-division grid, and the offset of sub-triangle (i, j, down) in it.
 // Row j holds n - j upward and n - j - 1 downward triangles, interleaved up, down, up...
 inline int gridPatchCount(int n) {
